@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(imd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(IMD_WERROR "Treat warnings as errors" OFF)
+option(IMD_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(IMD_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(IMD_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(IMD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Vulkan REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_program(FLATC flatc REQUIRED)
+
+# AEDAT 4 flatbuffer schemas → C++ headers at build time.
+set(IMD_FBS io_header event_packet imu_packet)
+set(IMD_FBS_HEADERS)
+foreach(schema ${IMD_FBS})
+  set(header ${CMAKE_BINARY_DIR}/generated/${schema}_generated.h)
+  add_custom_command(OUTPUT ${header}
+    COMMAND ${FLATC} --cpp --no-warnings -o ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/src/io/aedat4/${schema}.fbs
+    DEPENDS ${CMAKE_SOURCE_DIR}/src/io/aedat4/${schema}.fbs
+    COMMENT "flatc ${schema}.fbs")
+  list(APPEND IMD_FBS_HEADERS ${header})
+endforeach()
+add_custom_target(imd_flatbuffers DEPENDS ${IMD_FBS_HEADERS})
+
+add_subdirectory(src)
+add_subdirectory(host)
+add_subdirectory(tests)
+if(IMD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,58 @@
+#pragma once
+// The Vulkan instance, the chosen physical device and a compute queue: created once per process
+// and shared by every GPU stage. A discrete GPU is preferred; Mesa's lavapipe (a CPU device) is
+// accepted, which is what CI runs on.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace imd::vk {
+
+struct DeviceDescription {
+  std::string name;
+  std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
+  std::uint32_t api_version = 0;
+  std::string driver;
+};
+
+struct ContextOptions {
+  bool validation = false;  // enable VK_LAYER_KHRONOS_validation; messages are collected
+  std::optional<std::uint32_t> device_index;  // force a device; else the best one
+};
+
+class VulkanContext {
+ public:
+  // Throws std::runtime_error with a message saying what is missing (loader, driver, device).
+  explicit VulkanContext(const ContextOptions& options = {});
+  ~VulkanContext();
+  VulkanContext(const VulkanContext&) = delete;
+  VulkanContext& operator=(const VulkanContext&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physical_device() const { return physical_; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  std::uint32_t queue_family() const { return queue_family_; }
+  const DeviceDescription& description() const { return description_; }
+  // Validation messages (warnings and errors) received so far.
+  const std::vector<std::string>& validation_messages() const { return messages_; }
+
+  // All devices the loader can see, in enumeration order; empty when there is none.
+  static std::vector<DeviceDescription> list_devices();
+
+ private:
+  void release();
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  std::uint32_t queue_family_ = 0;
+  DeviceDescription description_;
+  std::vector<std::string> messages_;
+};
+
+}  // namespace imd::vk

@@ -1,0 +1,34 @@
+# Pipeline stages, one library per folder, in data-flow order.
+add_library(imd_events STATIC events/stream_slicer.cpp)
+target_include_directories(imd_events PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(imd_io STATIC
+  io/aedat4_format.cpp
+  io/atomic_output.cpp
+  io/binary_input.cpp
+  io/dat_format.cpp
+  io/decoding_stream.cpp
+  io/dsec_hdf5_format.cpp
+  io/event_files.cpp
+  io/event_validator.cpp
+  io/evt2_format.cpp
+  io/evt3_format.cpp
+  io/line_reader.cpp
+  io/native_format.cpp
+  io/prophesee_header.cpp
+  io/proprioception_logs.cpp
+  io/text_format.cpp
+  io/yarp_log_format.cpp)
+add_dependencies(imd_io imd_flatbuffers)
+target_include_directories(imd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD)
+
+add_executable(imd
+  cli/main.cpp
+  cli/convert_command.cpp
+  cli/devices_command.cpp
+  cli/info_command.cpp
+  cli/progress.cpp
+  cli/read_options.cpp)
+target_link_libraries(imd PRIVATE imd_io imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,12 @@
+#pragma once
+// Each subcommand registers itself on the top-level app and runs from the callback CLI11 calls.
+
+#include <CLI/CLI.hpp>
+
+namespace imd::cli {
+
+void add_info_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_devices_command(CLI::App& app);
+
+}  // namespace imd::cli

@@ -1,0 +1,26 @@
+// imd: independent motion detection for event cameras on moving robots.
+
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"imd: finds independently moving objects in the events of a camera on a moving robot\n"
+               "(Vasco et al., ICAR 2017). Run `imd SUBCOMMAND --help` for each one's options."};
+  app.require_subcommand(1);
+  imd::cli::add_info_command(app);
+  imd::cli::add_convert_command(app);
+  imd::cli::add_devices_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "imd: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,45 @@
+#include "cli/read_options.hpp"
+
+#include <cmath>
+#include <regex>
+#include <stdexcept>
+
+namespace imd::cli {
+
+void add_read_options(CLI::App& app, ReadArgs& a) {
+  app.add_option("--from", a.from, std::string("input format, instead of detecting it: ") + format_names_help());
+  app.add_option("--geometry", a.geometry, "sensor size WIDTHxHEIGHT, for files that lack or misstate it");
+  app.add_option("--text-time", a.text_time, "time unit of text input: auto, us or s")
+      ->check(CLI::IsMember({"auto", "us", "s"}));
+  app.add_option("--yarp-layout", a.yarp_layout, "YARP address layout: 2017 or 24bit")
+      ->check(CLI::IsMember({"2017", "24bit"}));
+  app.add_option("--yarp-channel", a.yarp_channel, "YARP camera channel: 0 left, 1 right")->check(CLI::Range(0, 1));
+  app.add_option("--yarp-tick-ns", a.yarp_tick_ns, "YARP timestamp tick in ns (80 ATIS, 128 DVS)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--yarp-timestamp-bits", a.yarp_timestamp_bits, "YARP timestamp width before it wraps (default 24 for 2017, 30 for 24bit)")
+      ->check(CLI::Range(8, 31));
+}
+
+ReadOptions ReadArgs::to_options() const {
+  ReadOptions o;
+  if (!from.empty()) o.format = parse_format_name(from);
+  if (!geometry.empty()) o.geometry = parse_geometry(geometry);
+  o.text_time = text_time == "us" ? TextTimeUnit::microseconds : text_time == "s" ? TextTimeUnit::seconds : TextTimeUnit::automatic;
+  o.yarp.layout = yarp_layout == "24bit" ? YarpLayout::bits24 : YarpLayout::codec2017;
+  o.yarp.channel = yarp_channel;
+  o.yarp.tick_ns = yarp_tick_ns;
+  o.yarp.timestamp_bits = yarp_timestamp_bits != 0 ? yarp_timestamp_bits : (o.yarp.layout == YarpLayout::bits24 ? 30 : 24);
+  return o;
+}
+
+std::int64_t parse_duration_us(const std::string& text) {
+  static const std::regex form(R"(([0-9]+(?:\.[0-9]*)?)\s*(us|ms|s)?)");
+  std::smatch m;
+  if (!std::regex_match(text, m, form))
+    throw std::invalid_argument("time \"" + text + "\" is not a number with an optional unit (us, ms, s)");
+  const double v = std::stod(m[1]);
+  const double scale = m[2] == "s" ? 1e6 : m[2] == "ms" ? 1e3 : 1.0;
+  return static_cast<std::int64_t>(std::llround(v * scale));
+}
+
+}  // namespace imd::cli

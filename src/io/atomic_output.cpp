@@ -1,0 +1,59 @@
+#include "io/atomic_output.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <unistd.h>
+
+#include "io/format_error.hpp"
+
+namespace imd {
+
+AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
+  std::string pattern = path_ + ".partial-XXXXXX";
+  const int fd = mkstemp(pattern.data());
+  if (fd < 0) throw FormatError::in_file(path_, std::string("cannot create: ") + std::strerror(errno));
+  temp_path_ = pattern;
+  file_ = fdopen(fd, "wb");
+  if (!file_) {
+    ::close(fd);
+    std::remove(temp_path_.c_str());
+    throw FormatError::in_file(path_, std::string("cannot open for writing: ") + std::strerror(errno));
+  }
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (file_) std::fclose(file_);
+  if (!committed_) std::remove(temp_path_.c_str());
+}
+
+void AtomicOutput::fail(const std::string& what) {
+  throw FormatError::in_file(path_, what + ": " + std::strerror(errno));
+}
+
+void AtomicOutput::write(std::span<const std::byte> bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail("write failed");
+}
+
+void AtomicOutput::write(const std::string& text) {
+  write(std::as_bytes(std::span(text.data(), text.size())));
+}
+
+void AtomicOutput::patch(std::uint64_t offset, std::span<const std::byte> bytes) {
+  const long end = std::ftell(file_);
+  if (end < 0 || std::fseek(file_, static_cast<long>(offset), SEEK_SET) != 0) fail("seek failed");
+  write(bytes);
+  if (std::fseek(file_, end, SEEK_SET) != 0) fail("seek failed");
+}
+
+void AtomicOutput::commit() {
+  if (std::fflush(file_) != 0 || fsync(fileno(file_)) != 0) fail("flush failed");
+  const int rc = std::fclose(file_);
+  file_ = nullptr;
+  if (rc != 0) fail("close failed");
+  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) fail("cannot rename into place");
+  committed_ = true;
+}
+
+}  // namespace imd

@@ -1,0 +1,44 @@
+#pragma once
+// Opening event files of any supported format: detection by magic bytes, then by extension,
+// with an explicit override; and choosing a writer by name or extension.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "events/event_stream.hpp"
+#include "io/event_writer.hpp"
+#include "io/text_format.hpp"
+#include "io/yarp_log_format.hpp"
+
+namespace imd {
+
+enum class EventFormat { native, text, evt2, evt3, dat, aedat4, hdf5, yarp };
+
+std::string format_name(EventFormat f);
+// Accepts the names format_name() gives; throws std::invalid_argument listing them otherwise.
+EventFormat parse_format_name(const std::string& name);
+const char* format_names_help();
+
+// Magic bytes first ("\x89IMDEVT", "#!AER-DAT4.0", HDF5's signature, a Prophesee '%' header and
+// its `evt` line, a YARP `N T AE (` line), then the extension; text otherwise.
+EventFormat detect_format(const std::string& path);
+
+struct ReadOptions {
+  std::optional<EventFormat> format;          // skip detection
+  std::optional<SensorGeometry> geometry;     // override what the file says (or lacks)
+  TextTimeUnit text_time = TextTimeUnit::automatic;
+  YarpOptions yarp;
+};
+
+std::unique_ptr<EventStream> open_event_reader(const std::string& path, const ReadOptions& options = {});
+
+// Writable formats: native, text, evt2. Without a name: `.txt`/`.csv` text, `.raw` EVT 2.0,
+// anything else native.
+std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGeometry geometry,
+                                               std::optional<EventFormat> format = std::nullopt);
+
+// "240x180" → {240, 180}; throws std::invalid_argument on anything else.
+SensorGeometry parse_geometry(const std::string& text);
+
+}  // namespace imd
