@@ -45,6 +45,7 @@ foreach(schema ${IMD_FBS})
 endforeach()
 add_custom_target(imd_flatbuffers DEPENDS ${IMD_FBS_HEADERS})
 
+enable_testing()
 add_subdirectory(src)
 add_subdirectory(host)
 add_subdirectory(tests)

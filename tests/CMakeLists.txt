@@ -1,1 +1,22 @@
+include(GoogleTest)
 
+add_executable(imd_tests
+  test_support.cpp
+  events/stream_slicer_test.cpp
+  io/aedat4_test.cpp
+  io/dsec_hdf5_test.cpp
+  io/event_files_test.cpp
+  io/native_format_test.cpp
+  io/prophesee_test.cpp
+  io/proprioception_logs_test.cpp
+  io/text_format_test.cpp
+  io/yarp_log_test.cpp
+  host/vulkan_context_test.cpp
+  cli/imd_cli_test.cpp)
+target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")
+add_dependencies(imd_tests imd)
+target_link_libraries(imd_tests PRIVATE imd_io imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
+  PkgConfig::LZ4 PkgConfig::ZSTD nlohmann_json::nlohmann_json)
+gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
