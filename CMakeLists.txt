@@ -18,7 +18,10 @@ if(IMD_WERROR)
   add_compile_options(-Werror)
 endif()
 if(IMD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 reports false maybe-uninitialized warnings inside <regex> and <functional> once
+  # sanitizer instrumentation is on; the Release build keeps the warning.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

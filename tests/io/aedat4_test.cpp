@@ -96,14 +96,29 @@ std::string lz4_decompress(const std::string& in) {
   return out;
 }
 
+// The IOHeader of an AEDAT 4 file, parsed from a copy whose end is 8-aligned (flatbuffers align
+// fields relative to the buffer's end; the file offers no alignment at all).
+struct IOHeaderCopy {
+  explicit IOHeaderCopy(const std::string& file) {
+    std::memcpy(&size, file.data() + 14, 4);
+    const auto n = static_cast<std::size_t>(size);
+    storage.resize((n + 7) / 8);
+    auto* start = reinterpret_cast<char*>(storage.data()) + (storage.size() * 8 - n);
+    std::memcpy(start, file.data() + 18, n);
+    header = aedat4::GetIOHeader(start);
+  }
+  std::int32_t size = 0;
+  std::vector<std::uint64_t> storage;
+  const aedat4::IOHeader* header = nullptr;
+};
+
 // The same recording re-encoded with ZSTD packets and a rebuilt IOHeader: an independent
 // writer (libzstd + flatbuffers' builder) for the reader's ZSTD path.
 std::string reencode_zstd(const std::string& original) {
-  std::int32_t header_size;
-  std::memcpy(&header_size, original.data() + 14, 4);
-  const auto* h = aedat4::GetIOHeader(original.data() + 18);
+  const IOHeaderCopy copy(original);
+  const aedat4::IOHeader* h = copy.header;
   std::string body;
-  std::size_t at = 18 + static_cast<std::size_t>(header_size);
+  std::size_t at = 18 + static_cast<std::size_t>(copy.size);
   const auto end = static_cast<std::size_t>(h->data_table_position());
   while (at < end) {
     std::int32_t stream, size;
@@ -140,9 +155,9 @@ TEST(Aedat4, ZstdPacketsDecodeToTheSameEvents) {
 TEST(Aedat4, TruncationBeforeTheDataTableIsAlwaysAnError) {
   IMD_REQUIRE_DATA();
   const std::string full = test::read_bytes(test::data_file(kSamples[1].file));
-  std::int32_t header_size;
-  std::memcpy(&header_size, full.data() + 14, 4);
-  const auto table = static_cast<std::size_t>(aedat4::GetIOHeader(full.data() + 18)->data_table_position());
+  const IOHeaderCopy copy(full);
+  const std::int32_t header_size = copy.size;
+  const auto table = static_cast<std::size_t>(copy.header->data_table_position());
   test::TempDir dir;
   const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Aedat4Reader>(p); };
   std::vector<std::size_t> cuts = {0, 5, 14, 16, 18, 100, static_cast<std::size_t>(header_size) + 18,
