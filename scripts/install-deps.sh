@@ -9,7 +9,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools
   libeigen3-dev libsvm-dev libsvm-tools
-  liblz4-dev libzstd-dev libflatbuffers-dev libhdf5-dev
+  liblz4-dev libzstd-dev libflatbuffers-dev flatbuffers-compiler libhdf5-dev hdf5-filter-plugin-blosc-serial
   libcli11-dev nlohmann-json3-dev
 )
 

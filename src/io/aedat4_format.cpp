@@ -62,8 +62,8 @@ flatbuffers::Verifier make_verifier(const std::uint8_t* data, std::size_t size) 
 
 }  // namespace
 
-Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry)
-    : input_(path), validator_(path, {}) {
+Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry, bool collect_imu)
+    : input_(path), collect_imu_(collect_imu), validator_(path, {}) {
   std::array<std::byte, 14> magic;
   input_.read_exact(magic, "the AEDAT 4 magic");
   if (std::memcmp(magic.data(), kMagic, 14) != 0)
@@ -165,7 +165,7 @@ bool Aedat4Reader::decode_more(EventBuffer& out) {
   const auto it = streams_.find(stream);
   if (it == streams_.end())
     throw FormatError::at_byte(input_.path(), at, "packet of stream " + std::to_string(stream) + ", which the header does not declare");
-  const bool wanted = stream == event_stream_ || it->second.type == "IMUS";
+  const bool wanted = stream == event_stream_ || (collect_imu_ && it->second.type == "IMUS");
   if (!wanted) {
     input_.seek(at + 8 + static_cast<std::uint64_t>(size));
     return true;
@@ -220,7 +220,7 @@ void Aedat4Reader::take_imu(std::vector<ImuSample>& out) {
 }
 
 std::vector<ImuSample> read_aedat4_imu(const std::string& path) {
-  Aedat4Reader reader(path);
+  Aedat4Reader reader(path, std::nullopt, true);
   std::vector<ImuSample> imu;
   EventBuffer sink(1 << 16);
   while (reader.read(sink) > 0) reader.take_imu(imu);

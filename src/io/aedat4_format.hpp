@@ -3,7 +3,7 @@
 // data-table position, an XML description of the streams), then packets of int32 stream id,
 // int32 size and a size-prefixed flatbuffer, each compressed with LZ4 or ZSTD as the header
 // says. Events come from one EVTS stream; IMU samples of the IMUS stream are collected on the
-// way; frames, triggers and other streams are skipped without decompressing them.
+// way when asked for; frames, triggers and other streams are skipped without decompressing them.
 
 #include <map>
 #include <optional>
@@ -24,7 +24,10 @@ struct Aedat4Stream {
 
 class Aedat4Reader : public DecodingStream {
  public:
-  explicit Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry = std::nullopt);
+  // With collect_imu, IMU samples accumulate until take_imu(); without, IMU packets are skipped
+  // and memory stays constant however long the recording.
+  explicit Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry = std::nullopt,
+                        bool collect_imu = false);
 
   const std::map<std::int32_t, Aedat4Stream>& streams() const { return streams_; }
   // Moves the IMU samples decoded so far (in file order) to the end of `out`.
@@ -45,6 +48,7 @@ class Aedat4Reader : public DecodingStream {
   std::uint64_t end_ = 0;  // where the packets end (the data table, or the end of the file)
   std::map<std::int32_t, Aedat4Stream> streams_;
   std::int32_t event_stream_ = -1;
+  bool collect_imu_ = false;
   std::vector<std::uint8_t> packet_;
   std::vector<std::uint8_t> plain_;
   std::vector<std::uint64_t> aligned_;  // the packet being decoded, end-aligned

@@ -65,7 +65,7 @@ TEST(Aedat4, SamplesMatchTheirReferenceEventsAndImu) {
   for (const Sample& s : kSamples) {
     const std::string path = test::data_file(s.file);
     EXPECT_EQ(detect_format(path), EventFormat::aedat4);
-    Aedat4Reader reader(path);
+    Aedat4Reader reader(path, std::nullopt, true);
     EXPECT_EQ(reader.info().geometry, s.geometry) << s.file;
     const EventBuffer events = test::read_all(reader, 5000);
     EXPECT_EQ(events.size(), s.count) << s.file;
@@ -145,7 +145,7 @@ TEST(Aedat4, ZstdPacketsDecodeToTheSameEvents) {
   test::TempDir dir;
   const std::string path = dir.file("zstd.aedat4");
   test::write_bytes(path, reencode_zstd(test::read_bytes(test::data_file(s.file))));
-  Aedat4Reader reader(path);
+  Aedat4Reader reader(path, std::nullopt, true);
   EXPECT_EQ(test::read_all(reader), test::read_reference_events(test::data_file(s.events)));
   std::vector<ImuSample> imu;
   reader.take_imu(imu);
@@ -159,7 +159,7 @@ TEST(Aedat4, TruncationBeforeTheDataTableIsAlwaysAnError) {
   const std::int32_t header_size = copy.size;
   const auto table = static_cast<std::size_t>(copy.header->data_table_position());
   test::TempDir dir;
-  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Aedat4Reader>(p); };
+  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Aedat4Reader>(p, std::nullopt, true); };
   std::vector<std::size_t> cuts = {0, 5, 14, 16, 18, 100, static_cast<std::size_t>(header_size) + 18,
                                    static_cast<std::size_t>(header_size) + 22, table - 1};
   for (std::size_t c = 3000; c < table; c += 9973) cuts.push_back(c);
@@ -174,7 +174,7 @@ TEST(Aedat4, FlippedBytesNeverCrash) {
   IMD_REQUIRE_DATA();
   const std::string full = test::read_bytes(test::data_file(kSamples[0].file));
   test::TempDir dir;
-  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Aedat4Reader>(p); };
+  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Aedat4Reader>(p, std::nullopt, true); };
   int errors = 0;
   for (std::size_t i = 0; i < full.size(); i += full.size() / 60) {
     std::string damaged = full;

@@ -13,7 +13,11 @@ namespace {
 
 // Writes a DSEC-layout file with the HDF5 API itself (DSEC's own types: uint16 x/y, uint32 t,
 // uint8 p, int64 t_offset, uint64 ms_to_idx), chunked and deflated as DSEC's files are.
-void write_dsec(const std::string& path, const EventBuffer& events, std::int64_t t_offset, std::size_t y_length_delta = 0) {
+enum class Compression { deflate, blosc };
+constexpr H5Z_filter_t kBloscFilter = 32001;  // the registered id of the Blosc HDF5 filter
+
+void write_dsec(const std::string& path, const EventBuffer& events, std::int64_t t_offset, std::size_t y_length_delta = 0,
+                Compression compression = Compression::deflate) {
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   const hid_t group = H5Gcreate2(file, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const auto dataset = [&](const char* name, hid_t type, const void* data, std::size_t n) {
@@ -22,7 +26,12 @@ void write_dsec(const std::string& path, const EventBuffer& events, std::int64_t
     const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
     if (n >= chunk) {
       H5Pset_chunk(props, 1, &chunk);
-      H5Pset_deflate(props, 4);
+      if (compression == Compression::deflate) {
+        H5Pset_deflate(props, 4);
+      } else {
+        const unsigned values[7] = {0, 0, 0, 0, 5, 1, 0};  // level 5, byte shuffle, blosclz
+        H5Pset_filter(props, kBloscFilter, H5Z_FLAG_MANDATORY, 7, values);
+      }
     }
     const hid_t d = H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT);
     H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
@@ -74,6 +83,18 @@ TEST(DsecHdf5, ReadsTheLayoutInBlocksAddingTOffset) {
   auto reader = open_event_reader(path);
   EXPECT_EQ(reader->info().geometry, (SensorGeometry{640, 480})) << "DSEC's sensor when none is given";
   EXPECT_EQ(test::read_all(*reader, 777), events);
+}
+
+TEST(DsecHdf5, ReadsBloscCompressedFilesThroughDebiansFilterPlugin) {
+  // DSEC distributes its event files compressed with Blosc; Debian's
+  // hdf5-filter-plugin-blosc-serial (installed by scripts/install-deps.sh) provides the filter.
+  test::TempDir dir;
+  const std::string path = dir.file("blosc.h5");
+  const EventBuffer events = test::synthetic_events(70000, {640, 480}, 9, 0);
+  ASSERT_GT(H5Zfilter_avail(kBloscFilter), 0) << "the Blosc filter plugin is not installed";
+  write_dsec(path, events, 0, 0, Compression::blosc);
+  DsecHdf5Reader reader(path, std::nullopt);
+  EXPECT_EQ(test::read_all(reader), events);
 }
 
 TEST(DsecHdf5, InconsistentOrMissingDatasetsAreNamed) {
