@@ -13,6 +13,7 @@
 
 #include "events/event.hpp"
 #include "events/event_stream.hpp"
+#include "io/format_error.hpp"
 
 namespace imd::test {
 
@@ -58,6 +59,24 @@ EventBuffer synthetic_events(std::size_t n, SensorGeometry geometry, std::uint32
 // Reference decodings `t x y p` with '#' comments, parsed with iostreams (not imd's reader);
 // seconds are converted with long double and rounded to the nearest µs.
 EventBuffer read_reference_events(const std::string& path, bool seconds = false);
+
+// Runs `action` and expects a FormatError whose message contains `expected`.
+template <typename Action>
+void expect_format_error(Action&& action, const std::string& expected) {
+  try {
+    action();
+    ADD_FAILURE() << "no error; expected one containing: " << expected;
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
+// Reads a whole stream, discarding the events (for tests that expect it to fail).
+template <typename Reader, typename... Args>
+void read_through(Args&&... args) {
+  Reader reader(std::forward<Args>(args)...);
+  read_all(reader);
+}
 
 void write_bytes(const std::string& path, const std::string& bytes);
 std::string read_bytes(const std::string& path);

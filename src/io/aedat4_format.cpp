@@ -63,7 +63,7 @@ flatbuffers::Verifier make_verifier(const std::uint8_t* data, std::size_t size) 
 }  // namespace
 
 Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry, bool collect_imu)
-    : input_(path), collect_imu_(collect_imu), validator_(path, {}) {
+    : input_(path), collect_imu_(collect_imu) {
   std::array<std::byte, 14> magic;
   input_.read_exact(magic, "the AEDAT 4 magic");
   if (std::memcmp(magic.data(), kMagic, 14) != 0)

@@ -41,6 +41,11 @@ void BinaryInput::seek(std::uint64_t offset) {
   offset_ = offset;
 }
 
+void BinaryInput::require_whole_records(std::size_t record, const char* what) const {
+  if (remaining() % record != 0)
+    throw FormatError::at_byte(path_, size_ - remaining() % record, std::string("file ends inside ") + what + " (truncated?)");
+}
+
 bool BinaryInput::read_line(std::string& line) {
   line.clear();
   int c;

@@ -31,6 +31,9 @@ class BinaryInput {
   // Reads exactly out.size() bytes or throws FormatError naming `what` and the offset.
   void read_exact(std::span<std::byte> out, const char* what);
   void seek(std::uint64_t offset);
+  // Throws FormatError at the start of a trailing partial record if what remains is not a
+  // whole number of `record`-byte records (`what` names one, e.g. "a 32-bit word").
+  void require_whole_records(std::size_t record, const char* what) const;
   // Reads one '\n'-terminated line (without the '\n'); false at end of file.
   bool read_line(std::string& line);
   // The next byte without consuming it; -1 at end of file.

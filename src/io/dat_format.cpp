@@ -8,19 +8,17 @@
 namespace imd {
 
 DatReader::DatReader(const std::string& path, std::optional<SensorGeometry> geometry)
-    : input_(path), words_(1 << 16), validator_(path, {}) {
+    : input_(path), words_(1 << 16) {
   const PropheseeHeader h = read_prophesee_header(input_);
   info_.path = path;
   info_.format = "dat";
   info_.geometry = geometry ? *geometry : h.geometry.value_or(SensorGeometry{304, 240});
-  if (!info_.geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + info_.geometry.to_string());
   std::array<std::byte, 2> type_size;
   input_.read_exact(type_size, "the event type and size bytes after the header");
   if (std::to_integer<int>(type_size[1]) != 8)
     throw FormatError::at_byte(path, input_.offset() - 1,
                                "event size " + std::to_string(std::to_integer<int>(type_size[1])) + " (expected 8)");
-  if (input_.remaining() % 8 != 0)
-    throw FormatError::at_byte(path, input_.size() - input_.remaining() % 8, "file ends inside an 8-byte event (truncated?)");
+  input_.require_whole_records(8, "an 8-byte event");
   validator_ = EventValidator(path, info_.geometry);
 }
 

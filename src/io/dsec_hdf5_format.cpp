@@ -38,7 +38,7 @@ void read_block(hid_t dataset, hid_t type, std::uint64_t start, std::size_t n, v
 }  // namespace
 
 DsecHdf5Reader::DsecHdf5Reader(const std::string& path, std::optional<SensorGeometry> geometry)
-    : x_(kBlock), y_(kBlock), t_(kBlock), p_(kBlock), validator_(path, {}) {
+    : x_(kBlock), y_(kBlock), t_(kBlock), p_(kBlock) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become FormatError, not stderr noise
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw FormatError::in_file(path, "not a readable HDF5 file");
@@ -62,7 +62,6 @@ DsecHdf5Reader::DsecHdf5Reader(const std::string& path, std::optional<SensorGeom
   info_.path = path;
   info_.format = "hdf5 (DSEC)";
   info_.geometry = geometry.value_or(SensorGeometry{640, 480});
-  if (!info_.geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + info_.geometry.to_string());
   validator_ = EventValidator(path, info_.geometry);
 }
 

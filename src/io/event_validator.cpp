@@ -2,6 +2,10 @@
 
 namespace imd {
 
+EventValidator::EventValidator(std::string path, SensorGeometry geometry) : path_(std::move(path)), geometry_(geometry) {
+  if (!geometry.valid()) throw FormatError::in_file(path_, "impossible sensor size " + geometry.to_string());
+}
+
 std::string EventValidator::problem(const Event& e) const {
   if (e.x >= geometry_.width || e.y >= geometry_.height)
     return "event at (" + std::to_string(e.x) + ", " + std::to_string(e.y) +

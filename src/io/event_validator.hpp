@@ -13,8 +13,9 @@ namespace imd {
 
 class EventValidator {
  public:
-  EventValidator(std::string path, SensorGeometry geometry)
-      : path_(std::move(path)), geometry_(geometry) {}
+  EventValidator() = default;
+  // Throws FormatError naming `path` if the geometry is impossible (zero or over 65536 a side).
+  EventValidator(std::string path, SensorGeometry geometry);
 
   void check_at_byte(const Event& e, std::uint64_t offset) {
     if (!ok(e)) throw FormatError::at_byte(path_, offset, problem(e));

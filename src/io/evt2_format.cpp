@@ -10,19 +10,14 @@ constexpr std::int64_t kMaxTime = (std::int64_t{1} << 34) - 1;  // what one time
 }  // namespace
 
 Evt2Reader::Evt2Reader(const std::string& path, std::optional<SensorGeometry> geometry)
-    : input_(path), words_(1 << 16), validator_(path, {}) {
+    : input_(path), words_(1 << 16) {
   const PropheseeHeader h = read_prophesee_header(input_);
   if (!h.encoding.empty() && h.encoding != "EVT2")
     throw FormatError::in_file(path, "header says " + h.encoding + ", not EVT 2.0");
   info_.path = path;
   info_.format = "evt2";
-  if (geometry) info_.geometry = *geometry;
-  else if (h.geometry) info_.geometry = *h.geometry;
-  else throw FormatError::in_file(path, "the header gives no sensor size (no geometry, format or known plugin_name line); pass --geometry WxH");
-  if (!info_.geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + info_.geometry.to_string());
-  if (input_.remaining() % 4 != 0)
-    throw FormatError::at_byte(path, input_.size() - input_.remaining() % 4,
-                               "file ends inside a 32-bit word (truncated?)");
+  info_.geometry = raw_file_geometry(h, geometry, path);
+  input_.require_whole_records(4, "a 32-bit word");
   validator_ = EventValidator(path, info_.geometry);
 }
 

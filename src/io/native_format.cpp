@@ -22,7 +22,7 @@ std::array<std::byte, kNativeHeaderSize> make_header(SensorGeometry g, std::uint
 
 }  // namespace
 
-NativeReader::NativeReader(const std::string& path) : input_(path), validator_(path, {}) {
+NativeReader::NativeReader(const std::string& path) : input_(path) {
   std::array<std::byte, kNativeHeaderSize> h;
   input_.read_exact(h, "the 32-byte native header");
   if (std::memcmp(h.data(), kNativeMagic.data(), 8) != 0)
@@ -65,7 +65,6 @@ std::size_t NativeReader::read(std::span<Event> out) {
 
 NativeWriter::NativeWriter(const std::string& path, SensorGeometry geometry)
     : out_(path), geometry_(geometry), validator_(path, geometry) {
-  if (!geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + geometry.to_string());
   out_.write(make_header(geometry, 0));
 }
 

@@ -77,4 +77,12 @@ PropheseeHeader read_prophesee_header(BinaryInput& input) {
   return h;
 }
 
+SensorGeometry raw_file_geometry(const PropheseeHeader& header, std::optional<SensorGeometry> override,
+                                 const std::string& path) {
+  if (override) return *override;
+  if (header.geometry) return *header.geometry;
+  throw FormatError::in_file(path, "the header gives no sensor size (no geometry, format or known plugin_name line); "
+                                   "pass --geometry WxH");
+}
+
 }  // namespace imd

@@ -21,4 +21,8 @@ struct PropheseeHeader {
 // Reads the header lines at the start of `input`, leaving it at the first data byte.
 PropheseeHeader read_prophesee_header(BinaryInput& input);
 
+// The sensor size of a RAW file: the caller's override, else the header's; else an error.
+SensorGeometry raw_file_geometry(const PropheseeHeader& header, std::optional<SensorGeometry> override,
+                                 const std::string& path);
+
 }  // namespace imd

@@ -28,7 +28,7 @@ bool is_comment_or_blank(std::string_view line) {
 }  // namespace
 
 TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> geometry, TextTimeUnit unit)
-    : lines_(std::make_unique<LineReader>(path)), unit_(unit), validator_(path, {}) {
+    : lines_(std::make_unique<LineReader>(path)), unit_(unit) {
   info_.path = path;
   info_.format = "text";
   // Pass 1 over the leading comments (and the first event line, for the time unit).
@@ -65,8 +65,6 @@ TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> ge
     }
     info_.geometry = g;
   }
-  if (!info_.geometry.valid())
-    throw FormatError::in_file(path, "impossible sensor size " + info_.geometry.to_string());
   validator_ = EventValidator(path, info_.geometry);
   lines_ = std::make_unique<LineReader>(path);
 }
@@ -101,7 +99,6 @@ bool TextReader::decode_more(EventBuffer& out) {
 
 TextWriter::TextWriter(const std::string& path, SensorGeometry geometry)
     : out_(path), validator_(path, geometry) {
-  if (!geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + geometry.to_string());
   out_.write("# t_us x y p (p: 1 = ON); geometry " + geometry.to_string() + "\n");
 }
 

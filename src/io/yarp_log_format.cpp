@@ -7,7 +7,7 @@
 namespace imd {
 
 YarpLogReader::YarpLogReader(const std::string& path, std::optional<SensorGeometry> geometry, YarpOptions options)
-    : lines_(path), options_(options), validator_(path, {}) {
+    : lines_(path), options_(options) {
   if (options.channel > 1) throw FormatError::in_file(path, "YARP channel must be 0 (left) or 1 (right)");
   if (!(options.tick_ns > 0)) throw FormatError::in_file(path, "YARP tick must be a positive number of ns");
   if (options.timestamp_bits < 8 || options.timestamp_bits > 31)
@@ -15,7 +15,6 @@ YarpLogReader::YarpLogReader(const std::string& path, std::optional<SensorGeomet
   info_.path = path;
   info_.format = options.layout == YarpLayout::codec2017 ? "yarp (2017 codec)" : "yarp (24-bit codec)";
   info_.geometry = geometry.value_or(SensorGeometry{304, 240});  // the iCub's ATIS
-  if (!info_.geometry.valid()) throw FormatError::in_file(path, "impossible sensor size " + info_.geometry.to_string());
   validator_ = EventValidator(path, info_.geometry);
 }
 

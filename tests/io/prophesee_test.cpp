@@ -92,12 +92,7 @@ TEST(Evt2, DamageIsNamedByByte) {
   };
   for (const auto& [bytes, message] : cases) {
     test::write_bytes(path, bytes);
-    try {
-      read_file(path);
-      ADD_FAILURE() << "accepted: " << message;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { read_file(path); }, path + message);
   }
 }
 
@@ -227,13 +222,7 @@ TEST(Evt3, DamageIsNamedByByte) {
   };
   for (const auto& [bytes, message] : cases) {
     test::write_bytes(path, bytes);
-    try {
-      Evt3Reader r(path, std::nullopt);
-      test::read_all(r);
-      ADD_FAILURE() << "accepted: " << message;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { test::read_through<Evt3Reader>(path, std::nullopt); }, path + message);
   }
 }
 
@@ -315,13 +304,7 @@ TEST(Dat, DamageIsNamedByByte) {
   };
   for (const auto& [bytes, message] : cases) {
     test::write_bytes(path, bytes);
-    try {
-      DatReader r(path, std::nullopt);
-      test::read_all(r);
-      ADD_FAILURE() << "accepted: " << message;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { test::read_through<DatReader>(path, std::nullopt); }, path + message);
   }
 }
 

@@ -31,12 +31,7 @@ TEST(ProprioceptionLogs, JointLogErrorsNameTheLine) {
   };
   for (const auto& [text, message] : cases) {
     test::write_bytes(path, text);
-    try {
-      read_joint_log(path);
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { read_joint_log(path); }, path + message);
   }
 }
 

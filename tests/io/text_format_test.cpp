@@ -90,13 +90,7 @@ TEST(TextFormat, BadLinesNameTheLine) {
   };
   for (const auto& [text, message] : cases) {
     test::write_bytes(path, text);
-    try {
-      TextReader r(path, std::nullopt);
-      test::read_all(r);
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { test::read_through<TextReader>(path, std::nullopt); }, path + message);
   }
 }
 

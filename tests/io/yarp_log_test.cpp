@@ -63,13 +63,7 @@ TEST(YarpLog, MalformedLinesAreNamed) {
   };
   for (const auto& [text, message] : cases) {
     test::write_bytes(path, text);
-    try {
-      YarpLogReader r(path, std::nullopt);
-      test::read_all(r);
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const FormatError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + message), std::string::npos) << e.what();
-    }
+    test::expect_format_error([&] { test::read_through<YarpLogReader>(path, std::nullopt); }, path + message);
   }
   EXPECT_THROW(YarpLogReader(path, std::nullopt, YarpOptions{YarpLayout::codec2017, 2, 80, 24}), FormatError);
 }
