@@ -66,7 +66,7 @@ Evt2Writer::Evt2Writer(const std::string& path, SensorGeometry geometry) : out_(
 void Evt2Writer::write(EventSpan events) {
   words_.clear();
   for (const Event& e : events) {
-    validator_.check_at_byte(e, count_);
+    validator_.check_at_index(e, count_);
     if (e.t < 0 || e.t > kMaxTime)
       throw FormatError::in_file(out_.path(), "event " + std::to_string(count_) + ": time " + std::to_string(e.t) +
                                                   " us does not fit EVT 2.0's 34-bit clock");

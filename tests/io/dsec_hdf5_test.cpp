@@ -1,6 +1,8 @@
 #include "io/dsec_hdf5_format.hpp"
 
 #include <algorithm>
+#include <dlfcn.h>
+#include <H5PLpublic.h>
 #include <hdf5.h>
 
 #include <gtest/gtest.h>
@@ -85,12 +87,22 @@ TEST(DsecHdf5, ReadsTheLayoutInBlocksAddingTOffset) {
   EXPECT_EQ(test::read_all(*reader, 777), events);
 }
 
+// Blosc keeps a global context it never frees; once HDF5 unloads the plugin at exit nothing
+// points to it and LeakSanitizer reports it. Loading the plugin once more with RTLD_NODELETE
+// keeps it mapped, so the context stays reachable, as it is in any process that uses it.
+void keep_blosc_plugin_loaded() {
+  char folder[4096] = {0};
+  if (H5PLget(0, folder, sizeof folder) <= 0) return;
+  dlopen((std::string(folder) + "/libH5Zblosc.so").c_str(), RTLD_NOW | RTLD_NODELETE);
+}
+
 TEST(DsecHdf5, ReadsBloscCompressedFilesThroughDebiansFilterPlugin) {
   // DSEC distributes its event files compressed with Blosc; Debian's
   // hdf5-filter-plugin-blosc-serial (installed by scripts/install-deps.sh) provides the filter.
   test::TempDir dir;
   const std::string path = dir.file("blosc.h5");
   const EventBuffer events = test::synthetic_events(70000, {640, 480}, 9, 0);
+  keep_blosc_plugin_loaded();
   ASSERT_GT(H5Zfilter_avail(kBloscFilter), 0) << "the Blosc filter plugin is not installed";
   write_dsec(path, events, 0, 0, Compression::blosc);
   DsecHdf5Reader reader(path, std::nullopt);
