@@ -16,13 +16,28 @@ add_library(imd_io STATIC
   io/line_reader.cpp
   io/native_format.cpp
   io/prophesee_header.cpp
+  io/png_file.cpp
   io/proprioception_logs.cpp
+  io/recording.cpp
   io/text_format.cpp
   io/yarp_log_format.cpp)
 add_dependencies(imd_io imd_flatbuffers)
 target_include_directories(imd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD)
+target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
+
+configure_file(version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(imd_sim STATIC
+  sim/event_generator.cpp
+  sim/head_kinematics.cpp
+  sim/renderer.cpp
+  sim/scene.cpp
+  sim/simulation_config.cpp
+  sim/simulator.cpp
+  sim/trajectories.cpp)
+target_include_directories(imd_sim PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(imd_sim PUBLIC imd_io Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(imd
   cli/main.cpp
@@ -30,5 +45,7 @@ add_executable(imd
   cli/devices_command.cpp
   cli/info_command.cpp
   cli/progress.cpp
-  cli/read_options.cpp)
-target_link_libraries(imd PRIVATE imd_io imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cli/read_options.cpp
+  cli/render_command.cpp
+  cli/simulate_command.cpp)
+target_link_libraries(imd PRIVATE imd_io imd_sim imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,5 +8,7 @@ namespace imd::cli {
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_devices_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace imd::cli

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   imd::cli::add_info_command(app);
   imd::cli::add_convert_command(app);
   imd::cli::add_devices_command(app);
+  imd::cli::add_simulate_command(app);
+  imd::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

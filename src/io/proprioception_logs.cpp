@@ -97,6 +97,22 @@ std::vector<ImuSample> read_imu_log(const std::string& path) {
   return samples;
 }
 
+void write_joint_log(const std::string& path, const std::vector<JointSample>& samples) {
+  AtomicOutput out(path);
+  std::string text = "# t_us q0 ... qN (degrees)\n";
+  char buf[32];
+  for (const JointSample& s : samples) {
+    text += std::to_string(s.t);
+    for (const double q : s.q) {
+      const int n = std::snprintf(buf, sizeof buf, " %.6f", q + 0.0);  // + 0.0: no "-0.000000"
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+    text += '\n';
+  }
+  out.write(text);
+  out.commit();
+}
+
 void write_imu_log(const std::string& path, const std::vector<ImuSample>& samples) {
   AtomicOutput out(path);
   out.write("# t_us temp_C ax ay az [g] gx gy gz [deg/s] mx my mz [uT]\n");

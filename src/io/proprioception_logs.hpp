@@ -15,6 +15,7 @@ namespace imd {
 
 std::vector<JointSample> read_joint_log(const std::string& path);
 std::vector<ImuSample> read_imu_log(const std::string& path);
+void write_joint_log(const std::string& path, const std::vector<JointSample>& samples);
 void write_imu_log(const std::string& path, const std::vector<ImuSample>& samples);
 
 }  // namespace imd

@@ -1,0 +1,26 @@
+#pragma once
+// What a simulator knows about each event and a camera does not: which surface caused it and
+// how fast that surface moved across the image. Stored per event, aligned with the event order.
+
+#include <cstdint>
+
+namespace imd {
+
+enum class EventLabel : std::uint8_t { background = 0, object = 1 };
+
+struct ImageVelocity {
+  float vx = 0;  // px/s
+  float vy = 0;
+  friend bool operator==(const ImageVelocity&, const ImageVelocity&) = default;
+};
+static_assert(sizeof(ImageVelocity) == 8);
+
+// The object's bounding box in the image at time t (pixels, inclusive).
+struct RegionOfInterest {
+  std::int64_t t = 0;
+  int x_min = 0, y_min = 0, x_max = 0, y_max = 0;
+  bool contains(int x, int y) const { return x >= x_min && x <= x_max && y >= y_min && y <= y_max; }
+  friend bool operator==(const RegionOfInterest&, const RegionOfInterest&) = default;
+};
+
+}  // namespace imd

@@ -1,0 +1,101 @@
+#pragma once
+// Per-event arrays beside an event file (labels, true velocities): a 24-byte header, then one
+// fixed-size element per event, in event order.
+//
+//   offset  size  field
+//   0       8     magic "\x89IMDARR\n"
+//   8       4     version (1)
+//   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s)
+//   16      8     element count
+//   24      ...   elements
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+
+#include "events/ground_truth.hpp"
+#include "io/atomic_output.hpp"
+#include "io/binary_input.hpp"
+#include "io/format_error.hpp"
+
+namespace imd {
+
+inline constexpr std::array<char, 8> kArrayMagic = {'\x89', 'I', 'M', 'D', 'A', 'R', 'R', '\n'};
+inline constexpr std::uint64_t kArrayHeaderSize = 24;
+
+template <typename T>
+struct ArrayKind;
+template <>
+struct ArrayKind<EventLabel> {
+  static constexpr std::uint32_t code = 1;
+  static constexpr const char* name = "labels";
+};
+template <>
+struct ArrayKind<ImageVelocity> {
+  static constexpr std::uint32_t code = 2;
+  static constexpr const char* name = "image velocities";
+};
+
+template <typename T>
+class EventArrayWriter {
+ public:
+  explicit EventArrayWriter(const std::string& path) : out_(path) { out_.write(header(0)); }
+  void write(std::span<const T> elements) {
+    out_.write(std::as_bytes(elements));
+    count_ += elements.size();
+  }
+  void commit() {
+    out_.patch(0, header(count_));
+    out_.commit();
+  }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  static std::array<std::byte, kArrayHeaderSize> header(std::uint64_t count) {
+    std::array<std::byte, kArrayHeaderSize> h{};
+    const std::uint32_t version = 1, kind = ArrayKind<T>::code;
+    std::memcpy(h.data(), kArrayMagic.data(), 8);
+    std::memcpy(h.data() + 8, &version, 4);
+    std::memcpy(h.data() + 12, &kind, 4);
+    std::memcpy(h.data() + 16, &count, 8);
+    return h;
+  }
+  AtomicOutput out_;
+  std::uint64_t count_ = 0;
+};
+
+template <typename T>
+class EventArrayReader {
+ public:
+  explicit EventArrayReader(const std::string& path) : input_(path) {
+    std::array<std::byte, kArrayHeaderSize> h;
+    input_.read_exact(h, "the 24-byte array header");
+    if (std::memcmp(h.data(), kArrayMagic.data(), 8) != 0)
+      throw FormatError::at_byte(path, 0, "not an imd per-event array (wrong magic)");
+    if (load_le<std::uint32_t>(h.data() + 8) != 1) throw FormatError::at_byte(path, 8, "unsupported array version (expected 1)");
+    if (const auto kind = load_le<std::uint32_t>(h.data() + 12); kind != ArrayKind<T>::code)
+      throw FormatError::at_byte(path, 12, "element kind " + std::to_string(kind) + ", expected " +
+                                               std::to_string(ArrayKind<T>::code) + " (" + ArrayKind<T>::name + ")");
+    count_ = load_le<std::uint64_t>(h.data() + 16);
+    if (count_ > input_.remaining() / sizeof(T) || count_ * sizeof(T) != input_.remaining())
+      throw FormatError::at_byte(path, 16, "header says " + std::to_string(count_) + " elements but " +
+                                               std::to_string(input_.remaining()) + " bytes follow");
+  }
+  std::uint64_t count() const { return count_; }
+  // Fills the front of `out`; returns how many (0 at the end).
+  std::size_t read(std::span<T> out) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(out.size(), count_ - done_));
+    if (n == 0) return 0;
+    input_.read_exact(std::as_writable_bytes(out.first(n)), ArrayKind<T>::name);
+    done_ += n;
+    return n;
+  }
+
+ private:
+  BinaryInput input_;
+  std::uint64_t count_ = 0, done_ = 0;
+};
+
+}  // namespace imd

@@ -1,0 +1,36 @@
+#include "io/recording.hpp"
+
+#include "io/atomic_output.hpp"
+#include "io/format_error.hpp"
+#include "io/line_reader.hpp"
+
+namespace imd {
+
+void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi) {
+  AtomicOutput out(path);
+  std::string text = "# t_us x_min y_min x_max y_max (pixels, inclusive): the moving object's bounding box\n";
+  for (const RegionOfInterest& r : roi)
+    text += std::to_string(r.t) + " " + std::to_string(r.x_min) + " " + std::to_string(r.y_min) + " " +
+            std::to_string(r.x_max) + " " + std::to_string(r.y_max) + "\n";
+  out.write(text);
+  out.commit();
+}
+
+std::vector<RegionOfInterest> read_roi_log(const std::string& path) {
+  LineReader lines(path);
+  std::vector<RegionOfInterest> out;
+  std::string_view line, f[5];
+  while (lines.next(line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::int64_t v[5];
+    if (split_fields(line, f, 5) != 5 || !parse_int(f[0], v[0]) || !parse_int(f[1], v[1]) || !parse_int(f[2], v[2]) ||
+        !parse_int(f[3], v[3]) || !parse_int(f[4], v[4]))
+      throw FormatError::at_line(path, lines.line_number(), "expected `t_us x_min y_min x_max y_max` (integers)");
+    if (v[1] > v[3] || v[2] > v[4]) throw FormatError::at_line(path, lines.line_number(), "box with min > max");
+    if (!out.empty() && v[0] < out.back().t) throw FormatError::at_line(path, lines.line_number(), "time goes back");
+    out.push_back({v[0], static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3]), static_cast<int>(v[4])});
+  }
+  return out;
+}
+
+}  // namespace imd

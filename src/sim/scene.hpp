@@ -1,0 +1,63 @@
+#pragma once
+// The simulated world: textured rectangles (walls, posters, shelves, a table) that never move,
+// and a textured box held by the hand that turns about a vertical axis through the wrist.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace imd::sim {
+
+// A greyscale reflectance image in [0, 1], sampled bilinearly (u, v in [0, 1]).
+struct Texture {
+  int width = 0;
+  int height = 0;
+  std::vector<float> texels;
+
+  float sample(double u, double v) const;
+};
+
+enum class Body : std::uint8_t { background = 0, object = 1 };
+
+// A rectangle origin + s·axis_u + t·axis_v, s, t in [0, 1], in its body's frame.
+struct Quad {
+  Eigen::Vector3d origin;
+  Eigen::Vector3d axis_u;
+  Eigen::Vector3d axis_v;
+  int texture = 0;
+  Body body = Body::background;
+};
+
+// The hand-held box: its quads are given in the wrist frame, whose origin is the pivot and whose
+// y axis is the vertical axis the hand turns about.
+struct HandObject {
+  Eigen::Vector3d pivot{0.0, 0.0, 0.4};  // wrist position in the world (m)
+  Eigen::Vector3d size{0.08, 0.12, 0.05};  // box width, height, depth (m)
+  Eigen::Vector3d offset{0.0, 0.0, 0.0};   // box centre relative to the pivot, in the wrist frame
+};
+
+struct Scene {
+  std::vector<Texture> textures;
+  std::vector<Quad> quads;
+  HandObject hand;
+  float ambient = 0.02f;  // light added to every reflectance, so that log intensity stays finite
+
+  // The object's quads' transform (wrist frame → world) when the hand is turned by `angle_deg`.
+  Eigen::Isometry3d object_transform(double angle_deg) const;
+};
+
+struct SceneParameters {
+  double wall_distance = 2.5;   // m, the back wall
+  int posters = 7;
+  int shelf_boxes = 6;
+  bool table = true;
+  int texture_size = 512;       // texels per side of each texture
+};
+
+// A room rich in corners: back wall with posters, shelves with boxes at 1.2–1.8 m, a table
+// below the hand, and the box. Everything random from `seed`.
+Scene make_scene(const SceneParameters& parameters, const HandObject& hand, std::uint64_t seed);
+
+}  // namespace imd::sim

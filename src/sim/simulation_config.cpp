@@ -1,0 +1,180 @@
+#include "sim/simulation_config.hpp"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+namespace imd::sim {
+
+NLOHMANN_JSON_SERIALIZE_ENUM(HeadMode, {{HeadMode::point_to_point, "point_to_point"},
+                                        {HeadMode::constant_speed, "constant_speed"},
+                                        {HeadMode::still, "still"}})
+
+namespace {
+
+using nlohmann::json;
+
+// Lists every field once, under its JSON pointer, for both directions of the conversion.
+template <typename Config, typename Visitor>
+void visit_fields(Config& c, Visitor&& v) {
+  v("/preset", c.preset);
+  v("/seed", c.seed);
+  v("/duration_s", c.duration_s);
+  v("/sensor/width", c.width);
+  v("/sensor/height", c.height);
+  v("/sensor/fov_deg", c.fov_deg);
+  v("/render/supersampling", c.supersampling);
+  v("/render/threads", c.threads);
+  v("/render/max_step_us", c.max_step_us);
+  v("/render/max_shift_px", c.max_shift_px);
+  v("/scene/wall_distance_m", c.scene.wall_distance);
+  v("/scene/posters", c.scene.posters);
+  v("/scene/shelf_boxes", c.scene.shelf_boxes);
+  v("/scene/table", c.scene.table);
+  v("/scene/texture_size", c.scene.texture_size);
+  v("/hand/pivot_m", c.hand.pivot);
+  v("/hand/box_size_m", c.hand.size);
+  v("/hand/box_offset_m", c.hand.offset);
+  v("/hand/speed_deg_s", c.hand_motion.speed_deg_s);
+  v("/hand/amplitude_deg", c.hand_motion.amplitude_deg);
+  v("/hand/pause_min_s", c.hand_motion.pause_min_s);
+  v("/hand/pause_max_s", c.hand_motion.pause_max_s);
+  v("/pixels/contrast_on", c.pixels.contrast_on);
+  v("/pixels/contrast_off", c.pixels.contrast_off);
+  v("/pixels/contrast_sigma", c.pixels.contrast_sigma);
+  v("/pixels/refractory_us", c.pixels.refractory_us);
+  v("/pixels/noise_rate_hz", c.pixels.noise_rate_hz);
+  v("/head/mode", c.head_mode);
+  v("/head/speed_deg_s", c.head_speed_deg_s);
+  v("/head/movement_durations_s", c.movement_durations_s);
+  v("/head/fixation_s", c.fixation_s);
+  v("/head/pan_range_deg", c.gaze.pan_range);
+  v("/head/tilt_range_deg", c.gaze.tilt_range);
+  v("/head/neck_share", c.gaze.neck_share);
+  v("/head/vergence_deg", c.gaze.vergence);
+  v("/encoders/rate_hz", c.encoder_rate_hz);
+  v("/encoders/resolution_deg", c.encoder_resolution_deg);
+  v("/encoders/noise_deg", c.encoder_noise_deg);
+  v("/roi_period_us", c.roi_period_us);
+}
+
+json value_to_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+template <typename T>
+json value_to_json(const T& v) {
+  return json(v);
+}
+
+void value_from_json(const json& j, Eigen::Vector3d& v) {
+  const auto a = j.get<std::vector<double>>();
+  if (a.size() != 3) throw std::invalid_argument("expected 3 numbers");
+  v = {a[0], a[1], a[2]};
+}
+void value_from_json(const json& j, HeadMode& m) {
+  if (!j.is_string() || (j != "point_to_point" && j != "constant_speed" && j != "still"))
+    throw std::invalid_argument("expected \"point_to_point\", \"constant_speed\" or \"still\"");
+  m = j.get<HeadMode>();
+}
+template <typename T>
+void value_from_json(const json& j, T& v) {
+  v = j.get<T>();
+}
+
+}  // namespace
+
+nlohmann::json to_json(const SimulationConfig& config) {
+  json j = json::object();
+  visit_fields(config, [&](const char* pointer, const auto& value) { j[json::json_pointer(pointer)] = value_to_json(value); });
+  return j;
+}
+
+SimulationConfig apply_json(SimulationConfig c, const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("a simulation config is a JSON object");
+  std::set<std::string> known;
+  visit_fields(c, [&](const char* pointer, auto& value) {
+    known.insert(pointer);
+    const json::json_pointer p(pointer);
+    if (!j.contains(p)) return;
+    try {
+      value_from_json(j.at(p), value);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("config ") + pointer + ": " + e.what());
+    }
+  });
+  const json flat = j.flatten();
+  for (const auto& [key, value] : flat.items()) {
+    bool found = false;
+    for (const std::string& k : known) found = found || key == k || key.rfind(k + "/", 0) == 0;
+    if (!found) throw std::invalid_argument("config " + key + ": unknown parameter");
+  }
+  return c;
+}
+
+void validate(const SimulationConfig& c) {
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("impossible simulation parameter: ") + what);
+  };
+  require(c.duration_s > 0 && c.duration_s <= 24 * 3600, "duration_s must be within (0, 86400]");
+  require(c.width > 0 && c.width <= 4096 && c.height > 0 && c.height <= 4096, "sensor size must be within 1..4096");
+  require(c.fov_deg > 1 && c.fov_deg < 170, "sensor fov_deg must be within (1, 170)");
+  require(c.supersampling >= 1 && c.supersampling <= 8, "render supersampling must be within 1..8");
+  require(c.threads >= 1 && c.threads <= 64, "render threads must be within 1..64");
+  require(c.max_step_us >= 10 && c.max_step_us <= 100000, "render max_step_us must be within 10..100000");
+  require(c.max_shift_px > 0 && c.max_shift_px <= 5, "render max_shift_px must be within (0, 5]");
+  require(c.scene.texture_size >= 16 && c.scene.texture_size <= 4096, "scene texture_size must be within 16..4096");
+  require(c.scene.posters >= 0 && c.scene.shelf_boxes >= 0, "scene counts must not be negative");
+  require(c.scene.wall_distance > 0.5, "scene wall_distance_m must exceed 0.5");
+  require((c.hand.size.array() > 0).all(), "hand box_size_m must be positive");
+  require(c.hand_motion.speed_deg_s >= 0 && c.hand_motion.amplitude_deg > 0 && c.hand_motion.pause_min_s >= 0 &&
+              c.hand_motion.pause_max_s >= c.hand_motion.pause_min_s,
+          "hand motion: speed >= 0, amplitude > 0, 0 <= pause_min_s <= pause_max_s");
+  require(c.pixels.contrast_on > 0 && c.pixels.contrast_off > 0 && c.pixels.contrast_sigma >= 0 &&
+              c.pixels.refractory_us >= 0 && c.pixels.noise_rate_hz >= 0,
+          "pixels: contrasts > 0, sigma, refractory and noise >= 0");
+  require(c.head_mode != HeadMode::constant_speed || c.head_speed_deg_s > 0, "head speed_deg_s must be positive");
+  require(c.head_mode != HeadMode::point_to_point || !c.movement_durations_s.empty(), "head movement_durations_s is empty");
+  for (const double d : c.movement_durations_s) require(d > 0, "head movement_durations_s must be positive");
+  require(c.fixation_s >= 0 && c.gaze.pan_range >= 0 && c.gaze.tilt_range >= 0 && c.gaze.neck_share >= 0 && c.gaze.neck_share <= 1,
+          "head: fixation and ranges >= 0, neck_share within [0, 1]");
+  require(c.encoder_rate_hz > 0 && c.encoder_resolution_deg >= 0 && c.encoder_noise_deg >= 0,
+          "encoders: rate > 0, resolution and noise >= 0");
+  require(c.roi_period_us >= 100, "roi_period_us must be at least 100");
+}
+
+std::vector<std::string> preset_names() {
+  return {"train", "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150", "test-head-3", "test-head-5", "test-head-10"};
+}
+
+SimulationConfig preset_config(const std::string& name) {
+  const auto names = preset_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown preset \"" + name + "\" (presets: " + list + ")");
+  }
+  SimulationConfig c;
+  c.preset = name;
+  if (name == "train") {
+    // Static scene; gaze targets over a rectangle, several movement durations (the paper's protocol).
+    c.duration_s = 60;
+    c.head_mode = HeadMode::point_to_point;
+    c.hand_motion.speed_deg_s = 0;
+    return c;
+  }
+  const auto number_after = [&](const std::string& prefix) { return std::stod(name.substr(prefix.size())); };
+  if (name.rfind("test-hand-", 0) == 0) {
+    // Head moving randomly at one fixed speed, the hand turning the box at N °/s.
+    c.duration_s = 20;
+    c.head_mode = HeadMode::constant_speed;
+    c.head_speed_deg_s = 5;
+    c.hand_motion.speed_deg_s = number_after("test-hand-");
+  } else {
+    // The hand at one fixed speed, the head at N °/s.
+    c.duration_s = 20;
+    c.head_mode = HeadMode::constant_speed;
+    c.head_speed_deg_s = number_after("test-head-");
+    c.hand_motion.speed_deg_s = 130;
+  }
+  return c;
+}
+
+}  // namespace imd::sim

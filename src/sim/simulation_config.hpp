@@ -1,0 +1,61 @@
+#pragma once
+// Every parameter of a simulation, the presets that reproduce the paper's protocol, and their
+// JSON form (meta.json records it; `imd simulate --config FILE` reads it).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/event_generator.hpp"
+#include "sim/scene.hpp"
+#include "sim/trajectories.hpp"
+
+namespace imd::sim {
+
+enum class HeadMode { point_to_point, constant_speed, still };
+
+struct SimulationConfig {
+  std::string preset = "custom";
+  std::uint64_t seed = 1;
+  double duration_s = 10;
+
+  int width = 304;  // the iCub's ATIS
+  int height = 240;
+  double fov_deg = 60;
+
+  int supersampling = 2;        // samples per pixel side
+  int threads = 2;              // rendering threads
+  double max_step_us = 20000;   // longest time between two rendered frames
+  double max_shift_px = 0.5;    // no edge moves further than this between frames
+
+  SceneParameters scene;
+  HandObject hand{{0.0, 0.04, 0.4}};  // the box 6 cm below the eyes, 40 cm ahead
+  PixelParameters pixels;
+
+  HeadMode head_mode = HeadMode::constant_speed;
+  double head_speed_deg_s = 5;            // constant_speed
+  std::vector<double> movement_durations_s = {0.5, 1.0, 1.5, 2.0};  // point_to_point
+  double fixation_s = 0.3;                // point_to_point
+  GazeTargets gaze;
+  HandMotion hand_motion;
+
+  double encoder_rate_hz = 100;
+  double encoder_resolution_deg = 0.01;   // quantisation step
+  double encoder_noise_deg = 0.005;       // standard deviation
+  double roi_period_us = 10000;
+};
+
+// "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10".
+SimulationConfig preset_config(const std::string& name);
+std::vector<std::string> preset_names();
+
+nlohmann::json to_json(const SimulationConfig& config);
+// Starts from `base` and applies the keys of `j`; an unknown key or a bad value throws
+// std::invalid_argument naming it.
+SimulationConfig apply_json(SimulationConfig base, const nlohmann::json& j);
+// Throws std::invalid_argument naming the first impossible parameter.
+void validate(const SimulationConfig& config);
+
+}  // namespace imd::sim
