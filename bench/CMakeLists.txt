@@ -1,3 +1,6 @@
 # Throughput programs; speed is claimed only from these, never from timed tests.
 add_executable(bench_readers bench_readers.cpp)
 target_link_libraries(bench_readers PRIVATE imd_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(bench_simulator bench_simulator.cpp)
+target_link_libraries(bench_simulator PRIVATE imd_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

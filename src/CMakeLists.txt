@@ -35,7 +35,8 @@ add_library(imd_sim STATIC
   sim/scene.cpp
   sim/simulation_config.cpp
   sim/simulator.cpp
-  sim/trajectories.cpp)
+  sim/trajectories.cpp
+  sim/world.cpp)
 target_include_directories(imd_sim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(imd_sim PUBLIC imd_io Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

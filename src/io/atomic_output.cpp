@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "io/format_error.hpp"
@@ -14,6 +15,10 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   const int fd = mkstemp(pattern.data());
   if (fd < 0) throw FormatError::in_file(path_, std::string("cannot create: ") + std::strerror(errno));
   temp_path_ = pattern;
+  // mkstemp creates the file 0600; give it the permissions an ordinary open would (0666 & ~umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
   file_ = fdopen(fd, "wb");
   if (!file_) {
     ::close(fd);

@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
@@ -136,6 +137,14 @@ TEST(NativeFormat, WriterLeavesNothingBehindWithoutCommit) {
     EXPECT_THROW(w.write(std::vector<Event>{make_event(0, 400, 1, 1)}), FormatError);  // off the sensor
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "a partial file was left behind";
+}
+
+TEST(NativeFormat, WrittenFilesGetOrdinaryPermissions) {
+  test::TempDir dir;
+  const std::string path = write_native(dir, test::synthetic_events(3, kGeometry));
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  EXPECT_EQ(static_cast<unsigned>(std::filesystem::status(path).permissions()), 0666u & ~mask);
 }
 
 TEST(NativeFormat, MissingFileIsAClearError) {

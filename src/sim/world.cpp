@@ -1,0 +1,101 @@
+#include "sim/world.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+
+namespace imd::sim {
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t part) {
+  std::seed_seq s{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), static_cast<std::uint32_t>(part)};
+  std::array<std::uint32_t, 2> out;
+  s.generate(out.begin(), out.end());
+  return (std::uint64_t{out[0]} << 32) | out[1];
+}
+
+namespace {
+
+HeadTrajectory make_head(const SimulationConfig& c) {
+  const std::uint64_t seed = derive_seed(c.seed, 2);
+  switch (c.head_mode) {
+    case HeadMode::point_to_point:
+      return HeadTrajectory::point_to_point(c.gaze, c.movement_durations_s, c.fixation_s, c.duration_s, seed);
+    case HeadMode::constant_speed: return HeadTrajectory::constant_speed(c.gaze, c.head_speed_deg_s, c.duration_s, seed);
+    case HeadMode::still: break;
+  }
+  return HeadTrajectory::still(c.gaze, c.duration_s);
+}
+
+}  // namespace
+
+World::World(const SimulationConfig& c)
+    : scene_(make_scene(c.scene, c.hand, derive_seed(c.seed, 1))),
+      camera_(PinholeCamera::with_fov(c.width, c.height, c.fov_deg)), head_(make_head(c)),
+      hand_(c.hand_motion, c.duration_s, derive_seed(c.seed, 3)) {}
+
+std::array<Eigen::Vector3d, 8> World::object_corners(double t) const {
+  const Eigen::Isometry3d o = scene_.object_transform(hand_angle(t));
+  const Eigen::Vector3d half = scene_.hand.size / 2;
+  std::array<Eigen::Vector3d, 8> corners;
+  for (int k = 0; k < 8; ++k)
+    corners[static_cast<std::size_t>(k)] =
+        o * (scene_.hand.offset + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                                                   k & 4 ? half.z() : -half.z()));
+  return corners;
+}
+
+double World::max_displacement(double t0, double t1) const {
+  const CameraPose p0 = pose(t0), p1 = pose(t1);
+  double worst = 0;
+  const auto track = [&](const Eigen::Vector3d& world0, const Eigen::Vector3d& world1) {
+    const auto a = camera_.project(p0, world0), b = camera_.project(p1, world1);
+    if (a && b) worst = std::max(worst, (*a - *b).norm());
+  };
+  for (const double u : {0.0, camera_.cx, double(camera_.width)})
+    for (const double v : {0.0, camera_.cy, double(camera_.height)})
+      for (const double depth : {0.3, 3.0}) {
+        const Eigen::Vector3d world = p0.rotation * (camera_.ray(u, v) * depth) + p0.center;
+        track(world, world);
+      }
+  const auto c0 = object_corners(t0), c1 = object_corners(t1);
+  for (std::size_t k = 0; k < 8; ++k) track(c0[k], c1[k]);
+  return worst;
+}
+
+std::optional<RegionOfInterest> World::roi(double t) const {
+  const CameraPose p = pose(t);
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (const Eigen::Vector3d& corner : object_corners(t)) {
+    const auto q = camera_.project(p, corner);
+    if (!q) return std::nullopt;
+    x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x()), y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
+  }
+  RegionOfInterest r;
+  r.t = static_cast<std::int64_t>(std::llround(t * 1e6));
+  r.x_min = std::max(0, static_cast<int>(std::floor(x0)));
+  r.y_min = std::max(0, static_cast<int>(std::floor(y0)));
+  r.x_max = std::min(camera_.width - 1, static_cast<int>(std::floor(x1)));
+  r.y_max = std::min(camera_.height - 1, static_cast<int>(std::floor(y1)));
+  if (r.x_min > r.x_max || r.y_min > r.y_max) return std::nullopt;
+  return r;
+}
+
+ImageVelocity World::velocity(const RenderedFrame& frame, std::size_t pixel, double t0, double t1, const CameraPose& p0,
+                              const CameraPose& p1) const {
+  const std::int32_t q = frame.centre_quad[pixel];
+  if (q < 0) return {};
+  const Quad& quad = scene_.quads[static_cast<std::size_t>(q)];
+  const Eigen::Vector3d local = quad.origin + quad.axis_u * frame.centre_s[pixel] + quad.axis_v * frame.centre_t[pixel];
+  Eigen::Vector3d w0 = local, w1 = local;
+  if (quad.body == Body::object) {
+    w0 = scene_.object_transform(hand_angle(t0)) * local;
+    w1 = scene_.object_transform(hand_angle(t1)) * local;
+  }
+  const auto a = camera_.project(p0, w0), b = camera_.project(p1, w1);
+  if (!a || !b) return {};
+  const double dt = t1 - t0;
+  return {static_cast<float>((b->x() - a->x()) / dt), static_cast<float>((b->y() - a->y()) / dt)};
+}
+
+}  // namespace imd::sim

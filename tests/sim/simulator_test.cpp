@@ -1,0 +1,204 @@
+// Whole simulations: reproducibility, ground truth, the recording folder.
+
+#include "sim/simulator.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/event_array_format.hpp"
+#include "io/native_format.hpp"
+#include "io/proprioception_logs.hpp"
+#include "io/recording.hpp"
+#include "sim/world.hpp"
+#include "test_support.hpp"
+
+namespace imd::sim {
+namespace {
+
+SimulationConfig short_config(const std::string& preset, double duration_s, std::uint64_t seed = 1) {
+  SimulationConfig c = preset_config(preset);
+  c.duration_s = duration_s;
+  c.seed = seed;
+  return c;
+}
+
+template <typename T>
+std::vector<T> read_array(const std::string& path) {
+  EventArrayReader<T> r(path);
+  std::vector<T> out(r.count());
+  r.read(out);
+  return out;
+}
+
+TEST(Simulator, TheSameSeedGivesTheSameBytesAndAnotherSeedAnotherWorld) {
+  test::TempDir dir;
+  const auto a = dir.file("a"), b = dir.file("b"), c = dir.file("c");
+  simulate(short_config("test-hand-140", 0.3, 5), a);
+  simulate(short_config("test-hand-140", 0.3, 5), b);
+  simulate(short_config("test-hand-140", 0.3, 6), c);
+  for (const char* file : {"events.imdev", "labels.imdarr", "velocity.imdarr", "joints.txt", "roi.txt", "meta.json"}) {
+    EXPECT_EQ(test::read_bytes(a + "/" + file), test::read_bytes(b + "/" + file)) << file;
+    if (std::string(file) != "meta.json") {
+      EXPECT_NE(test::read_bytes(a + "/" + file), test::read_bytes(c + "/" + file)) << file;
+    }
+  }
+  // Another seed is another room, not only other noise.
+  const World w5(short_config("test-hand-140", 1, 5)), w6(short_config("test-hand-140", 1, 6));
+  EXPECT_NE(w5.scene().quads[1].origin, w6.scene().quads[1].origin);
+  EXPECT_NE(w5.joints(0.5), w6.joints(0.5));
+}
+
+TEST(Simulator, OnlyTheObjectMovingGivesOnlyObjectEventsInsideItsBox) {
+  SimulationConfig c = short_config("test-hand-150", 1.5);
+  c.head_mode = HeadMode::still;
+  c.pixels.noise_rate_hz = 0;
+  c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.1;
+  test::TempDir dir;
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto labels = read_array<EventLabel>(rec.labels());
+  ASSERT_EQ(labels.size(), events.size());
+  ASSERT_GT(events.size(), 10000u) << "the turning box makes events";
+  EXPECT_EQ(summary.object_events, events.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) ASSERT_EQ(labels[i], EventLabel::object) << "event " << i;
+  // Every event lies in the box's image bounding box of the nearest 10 ms sample (±1 px for
+  // the box's motion within 5 ms).
+  const auto roi = read_roi_log(rec.roi());
+  ASSERT_FALSE(roi.empty());
+  std::size_t outside = 0;
+  for (const Event& e : events) {
+    const auto it = std::min_element(roi.begin(), roi.end(), [&](const auto& a, const auto& b) {
+      return std::abs(a.t - e.t) < std::abs(b.t - e.t);
+    });
+    RegionOfInterest grown = *it;
+    grown.x_min -= 1, grown.y_min -= 1, grown.x_max += 1, grown.y_max += 1;
+    outside += !grown.contains(e.x, e.y);
+  }
+  EXPECT_EQ(outside, 0u);
+}
+
+TEST(Simulator, RoiContainsTheProjectedCornersOfTheBox) {
+  const SimulationConfig c = short_config("test-hand-120", 5);
+  const World world(c);
+  int checked = 0;
+  for (double t = 0; t < 5; t += 0.137) {
+    const auto r = world.roi(t);
+    if (!r) continue;
+    ++checked;
+    for (const Eigen::Vector3d& corner : world.object_corners(t)) {
+      const auto p = world.camera().project(left_eye_pose(world.joints(t)), corner);
+      ASSERT_TRUE(p);
+      const double x = std::clamp(p->x(), 0.0, c.width - 1.0), y = std::clamp(p->y(), 0.0, c.height - 1.0);
+      EXPECT_TRUE(r->contains(static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y)))) << "t " << t;
+    }
+  }
+  EXPECT_GT(checked, 30);
+}
+
+TEST(Simulator, RecordingFolderHoldsAlignedGroundTruthEncodersAndMeta) {
+  test::TempDir dir;
+  const SimulationConfig c = short_config("test-head-5", 0.5);
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  EXPECT_EQ(reader.event_count(), summary.events);
+  EXPECT_EQ(reader.info().geometry, (SensorGeometry{304, 240}));
+  EXPECT_EQ(read_array<EventLabel>(rec.labels()).size(), summary.events);
+  const auto velocity = read_array<ImageVelocity>(rec.velocity());
+  EXPECT_EQ(velocity.size(), summary.events);
+  const double rate = static_cast<double>(summary.events) / c.duration_s;
+  EXPECT_GT(rate, 1e5) << "realistic event rates: 0.1-3 M ev/s";
+  EXPECT_LT(rate, 3e6);
+  // Background events under head motion move at the speed the head turns: at 5 °/s and
+  // f ≈ 263 px, about 23 px/s, never hundreds.
+  const auto labels = read_array<EventLabel>(rec.labels());
+  std::vector<double> speeds;
+  for (std::size_t i = 0; i < velocity.size(); ++i)
+    if (labels[i] == EventLabel::background) speeds.push_back(std::hypot(velocity[i].vx, velocity[i].vy));
+  std::nth_element(speeds.begin(), speeds.begin() + static_cast<std::ptrdiff_t>(speeds.size() / 2), speeds.end());
+  EXPECT_NEAR(speeds[speeds.size() / 2], 5 * M_PI / 180 * 263, 10.0);
+  const auto joints = read_joint_log(rec.joints());
+  EXPECT_EQ(joints.size(), 51u) << "100 Hz over 0.5 s, both ends";
+  EXPECT_EQ(joints.front().q.size(), 6u);
+  const World world(c);
+  for (const auto& s : joints)
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(s.q[static_cast<std::size_t>(j)], world.joints(static_cast<double>(s.t) * 1e-6)[static_cast<std::size_t>(j)], 0.03);
+  std::ifstream meta_in(rec.meta());
+  const auto meta = nlohmann::json::parse(meta_in);
+  EXPECT_EQ(meta["sensor"]["width"], 304);
+  EXPECT_EQ(meta["config"]["preset"], "test-head-5");
+  EXPECT_EQ(meta["config"]["head"]["speed_deg_s"], 5.0);
+  EXPECT_EQ(meta["events"], summary.events);
+  // The recorded config reproduces the recording.
+  const SimulationConfig again = apply_json(SimulationConfig{}, meta["config"]);
+  EXPECT_EQ(to_json(again), meta["config"]);
+}
+
+TEST(Simulator, PresetsFollowThePaperProtocol) {
+  EXPECT_GE(preset_config("train").duration_s, 60);
+  EXPECT_EQ(preset_config("train").hand_motion.speed_deg_s, 0);
+  EXPECT_EQ(preset_config("train").head_mode, HeadMode::point_to_point);
+  EXPECT_GT(preset_config("train").movement_durations_s.size(), 1u);
+  for (const int speed : {120, 130, 140, 150}) {
+    const auto c = preset_config("test-hand-" + std::to_string(speed));
+    EXPECT_EQ(c.hand_motion.speed_deg_s, speed);
+    EXPECT_EQ(c.head_speed_deg_s, preset_config("test-hand-120").head_speed_deg_s);
+    EXPECT_GE(c.duration_s, 20);
+  }
+  for (const int speed : {3, 5, 10}) {
+    const auto c = preset_config("test-head-" + std::to_string(speed));
+    EXPECT_EQ(c.head_speed_deg_s, speed);
+    EXPECT_EQ(c.hand_motion.speed_deg_s, preset_config("test-head-3").hand_motion.speed_deg_s);
+    EXPECT_GE(c.duration_s, 20);
+  }
+  EXPECT_THROW(preset_config("test-hand-999"), std::invalid_argument);
+}
+
+TEST(Simulator, ConfigErrorsNameTheParameter) {
+  const auto message = [](const nlohmann::json& j) {
+    try {
+      validate(apply_json(SimulationConfig{}, j));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message({{"scene", {{"postrs", 3}}}}), "config /scene/postrs: unknown parameter");
+  EXPECT_NE(message({{"sensor", {{"width", "wide"}}}}).find("config /sensor/width:"), std::string::npos);
+  EXPECT_NE(message({{"head", {{"mode", "wobble"}}}}).find("config /head/mode: expected"), std::string::npos);
+  EXPECT_NE(message({{"duration_s", -1}}).find("duration_s must be within"), std::string::npos);
+  EXPECT_NE(message({{"pixels", {{"contrast_on", 0}}}}).find("pixels: contrasts > 0"), std::string::npos);
+  EXPECT_EQ(message({{"scene", {{"posters", 3}}}, {"hand", {{"pivot_m", {0.1, 0.0, 0.5}}}}}), "accepted");
+}
+
+TEST(Simulator, CommandLineSimulatesAndRendersFrames) {
+  test::TempDir dir;
+  const std::string rec = dir.file("rec"), frames = dir.file("frames");
+  const auto sim = test::run_command(test::imd_binary() + " simulate --preset test-hand-130 --duration 0.2 --seed 3 --json --out " + rec);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto summary = nlohmann::json::parse(sim.output);
+  EXPECT_GT(summary["events"].get<int>(), 1000);
+  const auto render = test::run_command(test::imd_binary() + " render --quiet --window 20ms " + rec + " --out " + frames);
+  ASSERT_EQ(render.exit_code, 0) << render.output;
+  std::ifstream index_in(frames + "/frames.json");
+  const auto index = nlohmann::json::parse(index_in);
+  ASSERT_EQ(index["frames"].size(), 10u);
+  std::uint64_t total = 0;
+  for (const auto& f : index["frames"]) {
+    total += f["events"].get<std::uint64_t>();
+    EXPECT_EQ(test::read_bytes(frames + "/" + f["file"].get<std::string>()).substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(total, summary["events"].get<std::uint64_t>());
+  const auto bad = test::run_command(test::imd_binary() + " simulate --preset test-hand-999 --out " + dir.file("x"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("unknown preset \"test-hand-999\""), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace imd::sim
