@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
+#include "io/event_files.hpp"
 #include "sim/simulator.hpp"
 
 namespace imd::cli {
@@ -15,7 +16,7 @@ namespace imd::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string preset, config, out;
+  std::string preset, config, out, geometry;
   std::uint64_t seed = 1;
   double duration_s = 0;
   bool json = false;
@@ -41,6 +42,11 @@ void run_simulate(const SimulateArgs& a) {
     }
   }
   config.seed = a.seed;
+  if (!a.geometry.empty()) {
+    const SensorGeometry g = parse_geometry(a.geometry);
+    config.width = static_cast<int>(g.width);
+    config.height = static_cast<int>(g.height);
+  }
   if (a.duration_s > 0) config.duration_s = a.duration_s;
   Progress progress("simulate", a.quiet || a.json);
   const auto summary = sim::simulate(config, a.out, [&](double t, std::uint64_t events) {
@@ -76,6 +82,7 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--preset", args->preset, "the paper's protocol: " + presets);
   sub->add_option("--config", args->config, "JSON file of parameters (see meta.json of any recording for every key)");
   sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes");
+  sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");
   sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(CLI::PositiveNumber);
   sub->add_option("--out", args->out, "recording folder to write")->required();
   sub->add_flag("--json", args->json, "print a JSON summary");

@@ -38,6 +38,7 @@ void AtomicOutput::fail(const std::string& what) {
 }
 
 void AtomicOutput::write(std::span<const std::byte> bytes) {
+  if (bytes.empty()) return;  // an empty span may carry a null pointer, which fwrite must not get
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail("write failed");
 }
 

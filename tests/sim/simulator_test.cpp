@@ -180,10 +180,13 @@ TEST(Simulator, ConfigErrorsNameTheParameter) {
 TEST(Simulator, CommandLineSimulatesAndRendersFrames) {
   test::TempDir dir;
   const std::string rec = dir.file("rec"), frames = dir.file("frames");
-  const auto sim = test::run_command(test::imd_binary() + " simulate --preset test-hand-130 --duration 0.2 --seed 3 --json --out " + rec);
+  const auto sim = test::run_command(test::imd_binary() +
+                                     " simulate --preset test-hand-130 --duration 0.2 --seed 3 --geometry 320x200 --json --out " + rec);
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const auto summary = nlohmann::json::parse(sim.output);
   EXPECT_GT(summary["events"].get<int>(), 1000);
+  NativeReader reader(RecordingPaths{rec}.events());
+  EXPECT_EQ(reader.info().geometry, (SensorGeometry{320, 200}));
   const auto render = test::run_command(test::imd_binary() + " render --quiet --window 20ms " + rec + " --out " + frames);
   ASSERT_EQ(render.exit_code, 0) << render.output;
   std::ifstream index_in(frames + "/frames.json");
