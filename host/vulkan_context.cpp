@@ -149,10 +149,17 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     queue_info.queueFamilyIndex = queue_family_;
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_, &supported);
+    if (!supported.shaderInt64)
+      throw std::runtime_error("Vulkan: device " + description_.name + " lacks shaderInt64, which the exact corner scores need");
+    VkPhysicalDeviceFeatures features{};
+    features.shaderInt64 = VK_TRUE;
     VkDeviceCreateInfo device_info{};
     device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
+    device_info.pEnabledFeatures = &features;
     check(vkCreateDevice(physical_, &device_info, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
   } catch (...) {

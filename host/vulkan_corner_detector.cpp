@@ -1,0 +1,283 @@
+#include "vulkan_corner_detector.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "harris_corners_spv.h"
+
+namespace imd::vk {
+
+namespace {
+
+void check(VkResult r, const char* what) {
+  if (r != VK_SUCCESS) throw std::runtime_error(std::string("Vulkan: ") + what + " failed (VkResult " + std::to_string(r) + ")");
+}
+
+constexpr std::uint32_t kWorkgroup = 64;
+constexpr std::uint32_t kMaxWindowEvents = 128;  // MAX_Q in the shader
+constexpr std::uint32_t kMaxWindowSide = 31;     // MAX_SIDE
+
+struct PushConstants {
+  std::uint32_t width, height, radius, window_events, sobel_size, response_side, split_polarity, weights_offset;
+  std::int32_t k_numerator, k_denominator;
+};
+
+struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
+  std::uint64_t base_sequence;
+  std::uint32_t count;
+  std::uint32_t padding;
+};
+
+}  // namespace
+
+VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
+                                           const HarrisParameters& parameters, std::size_t batch_size)
+    : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
+      batch_size_(batch_size) {
+  if (!geometry.valid() || geometry.width > 65535 || geometry.height > 65535)
+    throw std::invalid_argument("impossible sensor size " + geometry.to_string());
+  if (batch_size == 0 || batch_size > std::size_t{65535} * kWorkgroup)
+    throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
+  if (static_cast<std::uint32_t>(parameters.window_events) > kMaxWindowEvents ||
+      static_cast<std::uint32_t>(parameters.window_side()) > kMaxWindowSide)
+    throw std::invalid_argument("the Vulkan backend supports q <= 128 and l <= 15");
+  const VkDevice device = context.device();
+  const std::size_t planes = parameters.split_polarity ? 2 : 1;
+  const std::size_t pixels = static_cast<std::size_t>(geometry.width) * geometry.height * planes;
+  last_sequence_.assign(pixels, 0);
+  last_batch_.assign(pixels, ~std::uint64_t{0});
+
+  surface_ = std::make_unique<Buffer>(context, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                      Buffer::Where::device_local);
+  std::vector<std::int32_t> tables = tables_.kernel_x;
+  tables.insert(tables.end(), tables_.kernel_y.begin(), tables_.kernel_y.end());
+  const auto weights_offset = static_cast<std::uint32_t>(tables.size());
+  tables.insert(tables.end(), tables_.weights.begin(), tables_.weights.end());
+  table_buffer_ = std::make_unique<Buffer>(context, tables.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, Buffer::Where::host_visible);
+  std::memcpy(table_buffer_->mapped(), tables.data(), tables.size() * 4);
+
+  VkShaderModuleCreateInfo shader_info{};
+  shader_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  shader_info.codeSize = sizeof harris_corners_spv;
+  shader_info.pCode = harris_corners_spv;
+  check(vkCreateShaderModule(device, &shader_info, nullptr, &shader_), "vkCreateShaderModule");
+
+  std::array<VkDescriptorSetLayoutBinding, 6> bindings{};
+  for (std::uint32_t b = 0; b < bindings.size(); ++b) {
+    bindings[b].binding = b;
+    bindings[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[b].descriptorCount = 1;
+    bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo layout_info{};
+  layout_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  layout_info.bindingCount = static_cast<std::uint32_t>(bindings.size());
+  layout_info.pBindings = bindings.data();
+  check(vkCreateDescriptorSetLayout(device, &layout_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
+  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants)};
+  VkPipelineLayoutCreateInfo pipeline_layout_info{};
+  pipeline_layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  pipeline_layout_info.setLayoutCount = 1;
+  pipeline_layout_info.pSetLayouts = &set_layout_;
+  pipeline_layout_info.pushConstantRangeCount = 1;
+  pipeline_layout_info.pPushConstantRanges = &push;
+  check(vkCreatePipelineLayout(device, &pipeline_layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
+  for (std::int32_t pass = 0; pass < 2; ++pass) {
+    VkSpecializationMapEntry entry{0, 0, sizeof(std::int32_t)};
+    VkSpecializationInfo specialization{1, &entry, sizeof pass, &pass};
+    VkComputePipelineCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+    info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    info.stage.module = shader_;
+    info.stage.pName = "main";
+    info.stage.pSpecializationInfo = &specialization;
+    info.layout = pipeline_layout_;
+    check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipelines_[static_cast<std::size_t>(pass)]),
+          "vkCreateComputePipelines");
+  }
+
+  VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, static_cast<std::uint32_t>(bindings.size() * slots_.size())};
+  VkDescriptorPoolCreateInfo pool_info{};
+  pool_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  pool_info.maxSets = static_cast<std::uint32_t>(slots_.size());
+  pool_info.poolSizeCount = 1;
+  pool_info.pPoolSizes = &pool_size;
+  check(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_), "vkCreateDescriptorPool");
+  VkCommandPoolCreateInfo command_pool_info{};
+  command_pool_info.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+  command_pool_info.queueFamilyIndex = context.queue_family();
+  check(vkCreateCommandPool(device, &command_pool_info, nullptr, &command_pool_), "vkCreateCommandPool");
+
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  for (Slot& slot : slots_) {
+    slot.events = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
+    slot.previous = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
+    slot.scores = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
+    slot.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::host_visible);
+    slot.indirect = std::make_unique<Buffer>(context, sizeof(VkDispatchIndirectCommand), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                                             Buffer::Where::host_visible);
+    VkDescriptorSetAllocateInfo alloc{};
+    alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    alloc.descriptorPool = pool_;
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &set_layout_;
+    check(vkAllocateDescriptorSets(device, &alloc, &slot.descriptors), "vkAllocateDescriptorSets");
+    const std::array<const Buffer*, 6> buffers = {slot.events.get(), surface_.get(), slot.previous.get(),
+                                                  slot.scores.get(), table_buffer_.get(), slot.batch.get()};
+    std::array<VkDescriptorBufferInfo, 6> infos{};
+    std::array<VkWriteDescriptorSet, 6> writes{};
+    for (std::uint32_t b = 0; b < 6; ++b) {
+      infos[b] = {buffers[b]->handle(), 0, VK_WHOLE_SIZE};
+      writes[b].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      writes[b].dstSet = slot.descriptors;
+      writes[b].dstBinding = b;
+      writes[b].descriptorCount = 1;
+      writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[b].pBufferInfo = &infos[b];
+    }
+    vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+    VkCommandBufferAllocateInfo cmd{};
+    cmd.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    cmd.commandPool = command_pool_;
+    cmd.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cmd.commandBufferCount = 1;
+    check(vkAllocateCommandBuffers(device, &cmd, &slot.commands), "vkAllocateCommandBuffers");
+    VkFenceCreateInfo fence{};
+    fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    check(vkCreateFence(device, &fence, nullptr, &slot.fence), "vkCreateFence");
+    slot.input.reserve(batch_size);
+  }
+  // The surface starts empty (sequence 0 everywhere): one fill, then the slots' own recordings.
+  VkCommandBuffer init = slots_[0].commands;
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vkBeginCommandBuffer(init, &begin), "vkBeginCommandBuffer");
+  vkCmdFillBuffer(init, surface_->handle(), 0, VK_WHOLE_SIZE, 0);
+  check(vkEndCommandBuffer(init), "vkEndCommandBuffer");
+  VkSubmitInfo submit_info{};
+  submit_info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit_info.commandBufferCount = 1;
+  submit_info.pCommandBuffers = &init;
+  check(vkQueueSubmit(context.queue(), 1, &submit_info, slots_[0].fence), "vkQueueSubmit");
+  check(vkWaitForFences(device, 1, &slots_[0].fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vkResetFences(device, 1, &slots_[0].fence), "vkResetFences");
+  check(vkResetCommandPool(device, command_pool_, 0), "vkResetCommandPool");
+  const PushConstants constants{geometry.width,
+                                geometry.height,
+                                static_cast<std::uint32_t>(parameters.radius),
+                                static_cast<std::uint32_t>(parameters.window_events),
+                                static_cast<std::uint32_t>(parameters.sobel_size),
+                                static_cast<std::uint32_t>(parameters.response_side()),
+                                parameters.split_polarity ? 1u : 0u,
+                                weights_offset,
+                                static_cast<std::int32_t>(tables_.k_numerator),
+                                static_cast<std::int32_t>(kKDenominator)};
+  VkCommandBufferBeginInfo reusable{};
+  reusable.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  for (Slot& slot : slots_) {
+    check(vkBeginCommandBuffer(slot.commands, &reusable), "vkBeginCommandBuffer");
+    // Everything submitted before (the previous batch, the fill) is done with the surface.
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT};
+    vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+    vkCmdBindDescriptorSets(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &slot.descriptors, 0, nullptr);
+    vkCmdPushConstants(slot.commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof constants, &constants);
+    vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[0]);
+    vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), 0);
+    VkMemoryBarrier surface_written{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_READ_BIT};
+    vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                         &surface_written, 0, nullptr, 0, nullptr);
+    vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[1]);
+    vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), 0);
+    // Scores become visible to the host once the fence signals.
+    VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
+    vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &to_host, 0,
+                         nullptr, 0, nullptr);
+    check(vkEndCommandBuffer(slot.commands), "vkEndCommandBuffer");
+  }
+}
+
+VulkanCornerDetector::~VulkanCornerDetector() {
+  const VkDevice device = context_.device();
+  vkDeviceWaitIdle(device);
+  for (Slot& slot : slots_)
+    if (slot.fence) vkDestroyFence(device, slot.fence, nullptr);
+  if (command_pool_) vkDestroyCommandPool(device, command_pool_, nullptr);
+  if (pool_) vkDestroyDescriptorPool(device, pool_, nullptr);
+  for (VkPipeline p : pipelines_)
+    if (p) vkDestroyPipeline(device, p, nullptr);
+  if (pipeline_layout_) vkDestroyPipelineLayout(device, pipeline_layout_, nullptr);
+  if (set_layout_) vkDestroyDescriptorSetLayout(device, set_layout_, nullptr);
+  if (shader_) vkDestroyShaderModule(device, shader_, nullptr);
+}
+
+void VulkanCornerDetector::prepare(Slot& slot, EventSpan batch) {
+  const std::uint64_t base = sequence_;
+  const std::uint64_t id = batches_++;
+  const std::size_t plane = static_cast<std::size_t>(geometry_.width) * geometry_.height;
+  auto* packed = static_cast<std::uint32_t*>(slot.events->mapped());
+  auto* previous = static_cast<std::uint64_t*>(slot.previous->mapped());
+  slot.input.assign(batch.begin(), batch.end());
+  for (std::size_t j = 0; j < batch.size(); ++j) {
+    const Event& e = batch[j];
+    if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("event outside the sensor");
+    const std::size_t pixel = (parameters_.split_polarity ? e.p * plane : 0) + static_cast<std::size_t>(e.y) * geometry_.width + e.x;
+    previous[j] = last_sequence_[pixel];
+    last_sequence_[pixel] = base + j + 1;
+    packed[2 * j] = static_cast<std::uint32_t>(e.x) | (static_cast<std::uint32_t>(e.y) << 16);
+    packed[2 * j + 1] = e.p & 1u;
+  }
+  // Mark each pixel's last event of the batch: it alone writes the surface in pass 0.
+  for (std::size_t j = batch.size(); j-- > 0;) {
+    const Event& e = batch[j];
+    const std::size_t pixel = (parameters_.split_polarity ? e.p * plane : 0) + static_cast<std::size_t>(e.y) * geometry_.width + e.x;
+    if (last_batch_[pixel] != id) {
+      last_batch_[pixel] = id;
+      packed[2 * j + 1] |= 2u;
+    }
+  }
+  sequence_ += batch.size();
+  const BatchParameters parameters{base, static_cast<std::uint32_t>(batch.size()), 0};
+  std::memcpy(slot.batch->mapped(), &parameters, sizeof parameters);
+  const VkDispatchIndirectCommand groups{static_cast<std::uint32_t>((batch.size() + kWorkgroup - 1) / kWorkgroup), 1, 1};
+  std::memcpy(slot.indirect->mapped(), &groups, sizeof groups);
+}
+
+void VulkanCornerDetector::submit(Slot& slot) {
+  VkSubmitInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  info.commandBufferCount = 1;
+  info.pCommandBuffers = &slot.commands;
+  check(vkQueueSubmit(context_.queue(), 1, &info, slot.fence), "vkQueueSubmit");
+  slot.busy = true;
+}
+
+void VulkanCornerDetector::collect(Slot& slot, std::vector<CornerEvent>& out) {
+  check(vkWaitForFences(context_.device(), 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vkResetFences(context_.device(), 1, &slot.fence), "vkResetFences");
+  slot.busy = false;
+  const auto* scores = static_cast<const std::int64_t*>(slot.scores->mapped());
+  for (std::size_t j = 0; j < slot.input.size(); ++j) out.push_back({slot.input[j], scores[j], scores[j] > tables_.threshold});
+}
+
+void VulkanCornerDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+  for (std::size_t start = 0; start < events.size(); start += batch_size_) {
+    Slot& slot = slots_[next_slot_];
+    next_slot_ = (next_slot_ + 1) % slots_.size();
+    if (slot.busy) collect(slot, out);  // the batch before the previous one
+    prepare(slot, events.subspan(start, std::min(batch_size_, events.size() - start)));
+    submit(slot);
+  }
+  // Hand out what is still on the device, oldest first.
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    Slot& slot = slots_[(next_slot_ + k) % slots_.size()];
+    if (slot.busy) collect(slot, out);
+  }
+}
+
+}  // namespace imd::vk

@@ -1,0 +1,65 @@
+#pragma once
+// The corner stage on a Vulkan device: events go up in batches, the surface stays on the device,
+// and every event gets exactly the score the CPU reference gives it (the batch is only a
+// transport unit). Pipelines, buffers and command buffers are made once; two batch slots let the
+// host prepare batch k+1 while the device computes batch k.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "corners/corner_detector.hpp"
+#include "corners/harris_parameters.hpp"
+#include "events/sensor_geometry.hpp"
+#include "vulkan_buffer.hpp"
+#include "vulkan_context.hpp"
+
+namespace imd::vk {
+
+class VulkanCornerDetector : public CornerDetector {
+ public:
+  VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
+                       std::size_t batch_size = 65536);
+  ~VulkanCornerDetector() override;
+  VulkanCornerDetector(const VulkanCornerDetector&) = delete;
+  VulkanCornerDetector& operator=(const VulkanCornerDetector&) = delete;
+
+  void process(EventSpan events, std::vector<CornerEvent>& out) override;
+  std::size_t batch_size() const { return batch_size_; }
+
+ private:
+  struct Slot {
+    std::unique_ptr<Buffer> events, previous, scores, batch, indirect;
+    VkDescriptorSet descriptors = VK_NULL_HANDLE;
+    VkCommandBuffer commands = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    EventBuffer input;  // the batch's events, for the output records
+    bool busy = false;
+  };
+  void prepare(Slot& slot, EventSpan batch);
+  void submit(Slot& slot);
+  void collect(Slot& slot, std::vector<CornerEvent>& out);
+
+  const VulkanContext& context_;
+  SensorGeometry geometry_;
+  HarrisParameters parameters_;
+  HarrisTables tables_;
+  std::size_t batch_size_;
+  std::unique_ptr<Buffer> surface_, table_buffer_;
+  VkShaderModule shader_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
+  std::array<VkPipeline, 2> pipelines_{};
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  std::array<Slot, 2> slots_;
+  std::size_t next_slot_ = 0;
+  // The host's pass over each batch: the sequence number of the newest event at each pixel
+  // (for the `previous` links) and the batch that last touched it (for the last-at-pixel marks).
+  std::vector<std::uint64_t> last_sequence_;
+  std::vector<std::uint64_t> last_batch_;
+  std::uint64_t sequence_ = 0;
+  std::uint64_t batches_ = 0;
+};
+
+}  // namespace imd::vk

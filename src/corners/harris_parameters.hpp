@@ -1,0 +1,54 @@
+#pragma once
+// Parameters of the event-based Harris detector on local surfaces (DESIGN §2.2), and the exact
+// integer arithmetic they imply.
+//
+// Each event's patch is binary; the Sobel kernels are integers (smoothing row C(n−1, i),
+// derivative row C(n−2, i) − C(n−2, i−1), unnormalised); the Gaussian weights are fixed point
+// (integers summing to about kWeightScale). With k = k_num / kKDenominator the score
+//     S = kKDenominator·det M − k_num·(trace M)²,   M = Σ w·[gx², gx·gy; gx·gy, gy²]
+// is an exact int64, and every backend computes the same S for the same event. In the units of
+// the authors' code (kernel divided by its largest entry, weights summing to 1):
+//     score = S / (kKDenominator · max_entry⁴ · kWeightScale²).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace imd {
+
+struct HarrisParameters {
+  int radius = 5;             // l: the window is (2l+1) x (2l+1) pixels
+  int window_events = 36;     // q: the newest pixels of the window that form the patch
+  int sobel_size = 5;         // n: odd, 3..7
+  double sigma = 1.0;         // Gaussian weights over the response grid
+  double k = 0.04;            // Harris k
+  double threshold = 8.0;     // on the normalised score (the authors' default with their kernel)
+  bool split_polarity = false;  // one surface per polarity instead of one for both
+
+  // The paper: l = 5, q = 2l.
+  static HarrisParameters paper();
+  // Throws std::invalid_argument naming the first impossible parameter.
+  void validate() const;
+  int window_side() const { return 2 * radius + 1; }
+  int response_side() const { return 2 * radius + 2 - sobel_size; }
+};
+
+inline constexpr std::int64_t kWeightScale = 1024;
+inline constexpr std::int64_t kKDenominator = 10000;
+
+// The integer tables every backend uses, derived once from the parameters.
+struct HarrisTables {
+  int window_side = 0, response_side = 0, sobel_size = 0;
+  std::vector<std::int32_t> kernel_x;  // sobel_size², row-major: smoothing down the rows, derivative across
+  std::vector<std::int32_t> kernel_y;  // its transpose
+  std::vector<std::int32_t> weights;   // response_side², fixed point, sum ≈ kWeightScale
+  std::int64_t k_numerator = 0;        // k = k_numerator / kKDenominator
+  std::int64_t threshold = 0;          // corner iff S > threshold
+  std::int32_t kernel_max = 0;
+
+  static HarrisTables from(const HarrisParameters& p);
+  // The normalised score (the authors' units) of an integer score.
+  double normalised(std::int64_t score) const;
+};
+
+}  // namespace imd

@@ -1,0 +1,130 @@
+// The Vulkan corner backend against the CPU reference: the same score for every event, for
+// every batch size, on simulated and real events. A missing device fails (see vulkan_context_test).
+
+#include "vulkan_corner_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include "corners/cpu_reference_detector.hpp"
+#include "io/event_files.hpp"
+#include "io/native_format.hpp"
+#include "io/recording.hpp"
+#include "sim/simulator.hpp"
+#include "test_support.hpp"
+
+namespace imd::vk {
+namespace {
+
+bool vulkan_optional() {
+  const char* v = std::getenv("IMD_ALLOW_NO_VULKAN");
+  return v && std::string(v) == "1";
+}
+
+#define IMD_REQUIRE_VULKAN()                                                          \
+  do {                                                                                \
+    if (vulkan_optional()) GTEST_SKIP() << "IMD_ALLOW_NO_VULKAN=1: Vulkan test not run"; \
+  } while (0)
+
+std::vector<CornerEvent> reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events) {
+  CpuReferenceDetector d(g, p);
+  std::vector<CornerEvent> out;
+  d.process(events, out);
+  return out;
+}
+
+void expect_identical(const std::vector<CornerEvent>& got, const std::vector<CornerEvent>& want, const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  std::size_t differ = 0, first = got.size();
+  for (std::size_t i = 0; i < got.size(); ++i)
+    if (!(got[i] == want[i])) {
+      if (differ++ == 0) first = i;
+    }
+  EXPECT_EQ(differ, 0u) << what << ": first difference at event " << first << " (score " << got[first].score << " vs "
+                        << want[first].score << ")";
+}
+
+EventBuffer simulated_events() {
+  static const EventBuffer events = [] {
+    test::TempDir dir;
+    sim::SimulationConfig c = sim::preset_config("test-hand-130");
+    c.duration_s = 0.12;
+    sim::simulate(c, dir.path().string());
+    NativeReader r(RecordingPaths{dir.path().string()}.events());
+    return test::read_all(r);
+  }();
+  return events;
+}
+
+TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnSimulatedEventsForEveryBatchSize) {
+  IMD_REQUIRE_VULKAN();
+  const EventBuffer events = simulated_events();
+  ASSERT_GT(events.size(), 30000u);
+  const SensorGeometry g{304, 240};
+  const HarrisParameters p;
+  const auto want = reference(g, p, events);
+  std::size_t corners = 0;
+  for (const auto& c : want) corners += c.corner;
+  EXPECT_GT(corners, 100u) << "the comparison covers corner decisions too";
+  VulkanContext context;
+  const EventBuffer head(events.begin(), events.begin() + 3000);
+  const auto want_head = reference(g, p, head);
+  for (const std::size_t batch : {std::size_t{1}, std::size_t{7}}) {
+    VulkanCornerDetector d(context, g, p, batch);
+    std::vector<CornerEvent> got;
+    d.process(head, got);
+    expect_identical(got, want_head, "batch " + std::to_string(batch));
+  }
+  for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}, events.size()}) {
+    VulkanCornerDetector d(context, g, p, batch);
+    std::vector<CornerEvent> got;
+    // Fed in uneven spans: the batches, not the calls, are the transport unit.
+    d.process(EventSpan(events).first(12345), got);
+    d.process(EventSpan(events).subspan(12345), got);
+    expect_identical(got, want, "batch " + std::to_string(batch));
+  }
+}
+
+TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
+  IMD_REQUIRE_VULKAN();
+  IMD_REQUIRE_DATA();
+  VulkanContext context;
+  for (const char* slice : {"shapes_rotation", "poster_translation", "dynamic_rotation", "boxes_translation"}) {
+    auto reader = open_event_reader(test::data_file(std::string("uzh_event_camera_dataset/") + slice + "/events.txt"));
+    const EventBuffer events = test::read_all(*reader);
+    const SensorGeometry g = reader->info().geometry;
+    for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.split_polarity = true}}) {
+      const auto want = reference(g, p, events);
+      for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}}) {
+        VulkanCornerDetector d(context, g, p, batch);
+        std::vector<CornerEvent> got;
+        d.process(events, got);
+        expect_identical(got, want, std::string(slice) + " q " + std::to_string(p.window_events) + " batch " + std::to_string(batch));
+      }
+    }
+  }
+}
+
+TEST(VulkanCornerDetector, RunsCleanUnderTheValidationLayer) {
+  IMD_REQUIRE_VULKAN();
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext context(options);
+  {
+    VulkanCornerDetector d(context, {304, 240}, HarrisParameters{}, 4096);
+    std::vector<CornerEvent> out;
+    const EventBuffer events = simulated_events();
+    d.process(EventSpan(events).first(20000), out);
+    EXPECT_EQ(out.size(), 20000u);
+  }
+  for (const auto& m : context.validation_messages()) ADD_FAILURE() << "validation: " << m;
+}
+
+TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
+  IMD_REQUIRE_VULKAN();
+  VulkanContext context;
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 0), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.radius = 8, .window_events = 200}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace imd::vk
