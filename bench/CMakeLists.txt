@@ -4,3 +4,6 @@ target_link_libraries(bench_readers PRIVATE imd_io CLI11::CLI11 nlohmann_json::n
 
 add_executable(bench_simulator bench_simulator.cpp)
 target_link_libraries(bench_simulator PRIVATE imd_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(bench_corners bench_corners.cpp)
+target_link_libraries(bench_corners PRIVATE imd_sim imd_corners imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

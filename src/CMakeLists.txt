@@ -49,10 +49,11 @@ target_link_libraries(imd_sim PUBLIC imd_io Eigen3::Eigen nlohmann_json::nlohman
 add_executable(imd
   cli/main.cpp
   cli/convert_command.cpp
+  cli/corners_command.cpp
   cli/devices_command.cpp
   cli/info_command.cpp
   cli/progress.cpp
   cli/read_options.cpp
   cli/render_command.cpp
   cli/simulate_command.cpp)
-target_link_libraries(imd PRIVATE imd_io imd_sim imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -10,5 +10,6 @@ void add_convert_command(CLI::App& app);
 void add_devices_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_corners_command(CLI::App& app);
 
 }  // namespace imd::cli

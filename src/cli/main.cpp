@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   imd::cli::add_devices_command(app);
   imd::cli::add_simulate_command(app);
   imd::cli::add_render_command(app);
+  imd::cli::add_corners_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,7 +5,8 @@
 //   offset  size  field
 //   0       8     magic "\x89IMDARR\n"
 //   8       4     version (1)
-//   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s)
+//   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s),
+//                 3 corner score (int64, the exact Harris score)
 //   16      8     element count
 //   24      ...   elements
 
@@ -36,6 +37,12 @@ template <>
 struct ArrayKind<ImageVelocity> {
   static constexpr std::uint32_t code = 2;
   static constexpr const char* name = "image velocities";
+};
+
+template <>
+struct ArrayKind<std::int64_t> {
+  static constexpr std::uint32_t code = 3;
+  static constexpr const char* name = "corner scores";
 };
 
 template <typename T>

@@ -1,0 +1,90 @@
+// Corner-stage throughput in M events/s: the CPU reference and the Vulkan backend at several
+// batch sizes, on a simulated test preset and on a real UZH slice, interleaved round by round,
+// each with its ratio to the CPU reference of the same run. Transfers are included: a Vulkan
+// run is process() from host events to host scores.
+//
+//   build/bin/bench_corners [--data DIR] [--seconds S] [--rounds R] [--json FILE]
+
+#include <filesystem>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_harness.hpp"
+#include "corners/cpu_reference_detector.hpp"
+#include "io/event_files.hpp"
+#include "io/native_format.hpp"
+#include "io/recording.hpp"
+#include "sim/simulator.hpp"
+#include "vulkan_corner_detector.hpp"
+
+int main(int argc, char** argv) {
+  using namespace imd;
+  using namespace imd::bench;
+  CLI::App app{"corner-stage throughput: CPU reference and Vulkan batches"};
+  std::string data, json_path, dir = "/tmp/imd-bench-corners";
+  double seconds = 0.3;
+  int rounds = 3;
+  app.add_option("--data", data, "IMD_DATA_DIR, to add a real UZH slice");
+  app.add_option("--seconds", seconds, "simulated seconds of test-hand-130")->check(CLI::PositiveNumber);
+  app.add_option("--rounds", rounds, "interleaved rounds; medians are reported")->check(CLI::PositiveNumber);
+  app.add_option("--json", json_path, "write the results as JSON here");
+  CLI11_PARSE(app, argc, argv);
+
+  struct Input {
+    std::string name;
+    SensorGeometry geometry;
+    EventBuffer events;
+  };
+  std::vector<Input> inputs;
+  {
+    sim::SimulationConfig c = sim::preset_config("test-hand-130");
+    c.duration_s = seconds;
+    sim::simulate(c, dir);
+    NativeReader r(RecordingPaths{dir}.events());
+    Input in{"sim test-hand-130", r.info().geometry, {}};
+    EventBuffer block(1 << 16);
+    while (const std::size_t n = r.read(block)) in.events.insert(in.events.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(n));
+    inputs.push_back(std::move(in));
+    std::filesystem::remove_all(dir);
+  }
+  if (!data.empty()) {
+    auto r = open_event_reader(data + "/uzh_event_camera_dataset/shapes_rotation/events.txt");
+    Input in{"uzh shapes_rotation", r->info().geometry, {}};
+    EventBuffer block(1 << 16);
+    while (const std::size_t n = r->read(block)) in.events.insert(in.events.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(n));
+    inputs.push_back(std::move(in));
+  }
+  vk::VulkanContext context;
+  const HarrisParameters p;
+  std::vector<Candidate> candidates;
+  std::vector<std::unique_ptr<vk::VulkanCornerDetector>> detectors;  // made once: pipelines and buffers outside the timing
+  for (const Input& in : inputs) {
+    const Input* input = &in;
+    candidates.push_back({in.name + ": cpu reference", [input, p] {
+                            CpuReferenceDetector d(input->geometry, p);
+                            std::vector<CornerEvent> out;
+                            out.reserve(input->events.size());
+                            d.process(input->events, out);
+                            return static_cast<std::uint64_t>(out.size());
+                          }, in.name, true});
+    for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}}) {
+      candidates.push_back({in.name + ": vulkan batch " + std::to_string(batch), [&context, input, p, batch] {
+                              // A fresh detector (fresh surface) per run: the same work as the reference.
+                              vk::VulkanCornerDetector d(context, input->geometry, p, batch);
+                              std::vector<CornerEvent> out;
+                              out.reserve(input->events.size());
+                              d.process(input->events, out);
+                              return static_cast<std::uint64_t>(out.size());
+                            }, in.name, false});
+    }
+  }
+  const auto results = run_interleaved(candidates, rounds);
+  std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes detector set-up and transfers)\n",
+              rounds, context.description().name.c_str());
+  print_results(results, "M ev/s");
+  if (!json_path.empty())
+    std::ofstream(json_path) << nlohmann::json{{"benchmark", "corners"}, {"device", context.description().name},
+                                               {"rounds", rounds}, {"results", to_json(results)}}.dump(2);
+  return 0;
+}

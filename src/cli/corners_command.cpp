@@ -1,0 +1,118 @@
+// imd corners IN: the corner stage on a recording, with the CPU reference or the Vulkan backend.
+
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "cli/read_options.hpp"
+#include "corners/cpu_reference_detector.hpp"
+#include "io/event_array_format.hpp"
+#include "vulkan_corner_detector.hpp"
+
+namespace imd::cli {
+
+namespace {
+
+struct CornersArgs {
+  std::string in, out, scores, backend = "cpu", preset;
+  std::size_t batch = 65536;
+  HarrisParameters harris;
+  ReadArgs read;
+  bool json = false;
+  bool quiet = false;
+};
+
+void run_corners(CornersArgs a) {
+  if (a.preset == "paper") {
+    const HarrisParameters paper = HarrisParameters::paper();
+    a.harris.radius = paper.radius;
+    a.harris.window_events = paper.window_events;
+  }
+  auto stream = open_event_reader(a.in, a.read.to_options());
+  const SensorGeometry g = stream->info().geometry;
+  std::unique_ptr<vk::VulkanContext> context;
+  std::unique_ptr<CornerDetector> detector;
+  if (a.backend == "vulkan") {
+    context = std::make_unique<vk::VulkanContext>();
+    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, a.harris, a.batch);
+  } else {
+    detector = std::make_unique<CpuReferenceDetector>(g, a.harris);
+  }
+  auto writer = open_event_writer(a.out, g);
+  std::unique_ptr<EventArrayWriter<std::int64_t>> scores;
+  if (!a.scores.empty()) scores = std::make_unique<EventArrayWriter<std::int64_t>>(a.scores);
+  Progress progress("corners", a.quiet || a.json);
+  EventBuffer block(std::max<std::size_t>(a.batch, 1 << 16));
+  std::vector<CornerEvent> out;
+  EventBuffer corners;
+  std::vector<std::int64_t> block_scores;
+  std::uint64_t events = 0, corner_count = 0;
+  double compute_s = 0;
+  while (const std::size_t n = stream->read(block)) {
+    out.clear();
+    const Stopwatch compute;
+    detector->process(EventSpan(block.data(), n), out);
+    compute_s += compute.seconds();
+    corners.clear();
+    block_scores.clear();
+    for (const CornerEvent& c : out) {
+      if (c.corner) corners.push_back(c.event);
+      block_scores.push_back(c.score);
+    }
+    writer->write(corners);
+    if (scores) scores->write(block_scores);
+    events += n;
+    corner_count += corners.size();
+    progress.update(events, stream->fraction_done());
+  }
+  writer->commit();
+  if (scores) scores->commit();
+  progress.finish();
+  const nlohmann::json j = {{"in", a.in},
+                            {"out", a.out},
+                            {"backend", a.backend},
+                            {"device", context ? context->description().name : "cpu"},
+                            {"batch", a.backend == "vulkan" ? a.batch : 0},
+                            {"radius", a.harris.radius},
+                            {"window_events", a.harris.window_events},
+                            {"threshold", a.harris.threshold},
+                            {"events", events},
+                            {"corners", corner_count},
+                            {"seconds", compute_s},
+                            {"mev_per_s", compute_s > 0 ? static_cast<double>(events) / compute_s / 1e6 : 0.0}};
+  if (a.json) std::printf("%s\n", j.dump(2).c_str());
+  else if (!a.quiet)
+    std::fprintf(stderr, "imd corners: %llu of %llu events are corners (%s, %.2f M ev/s)\n",
+                 static_cast<unsigned long long>(corner_count), static_cast<unsigned long long>(events), a.backend.c_str(),
+                 j["mev_per_s"].get<double>());
+}
+
+}  // namespace
+
+void add_corners_command(CLI::App& app) {
+  auto args = std::make_shared<CornersArgs>();
+  CLI::App* sub = app.add_subcommand("corners", "event-based Harris corners on local surfaces (exact integer scores)");
+  sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--out", args->out, "the corner events, as an event file (format from the extension)")->required();
+  sub->add_option("--scores", args->scores, "also write every event's score, aligned with the input (per-event array)");
+  sub->add_option("--backend", args->backend, "cpu (the reference) or vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
+  sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
+  sub->add_option("--preset", args->preset, "paper: l = 5, q = 2l")->check(CLI::IsMember({"paper"}));
+  sub->add_option("--radius", args->harris.radius, "l: window (2l+1)^2")->check(CLI::Range(1, 15));
+  sub->add_option("--window-events", args->harris.window_events, "q: newest pixels of the window forming the patch");
+  sub->add_option("--sobel", args->harris.sobel_size, "Sobel size n: 3, 5 or 7");
+  sub->add_option("--sigma", args->harris.sigma, "Gaussian weights' sigma")->check(CLI::PositiveNumber);
+  sub->add_option("--k", args->harris.k, "Harris k")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--threshold", args->harris.threshold, "corner threshold on the normalised score");
+  sub->add_flag("--split-polarity", args->harris.split_polarity, "one surface per polarity");
+  add_read_options(*sub, args->read);
+  sub->add_flag("--json", args->json, "print a JSON summary");
+  sub->add_flag("--quiet", args->quiet, "no progress display");
+  sub->callback([args] { run_corners(*args); });
+}
+
+}  // namespace imd::cli
