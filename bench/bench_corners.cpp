@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_harness.hpp"
+#include "corners/cpu_fast_detector.hpp"
 #include "corners/cpu_reference_detector.hpp"
 #include "io/event_files.hpp"
 #include "io/native_format.hpp"
@@ -68,6 +69,13 @@ int main(int argc, char** argv) {
                             d.process(input->events, out);
                             return static_cast<std::uint64_t>(out.size());
                           }, in.name, true});
+    candidates.push_back({in.name + ": cpu fast path", [input, p] {
+                            CpuFastDetector d(input->geometry, p);
+                            std::vector<CornerEvent> out;
+                            out.reserve(input->events.size());
+                            d.process(input->events, out);
+                            return static_cast<std::uint64_t>(out.size());
+                          }, in.name, false});
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}}) {
       candidates.push_back({in.name + ": vulkan batch " + std::to_string(batch), [&context, input, p, batch] {
                               // A fresh detector (fresh surface) per run: the same work as the reference.

@@ -27,6 +27,7 @@ target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
 
 add_library(imd_corners STATIC
+  corners/cpu_fast_detector.cpp
   corners/cpu_reference_detector.cpp
   corners/harris_parameters.cpp
   corners/harris_score.cpp)

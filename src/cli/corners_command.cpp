@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "corners/cpu_fast_detector.hpp"
 #include "corners/cpu_reference_detector.hpp"
 #include "io/event_array_format.hpp"
 #include "vulkan_corner_detector.hpp"
@@ -17,7 +18,7 @@ namespace imd::cli {
 namespace {
 
 struct CornersArgs {
-  std::string in, out, scores, backend = "cpu", preset;
+  std::string in, out, scores, backend = "cpu", preset;  // cpu: the fast path; reference: the specification
   std::size_t batch = 65536;
   HarrisParameters harris;
   ReadArgs read;
@@ -38,8 +39,10 @@ void run_corners(CornersArgs a) {
   if (a.backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
     detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, a.harris, a.batch);
-  } else {
+  } else if (a.backend == "reference") {
     detector = std::make_unique<CpuReferenceDetector>(g, a.harris);
+  } else {
+    detector = std::make_unique<CpuFastDetector>(g, a.harris);
   }
   auto writer = open_event_writer(a.out, g);
   std::unique_ptr<EventArrayWriter<std::int64_t>> scores;
@@ -98,7 +101,8 @@ void add_corners_command(CLI::App& app) {
   sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "the corner events, as an event file (format from the extension)")->required();
   sub->add_option("--scores", args->scores, "also write every event's score, aligned with the input (per-event array)");
-  sub->add_option("--backend", args->backend, "cpu (the reference) or vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
+  sub->add_option("--backend", args->backend, "cpu (the fast CPU path), reference (the specification, slow) or vulkan; all give the same scores")
+      ->check(CLI::IsMember({"cpu", "reference", "vulkan"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--preset", args->preset, "paper: l = 5, q = 2l")->check(CLI::IsMember({"paper"}));

@@ -1,0 +1,101 @@
+#include "corners/cpu_fast_detector.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <stdexcept>
+
+namespace imd {
+
+CpuFastDetector::CpuFastDetector(SensorGeometry geometry, const HarrisParameters& parameters)
+    : geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)) {
+  if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
+  if (tables_.window_side > 32) throw std::invalid_argument("the fast CPU path holds windows up to 32 pixels wide");
+  surface_.assign(static_cast<std::size_t>(geometry.width) * geometry.height * (parameters.split_polarity ? 2 : 1), 0);
+  const int n = tables_.sobel_size;
+  // The separable factors of the reference's kernels: kernel_x = smooth (rows) x derivative (columns).
+  // kernel_x[a][b] = s[a]·d[b] and kernel_y[a][b] = d[a]·s[b] with s[0] = d[0] = 1, so their
+  // first rows are d and s.
+  smooth_.resize(static_cast<std::size_t>(n));
+  derivative_.resize(static_cast<std::size_t>(n));
+  for (int b = 0; b < n; ++b) {
+    derivative_[static_cast<std::size_t>(b)] = tables_.kernel_x[static_cast<std::size_t>(b)];
+    smooth_[static_cast<std::size_t>(b)] = tables_.kernel_y[static_cast<std::size_t>(b)];
+  }
+  smooth_sum_.resize(std::size_t{1} << n);
+  derivative_sum_.resize(std::size_t{1} << n);
+  for (std::uint32_t m = 0; m < (1u << n); ++m)
+    for (int b = 0; b < n; ++b)
+      if (m & (1u << b)) {
+        smooth_sum_[m] += smooth_[static_cast<std::size_t>(b)];
+        derivative_sum_[m] += derivative_[static_cast<std::size_t>(b)];
+      }
+  values_.reserve(static_cast<std::size_t>(tables_.window_side * tables_.window_side));
+}
+
+std::int64_t CpuFastDetector::score(const std::uint32_t* rows) const {
+  const int n = tables_.sobel_size, m = tables_.response_side, side = tables_.window_side;
+  const std::uint32_t slice = (1u << n) - 1;
+  std::int32_t s[32][32], d[32][32];  // per row and response column: smoothing and derivative sums
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < m; ++c) {
+      const std::uint32_t bits = (rows[r] >> c) & slice;
+      s[r][c] = smooth_sum_[bits];
+      d[r][c] = derivative_sum_[bits];
+    }
+  std::int64_t xx = 0, xy = 0, yy = 0;
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < m; ++c) {
+      std::int32_t gx = 0, gy = 0;
+      for (int a = 0; a < n; ++a) {
+        gx += smooth_[static_cast<std::size_t>(a)] * d[r + a][c];
+        gy += derivative_[static_cast<std::size_t>(a)] * s[r + a][c];
+      }
+      const std::int64_t w = tables_.weights[static_cast<std::size_t>(r * m + c)];
+      xx += w * (gx * gx);
+      xy += w * (gx * gy);
+      yy += w * (gy * gy);
+    }
+  const std::int64_t det = xx * yy - xy * xy, trace = xx + yy;
+  return kKDenominator * det - tables_.k_numerator * trace * trace;
+}
+
+void CpuFastDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+  const int l = parameters_.radius, side = tables_.window_side;
+  const auto w = static_cast<int>(geometry_.width), h = static_cast<int>(geometry_.height);
+  const auto q = static_cast<std::size_t>(parameters_.window_events);
+  std::uint32_t rows[32];
+  out.reserve(out.size() + events.size());
+  for (const Event& e : events) {
+    if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("event outside the sensor");
+    std::uint64_t* surface = surface_.data() + (parameters_.split_polarity ? static_cast<std::size_t>(e.p) * w * h : 0);
+    surface[static_cast<std::size_t>(e.y) * w + e.x] = ++sequence_;
+    const int x0 = std::max(0, e.x - l), x1 = std::min(w - 1, e.x + l);
+    const int y0 = std::max(0, e.y - l), y1 = std::min(h - 1, e.y + l);
+    values_.clear();
+    for (int y = y0; y <= y1; ++y) {
+      const std::uint64_t* row = surface + static_cast<std::size_t>(y) * w;
+      for (int x = x0; x <= x1; ++x)
+        if (row[x] != 0) values_.push_back(row[x]);
+    }
+    // Sequence numbers are unique: the patch is every pixel at least as new as the q-th newest.
+    std::uint64_t oldest_kept = 1;
+    if (values_.size() > q) {
+      std::nth_element(values_.begin(), values_.begin() + static_cast<std::ptrdiff_t>(q - 1), values_.end(),
+                       std::greater<>());
+      oldest_kept = values_[q - 1];
+    }
+    for (int r = 0; r < side; ++r) {
+      const int y = e.y - l + r;
+      std::uint32_t bits = 0;
+      if (y >= y0 && y <= y1) {
+        const std::uint64_t* row = surface + static_cast<std::size_t>(y) * w;
+        for (int x = x0; x <= x1; ++x) bits |= static_cast<std::uint32_t>(row[x] >= oldest_kept) << (x - (e.x - l));
+      }
+      rows[r] = bits;
+    }
+    const std::int64_t s = score(rows);
+    out.push_back({e, s, s > tables_.threshold});
+  }
+}
+
+}  // namespace imd
