@@ -108,7 +108,7 @@ void add_corners_command(CLI::App& app) {
   sub->add_option("--preset", args->preset, "paper: l = 5, q = 2l")->check(CLI::IsMember({"paper"}));
   sub->add_option("--radius", args->harris.radius, "l: window (2l+1)^2")->check(CLI::Range(1, 15));
   sub->add_option("--window-events", args->harris.window_events, "q: newest pixels of the window forming the patch");
-  sub->add_option("--sobel", args->harris.sobel_size, "Sobel size n: 3, 5 or 7");
+  sub->add_option("--sobel", args->harris.sobel_size, "Sobel size n: 3 or 5");
   sub->add_option("--sigma", args->harris.sigma, "Gaussian weights' sigma")->check(CLI::PositiveNumber);
   sub->add_option("--k", args->harris.k, "Harris k")->check(CLI::Range(0.0, 1.0));
   sub->add_option("--threshold", args->harris.threshold, "corner threshold on the normalised score");

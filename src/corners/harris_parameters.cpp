@@ -16,7 +16,7 @@ void HarrisParameters::validate() const {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("impossible corner parameter: " + what);
   };
-  require(sobel_size == 3 || sobel_size == 5 || sobel_size == 7, "Sobel size must be 3, 5 or 7");
+  require(sobel_size == 3 || sobel_size == 5, "Sobel size must be 3 or 5 (7 would overflow the exact int64 score)");
   require(radius >= 1 && radius <= 15, "radius must be within 1..15");
   require(response_side() >= 1, "the window (2l+1) must be at least the Sobel size");
   require(window_events >= 1 && window_events <= window_side() * window_side(),
@@ -72,6 +72,18 @@ HarrisTables HarrisTables::from(const HarrisParameters& p) {
   for (std::size_t i = 0; i < g.size(); ++i)
     t.weights[i] = static_cast<std::int32_t>(std::llround(g[i] / sum * static_cast<double>(kWeightScale)));
   t.k_numerator = std::llround(p.k * static_cast<double>(kKDenominator));
+  // The score must be exact in int64 for every possible patch: with G the largest |gradient|
+  // (the sum of a kernel's magnitudes), each entry of M is at most W·G², so
+  // kKDenominator·det M <= kKDenominator·(W·G²)² and k_num·trace² <= k_num·(2·W·G²)².
+  double gradient = 0, weight_sum = 0;
+  for (const auto v : t.kernel_x) gradient += std::abs(v);
+  for (const auto w : t.weights) weight_sum += w;
+  const double entry = weight_sum * gradient * gradient;
+  const double limit = 9.2e18;
+  if (static_cast<double>(kKDenominator) * entry * entry >= limit ||
+      static_cast<double>(t.k_numerator) * 4 * entry * entry >= limit)
+    throw std::invalid_argument("impossible corner parameter: Sobel size " + std::to_string(p.sobel_size) +
+                                " makes the exact score overflow int64 (use 3 or 5)");
   const double unit = static_cast<double>(kKDenominator) * std::pow(static_cast<double>(t.kernel_max), 4) *
                       static_cast<double>(kWeightScale) * static_cast<double>(kWeightScale);
   t.threshold = static_cast<std::int64_t>(std::floor(p.threshold * unit));

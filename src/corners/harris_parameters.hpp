@@ -19,7 +19,7 @@ namespace imd {
 struct HarrisParameters {
   int radius = 5;             // l: the window is (2l+1) x (2l+1) pixels
   int window_events = 36;     // q: the newest pixels of the window that form the patch
-  int sobel_size = 5;         // n: odd, 3..7
+  int sobel_size = 5;         // n: 3 or 5 (7 would overflow the exact int64 score)
   double sigma = 1.0;         // Gaussian weights over the response grid
   double k = 0.04;            // Harris k
   double threshold = 8.0;     // on the normalised score (the authors' default with their kernel)

@@ -30,7 +30,7 @@ TEST(CpuFastDetector, MatchesTheReferenceOnDenseSyntheticEventsForManyParameters
   const EventBuffer events = test::synthetic_events(40000, g, 11);
   for (const HarrisParameters& p :
        {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3},
-        HarrisParameters{.radius = 4, .window_events = 40, .sobel_size = 7, .sigma = 1.5},
+        HarrisParameters{.radius = 4, .window_events = 40, .sobel_size = 3, .sigma = 1.5},
         HarrisParameters{.window_events = 121}, HarrisParameters{.split_polarity = true}})
     expect_same_as_reference(g, p, events, "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events) + " n " +
                                                std::to_string(p.sobel_size));

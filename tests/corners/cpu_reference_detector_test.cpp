@@ -29,6 +29,8 @@ TEST(HarrisTables, KernelsAndWeightsAreTheDesignsIntegers) {
   EXPECT_THROW(HarrisTables::from(HarrisParameters{.radius = 1}), std::invalid_argument);
   EXPECT_THROW(HarrisTables::from(HarrisParameters{.window_events = 200}), std::invalid_argument);
   EXPECT_THROW(HarrisTables::from(HarrisParameters{.sobel_size = 4}), std::invalid_argument);
+  EXPECT_THROW(HarrisTables::from(HarrisParameters{.sobel_size = 7}), std::invalid_argument) << "its score would overflow int64";
+  EXPECT_NO_THROW(HarrisTables::from(HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}));
 }
 
 TEST(HarrisScore, AStraightBandScoresBelowZeroAndAnLAboveThreshold) {
