@@ -1,7 +1,7 @@
 // Corner-stage throughput in M events/s: the CPU reference and the Vulkan backend at several
 // batch sizes, on a simulated test preset and on a real UZH slice, interleaved round by round,
 // each with its ratio to the CPU reference of the same run. Transfers are included: a Vulkan
-// run is process() from host events to host scores.
+// run is process() from host events to host scores; detectors are made before the timing.
 //
 //   build/bin/bench_corners [--data DIR] [--seconds S] [--rounds R] [--json FILE]
 
@@ -58,37 +58,29 @@ int main(int argc, char** argv) {
   }
   vk::VulkanContext context;
   const HarrisParameters p;
+  // Detectors are made once (pipelines, buffers), outside the timing; each run feeds the whole
+  // input again, onto the surface the previous run left, which costs the same as a fresh one.
+  std::vector<std::unique_ptr<CornerDetector>> detectors;
   std::vector<Candidate> candidates;
-  std::vector<std::unique_ptr<vk::VulkanCornerDetector>> detectors;  // made once: pipelines and buffers outside the timing
-  for (const Input& in : inputs) {
+  const auto add = [&](const Input& in, const std::string& name, std::unique_ptr<CornerDetector> detector, bool baseline) {
+    CornerDetector* d = detector.get();
+    detectors.push_back(std::move(detector));
     const Input* input = &in;
-    candidates.push_back({in.name + ": cpu reference", [input, p] {
-                            CpuReferenceDetector d(input->geometry, p);
+    candidates.push_back({in.name + ": " + name, [d, input] {
                             std::vector<CornerEvent> out;
                             out.reserve(input->events.size());
-                            d.process(input->events, out);
+                            d->process(input->events, out);
                             return static_cast<std::uint64_t>(out.size());
-                          }, in.name, true});
-    candidates.push_back({in.name + ": cpu fast path", [input, p] {
-                            CpuFastDetector d(input->geometry, p);
-                            std::vector<CornerEvent> out;
-                            out.reserve(input->events.size());
-                            d.process(input->events, out);
-                            return static_cast<std::uint64_t>(out.size());
-                          }, in.name, false});
-    for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}}) {
-      candidates.push_back({in.name + ": vulkan batch " + std::to_string(batch), [&context, input, p, batch] {
-                              // A fresh detector (fresh surface) per run: the same work as the reference.
-                              vk::VulkanCornerDetector d(context, input->geometry, p, batch);
-                              std::vector<CornerEvent> out;
-                              out.reserve(input->events.size());
-                              d.process(input->events, out);
-                              return static_cast<std::uint64_t>(out.size());
-                            }, in.name, false});
-    }
+                          }, in.name, baseline});
+  };
+  for (const Input& in : inputs) {
+    add(in, "cpu reference", std::make_unique<CpuReferenceDetector>(in.geometry, p), true);
+    add(in, "cpu fast path", std::make_unique<CpuFastDetector>(in.geometry, p), false);
+    for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
+      add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, batch), false);
   }
   const auto results = run_interleaved(candidates, rounds);
-  std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes detector set-up and transfers)\n",
+  std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes transfers)\n",
               rounds, context.description().name.c_str());
   print_results(results, "M ev/s");
   if (!json_path.empty())
