@@ -25,7 +25,6 @@ class VulkanCornerDetector : public CornerDetector {
   VulkanCornerDetector& operator=(const VulkanCornerDetector&) = delete;
 
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
-  std::size_t batch_size() const { return batch_size_; }
 
  private:
   struct Slot {

@@ -90,9 +90,4 @@ HarrisTables HarrisTables::from(const HarrisParameters& p) {
   return t;
 }
 
-double HarrisTables::normalised(std::int64_t score) const {
-  return static_cast<double>(score) / (static_cast<double>(kKDenominator) * std::pow(static_cast<double>(kernel_max), 4) *
-                                       static_cast<double>(kWeightScale) * static_cast<double>(kWeightScale));
-}
-
 }  // namespace imd

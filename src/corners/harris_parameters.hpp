@@ -47,8 +47,6 @@ struct HarrisTables {
   std::int32_t kernel_max = 0;
 
   static HarrisTables from(const HarrisParameters& p);
-  // The normalised score (the authors' units) of an integer score.
-  double normalised(std::int64_t score) const;
 };
 
 }  // namespace imd

@@ -29,7 +29,6 @@ class Aedat4Reader : public DecodingStream {
   explicit Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry = std::nullopt,
                         bool collect_imu = false);
 
-  const std::map<std::int32_t, Aedat4Stream>& streams() const { return streams_; }
   // Moves the IMU samples decoded so far (in file order) to the end of `out`.
   void take_imu(std::vector<ImuSample>& out);
 

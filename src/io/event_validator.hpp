@@ -29,7 +29,6 @@ class EventValidator {
     if (!ok(e)) throw FormatError::at_index(path_, index, problem(e));
     last_t_ = e.t;
   }
-  std::int64_t last_t() const { return last_t_; }
 
  private:
   bool ok(const Event& e) const {

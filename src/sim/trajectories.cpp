@@ -109,9 +109,4 @@ double HandTrajectory::angle_deg(double t) const {
   return s.angle0 + (s.angle1 - s.angle0) * std::clamp((t - s.t0_s) / s.duration_s, 0.0, 1.0);
 }
 
-bool HandTrajectory::moving(double t) const {
-  const Segment& s = at(t);
-  return s.angle0 != s.angle1 && t >= s.t0_s && t < s.t0_s + s.duration_s;
-}
-
 }  // namespace imd::sim

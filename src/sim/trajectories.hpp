@@ -38,7 +38,6 @@ class HeadTrajectory {
   static HeadTrajectory still(const GazeTargets& targets, double total_s);
 
   JointVector joints(double t_s) const;
-  const std::vector<GazeSegment>& segments() const { return segments_; }
 
  private:
   GazeTargets targets_;
@@ -56,8 +55,6 @@ class HandTrajectory {
  public:
   HandTrajectory(const HandMotion& motion, double total_s, std::uint64_t seed);
   double angle_deg(double t_s) const;
-  // True while the box is turning (not during a pause).
-  bool moving(double t_s) const;
 
  private:
   struct Segment {
