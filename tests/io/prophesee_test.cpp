@@ -116,33 +116,42 @@ TEST(Evt2, WriterRoundTripsAndRefusesWhatItCannotHold) {
   EXPECT_THROW(Evt2Writer(dir.file("big.raw"), {4096, 100}), FormatError);
 }
 
-TEST(Evt2, TruncationAndFlipsOfTheRealSampleNeverCrash) {
-  IMD_REQUIRE_DATA();
-  const std::string full = test::read_bytes(test::data_file("prophesee_raw/expelliarmus_evt2_sample.raw")).substr(0, 164 + 4 * 4000);
+// A RAW sample cut down to `words` words after its `header`-byte header, then truncated at many
+// offsets (inside a word: always an error; at a word boundary: an exact prefix or an error) and
+// with bytes flipped (an error or valid events, never a crash).
+template <typename Reader>
+void damage_raw_sample(const std::string& sample, std::size_t header, std::size_t word, std::size_t words, std::size_t cut_step,
+                       std::size_t flip_step, char flip) {
+  const std::string full = test::read_bytes(test::data_file(sample)).substr(0, header + word * words);
   test::TempDir dir;
   const std::string base = dir.file("base.raw");
   test::write_bytes(base, full);
   const EventBuffer reference = read_file(base);
-  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Evt2Reader>(p, std::nullopt); };
-  for (std::size_t cut = 150; cut < full.size(); cut += 37) {
+  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Reader>(p, std::nullopt); };
+  for (std::size_t cut = header - 14; cut < full.size(); cut += cut_step) {
     const std::string path = dir.file("cut.raw");
     test::write_bytes(path, full.substr(0, cut));
     EventBuffer got;
     const auto outcome = test::read_damaged(open, path, &got);
-    if (cut >= 164 && (cut - 164) % 4 != 0) {
+    if (cut >= header && (cut - header) % word != 0) {
       EXPECT_EQ(outcome, test::Outcome::error) << cut;
     }
     if (outcome == test::Outcome::events) {
       EXPECT_TRUE(test::is_prefix(got, reference)) << cut;
     }
   }
-  for (std::size_t i = 164; i < full.size(); i += 53) {
+  for (std::size_t i = header; i < full.size(); i += flip_step) {
     std::string damaged = full;
-    damaged[i] = static_cast<char>(damaged[i] ^ 0x5A);
+    damaged[i] = static_cast<char>(damaged[i] ^ flip);
     const std::string path = dir.file("flip.raw");
     test::write_bytes(path, damaged);
     test::read_damaged(open, path);
   }
+}
+
+TEST(Evt2, TruncationAndFlipsOfTheRealSampleNeverCrash) {
+  IMD_REQUIRE_DATA();
+  damage_raw_sample<Evt2Reader>("prophesee_raw/expelliarmus_evt2_sample.raw", 164, 4, 4000, 37, 53, 0x5A);
 }
 
 // The reference decoding shipped with expelliarmus adds 4096 µs to time-high whenever a
@@ -228,31 +237,7 @@ TEST(Evt3, DamageIsNamedByByte) {
 
 TEST(Evt3, TruncationAndFlipsOfTheRealSampleNeverCrash) {
   IMD_REQUIRE_DATA();
-  const std::string full = test::read_bytes(test::data_file("prophesee_raw/expelliarmus_evt3_sample.raw")).substr(0, 166 + 2 * 6000);
-  test::TempDir dir;
-  const std::string base = dir.file("base.raw");
-  test::write_bytes(base, full);
-  const EventBuffer reference = read_file(base);
-  const test::ReaderFactory open = [](const std::string& p) { return std::make_unique<Evt3Reader>(p, std::nullopt); };
-  for (std::size_t cut = 150; cut < full.size(); cut += 29) {
-    const std::string path = dir.file("cut.raw");
-    test::write_bytes(path, full.substr(0, cut));
-    EventBuffer got;
-    const auto outcome = test::read_damaged(open, path, &got);
-    if (cut >= 166 && (cut - 166) % 2 != 0) {
-      EXPECT_EQ(outcome, test::Outcome::error) << cut;
-    }
-    if (outcome == test::Outcome::events) {
-      EXPECT_TRUE(test::is_prefix(got, reference)) << cut;
-    }
-  }
-  for (std::size_t i = 166; i < full.size(); i += 41) {
-    std::string damaged = full;
-    damaged[i] = static_cast<char>(damaged[i] ^ 0xA5);
-    const std::string path = dir.file("flip.raw");
-    test::write_bytes(path, damaged);
-    test::read_damaged(open, path);
-  }
+  damage_raw_sample<Evt3Reader>("prophesee_raw/expelliarmus_evt3_sample.raw", 166, 2, 6000, 29, 41, static_cast<char>(0xA5));
 }
 
 std::string dat_record(std::uint32_t t, std::uint32_t x, std::uint32_t y, std::uint32_t p) {
