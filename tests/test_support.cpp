@@ -24,6 +24,11 @@ std::string data_file(const std::string& relative) {
   return path;
 }
 
+bool vulkan_optional() {
+  const char* v = std::getenv("IMD_ALLOW_NO_VULKAN");
+  return v && std::string(v) == "1";
+}
+
 TempDir::TempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "imd-test-XXXXXX").string();
   if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");

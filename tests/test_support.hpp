@@ -26,6 +26,14 @@ std::string data_dir();
   } while (0)
 std::string data_file(const std::string& relative);  // fails the test if missing
 
+// True when IMD_ALLOW_NO_VULKAN=1: a developer without any Vulkan driver may skip the GPU tests.
+// CI never sets it, so there a missing device fails them.
+bool vulkan_optional();
+#define IMD_REQUIRE_VULKAN()                                                                      \
+  do {                                                                                            \
+    if (::imd::test::vulkan_optional()) GTEST_SKIP() << "IMD_ALLOW_NO_VULKAN=1: Vulkan test not run"; \
+  } while (0)
+
 class TempDir {
  public:
   TempDir();

@@ -41,6 +41,11 @@ bool LineReader::next(std::string_view& line) {
   }
 }
 
+bool is_comment_or_blank(std::string_view line) {
+  const auto i = line.find_first_not_of(" \t");
+  return i == std::string_view::npos || line[i] == '#';
+}
+
 std::size_t split_fields(std::string_view line, std::string_view* fields, std::size_t max) {
   std::size_t count = 0, i = 0;
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == ','; };

@@ -29,6 +29,9 @@ class LineReader {
   std::uint64_t line_number_ = 0;
 };
 
+// True for lines with nothing but blanks, or whose first non-blank character is '#'.
+bool is_comment_or_blank(std::string_view line);
+
 // Splits on blanks (spaces, tabs, commas) into at most `max` fields; returns the field count, or
 // max + 1 if there are more.
 std::size_t split_fields(std::string_view line, std::string_view* fields, std::size_t max);

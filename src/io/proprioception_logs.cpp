@@ -12,11 +12,6 @@ namespace {
 
 constexpr std::size_t kMaxColumns = 64;
 
-bool skip(std::string_view line) {
-  const auto i = line.find_first_not_of(" \t");
-  return i == std::string_view::npos || line[i] == '#';
-}
-
 // Parses one line into a time and the numbers after it; throws naming the line.
 std::size_t parse_row(LineReader& lines, std::string_view line, std::int64_t& t, double* values) {
   std::string_view f[kMaxColumns];
@@ -47,7 +42,7 @@ std::vector<JointSample> read_joint_log(const std::string& path) {
   double values[kMaxColumns];
   std::int64_t last = INT64_MIN;
   while (lines.next(line)) {
-    if (skip(line)) continue;
+    if (is_comment_or_blank(line)) continue;
     JointSample s;
     const std::size_t n = parse_row(lines, line, s.t, values);
     if (!samples.empty() && n != samples.front().q.size())
@@ -69,7 +64,7 @@ std::vector<ImuSample> read_imu_log(const std::string& path) {
   std::int64_t last = INT64_MIN;
   std::size_t columns = 0;
   while (lines.next(line)) {
-    if (skip(line)) continue;
+    if (is_comment_or_blank(line)) continue;
     ImuSample s;
     const std::size_t n = parse_row(lines, line, s.t, v);
     if (columns == 0) columns = n;

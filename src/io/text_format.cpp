@@ -20,11 +20,6 @@ std::optional<SensorGeometry> geometry_in_comment(std::string_view comment) {
   return g.valid() ? std::optional(g) : std::nullopt;
 }
 
-bool is_comment_or_blank(std::string_view line) {
-  const auto i = line.find_first_not_of(" \t");
-  return i == std::string_view::npos || line[i] == '#';
-}
-
 }  // namespace
 
 TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> geometry, TextTimeUnit unit)

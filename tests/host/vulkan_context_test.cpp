@@ -7,23 +7,20 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 namespace imd::vk {
 namespace {
-
-bool vulkan_optional() {
-  const char* v = std::getenv("IMD_ALLOW_NO_VULKAN");
-  return v && std::string(v) == "1";
-}
 
 TEST(VulkanContext, ADeviceExistsAndGetsAComputeQueue) {
   std::vector<DeviceDescription> devices;
   try {
     devices = VulkanContext::list_devices();
   } catch (const std::exception& e) {
-    if (vulkan_optional()) GTEST_SKIP() << "no Vulkan (" << e.what() << ") and IMD_ALLOW_NO_VULKAN=1";
+    if (test::vulkan_optional()) GTEST_SKIP() << "no Vulkan (" << e.what() << ") and IMD_ALLOW_NO_VULKAN=1";
     FAIL() << e.what();
   }
-  if (devices.empty() && vulkan_optional()) GTEST_SKIP() << "no Vulkan device and IMD_ALLOW_NO_VULKAN=1";
+  if (devices.empty() && test::vulkan_optional()) GTEST_SKIP() << "no Vulkan device and IMD_ALLOW_NO_VULKAN=1";
   ASSERT_FALSE(devices.empty()) << "no Vulkan device: install mesa-vulkan-drivers (lavapipe) or set VK_ICD_FILENAMES";
   VulkanContext context;
   EXPECT_NE(context.device(), VK_NULL_HANDLE);
@@ -33,7 +30,7 @@ TEST(VulkanContext, ADeviceExistsAndGetsAComputeQueue) {
 }
 
 TEST(VulkanContext, RunsCleanUnderTheValidationLayer) {
-  if (vulkan_optional()) GTEST_SKIP() << "IMD_ALLOW_NO_VULKAN=1";
+  IMD_REQUIRE_VULKAN();
   ContextOptions options;
   options.validation = true;
   std::vector<std::string> messages;

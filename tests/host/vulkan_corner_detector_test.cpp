@@ -15,16 +15,6 @@
 namespace imd::vk {
 namespace {
 
-bool vulkan_optional() {
-  const char* v = std::getenv("IMD_ALLOW_NO_VULKAN");
-  return v && std::string(v) == "1";
-}
-
-#define IMD_REQUIRE_VULKAN()                                                          \
-  do {                                                                                \
-    if (vulkan_optional()) GTEST_SKIP() << "IMD_ALLOW_NO_VULKAN=1: Vulkan test not run"; \
-  } while (0)
-
 std::vector<CornerEvent> reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events) {
   CpuReferenceDetector d(g, p);
   std::vector<CornerEvent> out;
