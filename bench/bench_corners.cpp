@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_harness.hpp"
+#include "corners/cpu_avx512_detector.hpp"
 #include "corners/cpu_fast_detector.hpp"
 #include "corners/cpu_reference_detector.hpp"
 #include "io/event_files.hpp"
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
   };
   for (const Input& in : inputs) {
     add(in, "cpu reference", std::make_unique<CpuReferenceDetector>(in.geometry, p), true);
-    add(in, "cpu fast path", std::make_unique<CpuFastDetector>(in.geometry, p), false);
+    add(in, "cpu portable", std::make_unique<CpuFastDetector>(in.geometry, p), false);
+    if (CpuAvx512Detector::supported(p)) add(in, "cpu avx-512", std::make_unique<CpuAvx512Detector>(in.geometry, p), false);
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
       add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, batch), false);
   }

@@ -27,10 +27,13 @@ target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
 
 add_library(imd_corners STATIC
+  corners/cpu_avx512_detector.cpp
+  corners/cpu_detector.cpp
   corners/cpu_fast_detector.cpp
   corners/cpu_reference_detector.cpp
   corners/harris_parameters.cpp
-  corners/harris_score.cpp)
+  corners/harris_score.cpp
+  corners/window_selection.cpp)
 target_link_libraries(imd_corners PUBLIC imd_events)
 
 configure_file(version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)

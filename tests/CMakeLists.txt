@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(imd_tests
   test_support.cpp
+  corners/cpu_avx512_detector_test.cpp
   corners/cpu_fast_detector_test.cpp
   corners/cpu_reference_detector_test.cpp
   events/stream_slicer_test.cpp

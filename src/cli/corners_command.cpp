@@ -8,7 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
-#include "corners/cpu_fast_detector.hpp"
+#include "corners/cpu_detector.hpp"
 #include "corners/cpu_reference_detector.hpp"
 #include "io/event_array_format.hpp"
 #include "vulkan_corner_detector.hpp"
@@ -36,13 +36,16 @@ void run_corners(CornersArgs a) {
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<vk::VulkanContext> context;
   std::unique_ptr<CornerDetector> detector;
+  std::string device = "cpu";
   if (a.backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
     detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, a.harris, a.batch);
   } else if (a.backend == "reference") {
     detector = std::make_unique<CpuReferenceDetector>(g, a.harris);
   } else {
-    detector = std::make_unique<CpuFastDetector>(g, a.harris);
+    CpuDetector cpu = make_cpu_detector(g, a.harris);
+    detector = std::move(cpu.detector);
+    device = "cpu (" + cpu.path + ")";
   }
   auto writer = open_event_writer(a.out, g);
   std::unique_ptr<EventArrayWriter<std::int64_t>> scores;
@@ -77,7 +80,7 @@ void run_corners(CornersArgs a) {
   const nlohmann::json j = {{"in", a.in},
                             {"out", a.out},
                             {"backend", a.backend},
-                            {"device", context ? context->description().name : "cpu"},
+                            {"device", context ? context->description().name : device},
                             {"batch", a.backend == "vulkan" ? a.batch : 0},
                             {"radius", a.harris.radius},
                             {"window_events", a.harris.window_events},
@@ -101,7 +104,7 @@ void add_corners_command(CLI::App& app) {
   sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "the corner events, as an event file (format from the extension)")->required();
   sub->add_option("--scores", args->scores, "also write every event's score, aligned with the input (per-event array)");
-  sub->add_option("--backend", args->backend, "cpu (the fast CPU path), reference (the specification, slow) or vulkan; all give the same scores")
+  sub->add_option("--backend", args->backend, "cpu (the fastest exact CPU path: AVX-512 where the CPU has it), reference (the specification, slow) or vulkan; all give the same scores")
       ->check(CLI::IsMember({"cpu", "reference", "vulkan"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));

@@ -1,9 +1,8 @@
 #include "corners/cpu_fast_detector.hpp"
 
-#include <algorithm>
-#include <bit>
-#include <functional>
 #include <stdexcept>
+
+#include "corners/window_selection.hpp"
 
 namespace imd {
 
@@ -61,7 +60,7 @@ std::int64_t CpuFastDetector::score(const std::uint32_t* rows) const {
 }
 
 void CpuFastDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
-  const int l = parameters_.radius, side = tables_.window_side;
+  const int l = parameters_.radius;
   const auto w = static_cast<int>(geometry_.width), h = static_cast<int>(geometry_.height);
   const auto q = static_cast<std::uint32_t>(parameters_.window_events);
   std::uint32_t rows[32];
@@ -71,47 +70,8 @@ void CpuFastDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
     std::uint64_t* surface = surface_.data() + (parameters_.split_polarity ? static_cast<std::size_t>(e.p) * w * h : 0);
     const std::uint64_t now = ++sequence_;
     surface[static_cast<std::size_t>(e.y) * w + e.x] = now;
-    const int x0 = std::max(0, e.x - l), x1 = std::min(w - 1, e.x + l);
-    const int y0 = std::max(0, e.y - l), y1 = std::min(h - 1, e.y + l);
-    // Ages (now − sequence number) of the window's pixels that fired, bucketed by bit length:
-    // the q-th newest lies in the first bucket where the running count reaches q, and only that
-    // bucket needs a selection. Sequence numbers are unique, so the patch is every pixel at
-    // least as new as the q-th newest.
-    std::uint32_t bucket_count[65] = {};
-    std::uint32_t fired = 0;
-    for (int y = y0; y <= y1; ++y) {
-      const std::uint64_t* row = surface + static_cast<std::size_t>(y) * w;
-      for (int x = x0; x <= x1; ++x) {
-        const std::uint64_t s = row[x];
-        if (s == 0) continue;
-        ++bucket_count[std::bit_width(now - s)];
-        ++fired;
-      }
-    }
-    std::uint64_t oldest_kept = 1;
-    if (fired > q) {
-      std::uint64_t bucket = 0;
-      std::uint32_t before = 0;
-      while (before + bucket_count[bucket] < q) before += bucket_count[bucket++];
-      values_.clear();
-      for (int y = y0; y <= y1; ++y) {
-        const std::uint64_t* row = surface + static_cast<std::size_t>(y) * w;
-        for (int x = x0; x <= x1; ++x)
-          if (row[x] != 0 && std::bit_width(now - row[x]) == bucket) values_.push_back(row[x]);
-      }
-      const std::size_t k = q - before - 1;  // the k-th newest within the bucket
-      std::nth_element(values_.begin(), values_.begin() + static_cast<std::ptrdiff_t>(k), values_.end(), std::greater<>());
-      oldest_kept = values_[k];
-    }
-    for (int r = 0; r < side; ++r) {
-      const int y = e.y - l + r;
-      std::uint32_t bits = 0;
-      if (y >= y0 && y <= y1) {
-        const std::uint64_t* row = surface + static_cast<std::size_t>(y) * w;
-        for (int x = x0; x <= x1; ++x) bits |= static_cast<std::uint32_t>(row[x] >= oldest_kept) << (x - (e.x - l));
-      }
-      rows[r] = bits;
-    }
+    const WindowBounds b = clipped_window(e.x, e.y, l, w, h);
+    patch_rows(surface, w, e.x, e.y, l, b, oldest_in_patch(surface, w, b, now, q, values_), rows);
     const std::int64_t s = score(rows);
     out.push_back({e, s, s > tables_.threshold});
   }
