@@ -46,18 +46,24 @@ add_library(imd_sim STATIC
   sim/simulation_config.cpp
   sim/simulator.cpp
   sim/trajectories.cpp
+  sim/true_corners.cpp
   sim/world.cpp)
 target_include_directories(imd_sim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(imd_sim PUBLIC imd_io Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 
+add_library(imd_eval STATIC eval/corner_quality.cpp)
+target_link_libraries(imd_eval PUBLIC imd_events)
+
 add_executable(imd
   cli/main.cpp
   cli/convert_command.cpp
+  cli/corner_quality_command.cpp
   cli/corners_command.cpp
   cli/devices_command.cpp
+  cli/harris_options.cpp
   cli/info_command.cpp
   cli/progress.cpp
   cli/read_options.cpp
   cli/render_command.cpp
   cli/simulate_command.cpp)
-target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -11,5 +11,6 @@ void add_devices_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_corners_command(CLI::App& app);
+void add_corner_quality_command(CLI::App& app);
 
 }  // namespace imd::cli

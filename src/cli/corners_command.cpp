@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 #include "corners/cpu_detector.hpp"
@@ -18,20 +19,16 @@ namespace imd::cli {
 namespace {
 
 struct CornersArgs {
-  std::string in, out, scores, backend = "cpu", preset;  // cpu: the fast path; reference: the specification
+  std::string in, out, scores, backend = "cpu";  // cpu: the fast path; reference: the specification
   std::size_t batch = 65536;
-  HarrisParameters harris;
+  HarrisArgs harris_args;
   ReadArgs read;
   bool json = false;
   bool quiet = false;
 };
 
-void run_corners(CornersArgs a) {
-  if (a.preset == "paper") {
-    const HarrisParameters paper = HarrisParameters::paper();
-    a.harris.radius = paper.radius;
-    a.harris.window_events = paper.window_events;
-  }
+void run_corners(const CornersArgs& a) {
+  const HarrisParameters harris = a.harris_args.resolved();
   auto stream = open_event_reader(a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<vk::VulkanContext> context;
@@ -39,11 +36,11 @@ void run_corners(CornersArgs a) {
   std::string device = "cpu";
   if (a.backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
-    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, a.harris, a.batch);
+    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, a.batch);
   } else if (a.backend == "reference") {
-    detector = std::make_unique<CpuReferenceDetector>(g, a.harris);
+    detector = std::make_unique<CpuReferenceDetector>(g, harris);
   } else {
-    CpuDetector cpu = make_cpu_detector(g, a.harris);
+    CpuDetector cpu = make_cpu_detector(g, harris);
     detector = std::move(cpu.detector);
     device = "cpu (" + cpu.path + ")";
   }
@@ -82,9 +79,9 @@ void run_corners(CornersArgs a) {
                             {"backend", a.backend},
                             {"device", context ? context->description().name : device},
                             {"batch", a.backend == "vulkan" ? a.batch : 0},
-                            {"radius", a.harris.radius},
-                            {"window_events", a.harris.window_events},
-                            {"threshold", a.harris.threshold},
+                            {"radius", harris.radius},
+                            {"window_events", harris.window_events},
+                            {"threshold", harris.threshold},
                             {"events", events},
                             {"corners", corner_count},
                             {"seconds", compute_s},
@@ -108,14 +105,7 @@ void add_corners_command(CLI::App& app) {
       ->check(CLI::IsMember({"cpu", "reference", "vulkan"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
-  sub->add_option("--preset", args->preset, "paper: l = 5, q = 2l")->check(CLI::IsMember({"paper"}));
-  sub->add_option("--radius", args->harris.radius, "l: window (2l+1)^2")->check(CLI::Range(1, 15));
-  sub->add_option("--window-events", args->harris.window_events, "q: newest pixels of the window forming the patch");
-  sub->add_option("--sobel", args->harris.sobel_size, "Sobel size n: 3 or 5");
-  sub->add_option("--sigma", args->harris.sigma, "Gaussian weights' sigma")->check(CLI::PositiveNumber);
-  sub->add_option("--k", args->harris.k, "Harris k")->check(CLI::Range(0.0, 1.0));
-  sub->add_option("--threshold", args->harris.threshold, "corner threshold on the normalised score");
-  sub->add_flag("--split-polarity", args->harris.split_polarity, "one surface per polarity");
+  add_harris_options(*sub, args->harris_args);
   add_read_options(*sub, args->read);
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");

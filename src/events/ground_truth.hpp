@@ -23,4 +23,11 @@ struct RegionOfInterest {
   friend bool operator==(const RegionOfInterest&, const RegionOfInterest&) = default;
 };
 
+// A corner of the scene where it projects at some time: `id` names the same scene corner at
+// every time, (x, y) in pixel coordinates (pixel (i, j) covers [i, i+1) x [j, j+1)).
+struct TrueCorner {
+  int id = 0;
+  double x = 0, y = 0;
+};
+
 }  // namespace imd

@@ -1,6 +1,7 @@
 #include "sim/simulation_config.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <set>
 #include <stdexcept>
 
@@ -175,6 +176,26 @@ SimulationConfig preset_config(const std::string& name) {
     c.hand_motion.speed_deg_s = 130;
   }
   return c;
+}
+
+SimulationConfig recording_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open (a simulated recording has a meta.json)");
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not JSON: " + e.what());
+  }
+  if (!meta.is_object() || !meta.contains("config"))
+    throw std::runtime_error(path + ": no \"config\" object: not a recording made by imd simulate");
+  try {
+    SimulationConfig c = apply_json(SimulationConfig{}, meta["config"]);
+    validate(c);
+    return c;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": config: " + e.what());
+  }
 }
 
 }  // namespace imd::sim

@@ -57,5 +57,8 @@ nlohmann::json to_json(const SimulationConfig& config);
 SimulationConfig apply_json(SimulationConfig base, const nlohmann::json& j);
 // Throws std::invalid_argument naming the first impossible parameter.
 void validate(const SimulationConfig& config);
+// The config that made a simulated recording, from its meta.json; throws std::runtime_error
+// naming the file when it is missing, not JSON, or not from the simulator.
+SimulationConfig recording_config(const std::string& meta_json_path);
 
 }  // namespace imd::sim
