@@ -51,6 +51,11 @@ add_library(imd_sim STATIC
 target_include_directories(imd_sim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(imd_sim PUBLIC imd_io Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 
+add_library(imd_tracking STATIC
+  tracking/corner_tracker.cpp
+  tracking/line_fit.cpp)
+target_link_libraries(imd_tracking PUBLIC imd_events Eigen3::Eigen)
+
 add_library(imd_eval STATIC eval/corner_quality.cpp)
 target_link_libraries(imd_eval PUBLIC imd_events)
 

@@ -19,6 +19,8 @@ add_executable(imd_tests
   sim/head_kinematics_test.cpp
   sim/simulator_test.cpp
   sim/true_corners_test.cpp
+  tracking/corner_tracker_test.cpp
+  tracking/line_fit_test.cpp
   host/vulkan_context_test.cpp
   host/vulkan_corner_detector_test.cpp
   cli/corner_quality_cli_test.cpp
@@ -27,6 +29,6 @@ target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")
 add_dependencies(imd_tests imd)
-target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_eval imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
+target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_eval imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
   PkgConfig::LZ4 PkgConfig::ZSTD nlohmann_json::nlohmann_json)
 gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -6,7 +6,9 @@
 //   0       8     magic "\x89IMDARR\n"
 //   8       4     version (1)
 //   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s),
-//                 3 corner score (int64, the exact Harris score)
+//                 3 corner score (int64, the exact Harris score),
+//                 4 flow event (32 bytes: the 16-byte event, vx, vy float32 px/s, cluster id,
+//                   cluster size uint32): a flow file carries its events itself
 //   16      8     element count
 //   24      ...   elements
 
@@ -16,6 +18,7 @@
 #include <span>
 #include <string>
 
+#include "events/flow_event.hpp"
 #include "events/ground_truth.hpp"
 #include "io/atomic_output.hpp"
 #include "io/binary_input.hpp"
@@ -43,6 +46,12 @@ template <>
 struct ArrayKind<std::int64_t> {
   static constexpr std::uint32_t code = 3;
   static constexpr const char* name = "corner scores";
+};
+
+template <>
+struct ArrayKind<FlowEvent> {
+  static constexpr std::uint32_t code = 4;
+  static constexpr const char* name = "flow events";
 };
 
 template <typename T>

@@ -1,0 +1,197 @@
+#include "tracking/corner_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace imd {
+
+void TrackerParameters::validate() const {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("impossible tracking parameter: " + what);
+  };
+  require(max_distance_px > 0 && max_distance_px <= 1000, "the cluster distance D must be within (0, 1000] px");
+  require(fifo_events >= 2 && fifo_events <= 100000, "a cluster keeps S within 2..100000 events");
+  require(refresh_s > 0 && std::isfinite(refresh_s), "t_refresh must be a positive number of seconds");
+  require(informative_events >= 2 && informative_events <= fifo_events, "m must be within 2..S");
+  require(time_scale_px_per_s > 0 && std::isfinite(time_scale_px_per_s), "the time scale must be positive");
+}
+
+CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
+    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px) {
+  parameters.validate();
+  if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
+  columns_ = static_cast<int>(std::ceil(geometry.width / cell_size_)) + 1;
+  rows_ = static_cast<int>(std::ceil(geometry.height / cell_size_)) + 1;
+  grid_.resize(static_cast<std::size_t>(columns_) * rows_);
+}
+
+std::size_t CornerTracker::cell_of(double x, double y) const {
+  const int cx = std::clamp(static_cast<int>(x / cell_size_), 0, columns_ - 1);
+  const int cy = std::clamp(static_cast<int>(y / cell_size_), 0, rows_ - 1);
+  return static_cast<std::size_t>(cy) * columns_ + cx;
+}
+
+std::uint32_t CornerTracker::nearest(double x, double y) const {
+  // Cells are D wide, so every cluster nearer than D sits in the 3 x 3 cells around (x, y).
+  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_);
+  const double limit = parameters_.max_distance_px * parameters_.max_distance_px;
+  std::uint32_t best = kNone;
+  double best_d2 = limit;
+  for (int gy = std::max(0, cy - 1); gy <= std::min(rows_ - 1, cy + 1); ++gy)
+    for (int gx = std::max(0, cx - 1); gx <= std::min(columns_ - 1, cx + 1); ++gx)
+      for (const std::uint32_t s : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
+        const Cluster& c = slots_[s].state;
+        const double d2 = (c.x - x) * (c.x - x) + (c.y - y) * (c.y - y);
+        // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
+        if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < slots_[best].state.id)) {
+          best = s;
+          best_d2 = d2;
+        }
+      }
+  return best;
+}
+
+void CornerTracker::place(std::uint32_t s) {
+  Slot& slot = slots_[s];
+  slot.cell = cell_of(slot.state.x, slot.state.y);
+  auto& cell = grid_[slot.cell];
+  slot.cell_index = cell.size();
+  cell.push_back(s);
+}
+
+void CornerTracker::unplace(std::uint32_t s) {
+  auto& cell = grid_[slots_[s].cell];
+  const std::size_t i = slots_[s].cell_index;
+  cell[i] = cell.back();
+  slots_[cell[i]].cell_index = i;
+  cell.pop_back();
+}
+
+void CornerTracker::touch(std::uint32_t s) {
+  Slot& slot = slots_[s];
+  if (newest_ == s) return;
+  // Unlink (if linked), then link at the newest end.
+  if (slot.older != kNone) slots_[slot.older].newer = slot.newer;
+  if (slot.newer != kNone) slots_[slot.newer].older = slot.older;
+  if (oldest_ == s) oldest_ = slot.newer;
+  slot.older = newest_;
+  slot.newer = kNone;
+  if (newest_ != kNone) slots_[newest_].newer = s;
+  newest_ = s;
+  if (oldest_ == kNone) oldest_ = s;
+}
+
+std::uint32_t CornerTracker::create(std::int64_t t) {
+  std::uint32_t s;
+  if (!free_.empty()) {
+    s = free_.back();
+    free_.pop_back();
+  } else {
+    s = static_cast<std::uint32_t>(slots_.size());
+    slots_.emplace_back(parameters_.time_scale_px_per_s);
+    fifo_.resize(fifo_.size() + static_cast<std::size_t>(parameters_.fifo_events));
+  }
+  Slot& slot = slots_[s];
+  slot.state = Cluster{};
+  slot.state.id = next_id_++;
+  slot.state.last_t = t;
+  slot.fit.clear();
+  slot.head = slot.since_rebase = 0;
+  slot.sum_x = slot.sum_y = 0;
+  slot.older = slot.newer = kNone;
+  ++active_;
+  ++statistics_.clusters_created;
+  return s;
+}
+
+void CornerTracker::expire(std::uint32_t s) {
+  Slot& slot = slots_[s];
+  unplace(s);
+  oldest_ = slot.newer;
+  if (oldest_ != kNone) slots_[oldest_].older = kNone;
+  else newest_ = kNone;
+  free_.push_back(s);
+  --active_;
+  ++statistics_.clusters_expired;
+}
+
+void CornerTracker::advance_to(std::int64_t t) {
+  if (t < now_) throw std::invalid_argument("tracking: time went back from " + std::to_string(now_) + " to " + std::to_string(t) + " µs");
+  now_ = t;
+  const auto idle = static_cast<std::int64_t>(std::llround(parameters_.refresh_s * 1e6));
+  while (oldest_ != kNone && t - slots_[oldest_].state.last_t > idle) expire(oldest_);
+}
+
+void CornerTracker::append(std::uint32_t s, const Event& e) {
+  Slot& slot = slots_[s];
+  Cluster& c = slot.state;
+  const int capacity = parameters_.fifo_events;
+  Event* ring = fifo_.data() + static_cast<std::size_t>(s) * capacity;
+  const double x = e.x, y = e.y;
+  if (c.events == capacity) {  // the oldest leaves
+    const Event& old = ring[slot.head];
+    slot.fit.remove(old.x, old.y, old.t);
+    slot.sum_x -= old.x;
+    slot.sum_y -= old.y;
+    slot.head = (slot.head + 1) % capacity;
+    --c.events;
+  }
+  ring[(slot.head + c.events) % capacity] = e;
+  ++c.events;
+  slot.sum_x += x;
+  slot.sum_y += y;
+  if (++slot.since_rebase >= capacity) {
+    // Refit from the FIFO with its oldest event as origin, so rounding in the running sums
+    // cannot build up and the sums stay small as the corner travels.
+    slot.fit.clear();
+    for (int i = 0; i < c.events; ++i) {
+      const Event& f = ring[(slot.head + i) % capacity];
+      slot.fit.add(f.x, f.y, f.t);
+    }
+    slot.since_rebase = 0;
+  } else {
+    slot.fit.add(x, y, e.t);
+  }
+  c.last_t = e.t;
+  c.informative = c.events >= parameters_.informative_events;
+  c.velocity = c.informative ? slot.fit.velocity() : std::nullopt;
+  const double px = parameters_.to_centroid ? slot.sum_x / c.events : x, py = parameters_.to_centroid ? slot.sum_y / c.events : y;
+  if (cell_of(px, py) != slot.cell || c.events == 1) {
+    if (c.events > 1) unplace(s);
+    c.x = px, c.y = py;
+    place(s);
+  } else {
+    c.x = px, c.y = py;
+  }
+  touch(s);
+}
+
+void CornerTracker::process(std::span<const CornerEvent> events, std::vector<FlowEvent>& out) {
+  for (const CornerEvent& ce : events) {
+    if (!ce.corner) continue;
+    const Event& e = ce.event;
+    if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("tracking: corner event outside the sensor");
+    advance_to(e.t);
+    ++statistics_.corner_events;
+    std::uint32_t s = nearest(e.x, e.y);
+    if (s == kNone) s = create(e.t);
+    append(s, e);
+    statistics_.active_sum += static_cast<double>(active_);
+    const Cluster& c = slots_[s].state;
+    if (c.velocity) {
+      out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events)});
+      ++statistics_.flow_events;
+    }
+  }
+}
+
+std::vector<CornerTracker::Cluster> CornerTracker::active_clusters() const {
+  std::vector<Cluster> alive;
+  alive.reserve(active_);
+  for (std::uint32_t s = oldest_; s != kNone; s = slots_[s].newer) alive.push_back(slots_[s].state);
+  return alive;
+}
+
+}  // namespace imd

@@ -1,0 +1,89 @@
+#pragma once
+// Corner clustering and tracking (paper, Algorithm 1; DESIGN §2.3): each corner event joins the
+// nearest cluster within D pixels or starts one; a cluster keeps its last S events and fits a
+// line to them in (x, y, t) for its velocity; clusters idle for t_refresh are deleted.
+//
+// Clusters sit in a grid of D-pixel cells by their position, so finding the nearest looks at
+// nine cells whatever the number of clusters; an idle-ordered list makes expiry O(1) per
+// cluster. Storage is pooled: nothing is allocated per event once the pool has grown.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "events/corner_event.hpp"
+#include "events/flow_event.hpp"
+#include "events/ground_truth.hpp"
+#include "events/sensor_geometry.hpp"
+#include "tracking/line_fit.hpp"
+#include "tracking/tracker_parameters.hpp"
+
+namespace imd {
+
+class CornerTracker {
+ public:
+  struct Cluster {
+    std::uint32_t id = 0;
+    int events = 0;                         // in its FIFO
+    bool informative = false;               // events >= m
+    std::optional<ImageVelocity> velocity;  // of the line through its events, if not degenerate
+    double x = 0, y = 0;                    // its position: the most recent event, or the centroid
+    std::int64_t last_t = 0;                // when it was last updated, µs
+  };
+  struct Statistics {
+    std::uint64_t corner_events = 0, flow_events = 0, clusters_created = 0, clusters_expired = 0;
+    double active_sum = 0;  // active clusters summed over corner events: the mean is active_sum / corner_events
+  };
+
+  CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters);
+
+  // Feeds events in time order; those not flagged as corners are skipped. Appends a FlowEvent
+  // for each corner event whose cluster is informative and has a velocity.
+  void process(std::span<const CornerEvent> events, std::vector<FlowEvent>& out);
+  // Deletes the clusters idle for t_refresh at time t (as an event at t would).
+  void advance_to(std::int64_t t_us);
+  // The clusters alive now, in no particular order.
+  std::vector<Cluster> active_clusters() const;
+  std::size_t active_count() const { return active_; }
+  const Statistics& statistics() const { return statistics_; }
+
+ private:
+  static constexpr std::uint32_t kNone = ~0u;
+  // A pooled cluster: its state, fit, FIFO position, grid cell and idle-list links.
+  struct Slot {
+    explicit Slot(double time_scale) : fit(time_scale) {}
+    Cluster state;
+    LineFit fit;
+    int head = 0;                 // FIFO index of the oldest event
+    int since_rebase = 0;         // events added since the fit's origin last moved
+    double sum_x = 0, sum_y = 0;  // for the centroid
+    std::size_t cell = 0, cell_index = 0;
+    std::uint32_t older = kNone, newer = kNone;
+  };
+
+  std::uint32_t nearest(double x, double y) const;
+  std::uint32_t create(std::int64_t t);
+  void expire(std::uint32_t slot);
+  void append(std::uint32_t slot, const Event& e);
+  void place(std::uint32_t slot);  // into the grid cell of its position
+  void unplace(std::uint32_t slot);
+  void touch(std::uint32_t slot);  // to the newest end of the idle list
+  std::size_t cell_of(double x, double y) const;
+
+  SensorGeometry geometry_;
+  TrackerParameters parameters_;
+  double cell_size_;
+  int columns_, rows_;
+  std::vector<std::vector<std::uint32_t>> grid_;
+  std::vector<Slot> slots_;
+  std::vector<Event> fifo_;  // slots_.size() x S ring buffers
+  std::vector<std::uint32_t> free_;
+  std::uint32_t oldest_ = kNone, newest_ = kNone;  // the idle list, least recently updated first
+  std::uint32_t next_id_ = 0;
+  std::size_t active_ = 0;
+  std::int64_t now_ = INT64_MIN;
+  Statistics statistics_;
+};
+
+}  // namespace imd

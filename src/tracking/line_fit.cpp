@@ -1,0 +1,51 @@
+#include "tracking/line_fit.hpp"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace imd {
+
+void LineFit::add(double x, double y, std::int64_t t_us) {
+  if (!has_origin_) {
+    x0_ = x, y0_ = y, t0_ = t_us;
+    has_origin_ = true;
+  }
+  const double a = x - x0_, b = y - y0_, c = static_cast<double>(t_us - t0_) * 1e-6 * scale_;
+  ++n_;
+  sx_ += a, sy_ += b, st_ += c;
+  sxx_ += a * a, syy_ += b * b, stt_ += c * c, sxy_ += a * b, sxt_ += a * c, syt_ += b * c;
+}
+
+void LineFit::remove(double x, double y, std::int64_t t_us) {
+  const double a = x - x0_, b = y - y0_, c = static_cast<double>(t_us - t0_) * 1e-6 * scale_;
+  --n_;
+  sx_ -= a, sy_ -= b, st_ -= c;
+  sxx_ -= a * a, syy_ -= b * b, stt_ -= c * c, sxy_ -= a * b, sxt_ -= a * c, syt_ -= b * c;
+}
+
+void LineFit::clear() { *this = LineFit(scale_); }
+
+std::optional<ImageVelocity> LineFit::velocity() const {
+  if (n_ < 2) return std::nullopt;
+  const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
+  Eigen::Matrix3d c;
+  c(0, 0) = sxx_ / n - mx * mx;
+  c(1, 1) = syy_ / n - my * my;
+  c(2, 2) = stt_ / n - mt * mt;
+  c(0, 1) = c(1, 0) = sxy_ / n - mx * my;
+  c(0, 2) = c(2, 0) = sxt_ / n - mx * mt;
+  c(1, 2) = c(2, 1) = syt_ / n - my * mt;
+  // Variances below these are rounding left over from the running sums: one pixel, one time.
+  const double spatial = c(0, 0) + c(1, 1), temporal = c(2, 2);
+  if (!(temporal > 1e-9) || !(spatial > 1e-9)) return std::nullopt;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(c);
+  const Eigen::Vector3d d = solver.eigenvectors().col(2);  // the largest eigenvalue's
+  if (!(std::abs(d.z()) > 1e-9)) return std::nullopt;        // a line within one instant
+  const double vx = d.x() / d.z() * scale_, vy = d.y() / d.z() * scale_;
+  if (!std::isfinite(vx) || !std::isfinite(vy)) return std::nullopt;
+  return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
+}
+
+}  // namespace imd

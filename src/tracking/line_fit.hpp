@@ -1,0 +1,34 @@
+#pragma once
+// The velocity of a cluster: the principal direction of its events in (x, y, s·t), from running
+// sums that events enter and leave in O(1).
+
+#include <cstdint>
+#include <optional>
+
+#include "events/ground_truth.hpp"
+
+namespace imd {
+
+class LineFit {
+ public:
+  explicit LineFit(double time_scale_px_per_s) : scale_(time_scale_px_per_s) {}
+  // Coordinates are taken relative to an origin (set by the first add after clear or rebase),
+  // so that the sums stay small and exact enough.
+  void add(double x, double y, std::int64_t t_us);
+  void remove(double x, double y, std::int64_t t_us);
+  void clear();
+  int count() const { return n_; }
+  // dx/dt, dy/dt in px/s; none for degenerate clusters: fewer than two events, no time span,
+  // one pixel only, or all at one time.
+  std::optional<ImageVelocity> velocity() const;
+
+ private:
+  double scale_;
+  bool has_origin_ = false;
+  double x0_ = 0, y0_ = 0;
+  std::int64_t t0_ = 0;
+  int n_ = 0;
+  double sx_ = 0, sy_ = 0, st_ = 0, sxx_ = 0, syy_ = 0, stt_ = 0, sxy_ = 0, sxt_ = 0, syt_ = 0;
+};
+
+}  // namespace imd

@@ -1,0 +1,164 @@
+// The tracker on synthetic corner tracks with known velocities, jitter and noise events.
+
+#include "tracking/corner_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace imd {
+namespace {
+
+struct Track {
+  double x0, y0, vx, vy;  // px, px/s
+  double start_s, end_s;
+  double rate_hz;         // corner events per second
+};
+
+struct Labelled {
+  CornerEvent event;
+  int track;  // -1: noise
+};
+
+// Corner events of the tracks, each jittered by up to ±1 px, with uniform noise events, in time order.
+std::vector<Labelled> synthesise(const std::vector<Track>& tracks, SensorGeometry g, double noise_hz, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0), unit(0.0, 1.0);
+  std::vector<Labelled> out;
+  const auto put = [&](double t, double x, double y, int track) {
+    const long xi = std::lround(x), yi = std::lround(y);
+    if (xi < 0 || yi < 0 || xi >= g.width || yi >= g.height) return;
+    out.push_back({{make_event(static_cast<std::int64_t>(t * 1e6), static_cast<std::uint16_t>(xi), static_cast<std::uint16_t>(yi), 1), 0, true}, track});
+  };
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const Track& tr = tracks[k];
+    for (double t = tr.start_s; t < tr.end_s; t += 1.0 / tr.rate_hz) {
+      const double dt = t - tr.start_s;
+      put(t, tr.x0 + tr.vx * dt + jitter(rng), tr.y0 + tr.vy * dt + jitter(rng), static_cast<int>(k));
+    }
+  }
+  const double end = std::max_element(tracks.begin(), tracks.end(), [](auto& a, auto& b) { return a.end_s < b.end_s; })->end_s;
+  for (double t = 0; t < end; t += 1.0 / noise_hz) put(t, unit(rng) * g.width, unit(rng) * g.height, -1);
+  std::stable_sort(out.begin(), out.end(), [](auto& a, auto& b) { return a.event.event.t < b.event.event.t; });
+  return out;
+}
+
+std::vector<CornerEvent> events_of(const std::vector<Labelled>& l) {
+  std::vector<CornerEvent> e;
+  for (const auto& x : l) e.push_back(x.event);
+  return e;
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(CornerTracker, VelocitiesOfJitteredTracksAmongNoiseAreWithinThreePercent) {
+  const SensorGeometry g{304, 240};
+  const std::vector<Track> tracks = {{20, 30, 120, -45, 0, 1.5, 150}, {250, 200, -60, -25, 0, 1.5, 100},
+                                     {150, 40, 0, 35, 0.2, 1.5, 80}, {60, 180, 200, 10, 0.3, 1.0, 300}};
+  const auto labelled = synthesise(tracks, g, 200, 1);
+  CornerTracker tracker(g, TrackerParameters{});
+  std::vector<FlowEvent> flow;
+  tracker.process(events_of(labelled), flow);
+  // Flow events are a subsequence of the input's corner events: walk both to label them.
+  std::map<int, std::vector<double>> errors;
+  std::size_t f = 0;
+  for (const auto& l : labelled) {
+    if (f == flow.size()) break;
+    if (!(flow[f].event == l.event.event)) continue;
+    if (l.track >= 0 && flow[f].cluster_events == 50) {  // a full FIFO
+      const Track& tr = tracks[static_cast<std::size_t>(l.track)];
+      errors[l.track].push_back(std::hypot(flow[f].vx - tr.vx, flow[f].vy - tr.vy) / std::hypot(tr.vx, tr.vy));
+    }
+    ++f;
+  }
+  EXPECT_EQ(f, flow.size());
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    ASSERT_GT(errors[static_cast<int>(k)].size(), 20u) << k;
+    EXPECT_LT(median(errors[static_cast<int>(k)]), 0.03) << "track " << k;
+  }
+  EXPECT_EQ(tracker.statistics().corner_events, labelled.size());
+}
+
+TEST(CornerTracker, CrossingTracksStayInTheirOwnClusters) {
+  // An X: one track crosses the other's path 150 ms after it passed the crossing point.
+  const SensorGeometry g{200, 200};
+  const std::vector<Track> tracks = {{20, 100, 100, 0, 0, 1.6, 120}, {100, 20, 0, 100, 0.15, 1.75, 120}};
+  const auto labelled = synthesise(tracks, g, 1e-3, 2);
+  CornerTracker tracker(g, TrackerParameters{});
+  std::vector<FlowEvent> flow;
+  tracker.process(events_of(labelled), flow);
+  std::map<std::uint32_t, std::map<int, int>> members;  // cluster → track → flow events
+  std::size_t f = 0;
+  for (const auto& l : labelled)
+    if (f < flow.size() && flow[f].event == l.event.event) ++members[flow[f++].cluster][l.track];
+  int mixed = 0, total = 0;
+  for (const auto& [cluster, by_track] : members) {
+    int most = 0, all = 0;
+    for (const auto& [track, n] : by_track) most = std::max(most, n), all += n;
+    mixed += all - most;
+    total += all;
+  }
+  EXPECT_GT(total, 300);
+  EXPECT_LE(mixed, total / 100) << "flow events in a cluster of the other track";
+}
+
+TEST(CornerTracker, ClustersExpireAfterRefreshSeconds) {
+  const SensorGeometry g{64, 64};
+  CornerTracker tracker(g, TrackerParameters{});
+  std::vector<FlowEvent> flow;
+  const std::vector<CornerEvent> first = {{make_event(1000, 10, 10, 1), 0, true}, {make_event(2000, 40, 40, 1), 0, true}};
+  tracker.process(first, flow);
+  EXPECT_EQ(tracker.active_count(), 2u);
+  tracker.advance_to(1000 + 1000000);  // exactly t_refresh after the first: not yet idle for longer
+  EXPECT_EQ(tracker.active_count(), 2u);
+  tracker.advance_to(1000 + 1000001);
+  ASSERT_EQ(tracker.active_count(), 1u);
+  EXPECT_EQ(tracker.active_clusters()[0].x, 40);
+  // An event where the expired cluster was starts a new one.
+  tracker.process(std::vector<CornerEvent>{{make_event(1001002, 10, 11, 1), 0, true}}, flow);
+  EXPECT_EQ(tracker.statistics().clusters_created, 3u);
+  EXPECT_EQ(tracker.statistics().clusters_expired, 1u);
+  EXPECT_THROW(tracker.advance_to(5), std::invalid_argument);
+}
+
+TEST(CornerTracker, JoinsByTheMostRecentEventOrTheCentroid) {
+  const SensorGeometry g{64, 64};
+  const std::vector<CornerEvent> walk = {{make_event(0, 10, 10, 1), 0, true}, {make_event(1000, 12, 10, 1), 0, true},
+                                         {make_event(2000, 14, 10, 1), 0, true}, {make_event(3000, 17, 10, 1), 0, true}};
+  std::vector<FlowEvent> flow;
+  CornerTracker recent(g, TrackerParameters{});
+  recent.process(walk, flow);
+  EXPECT_EQ(recent.statistics().clusters_created, 1u);  // 3 px from the most recent event
+  CornerTracker centroid(g, TrackerParameters{.to_centroid = true});
+  centroid.process(walk, flow);
+  EXPECT_EQ(centroid.statistics().clusters_created, 2u);  // 5 px from the centroid (12, 10): not < D
+}
+
+TEST(CornerTracker, InformativeClustersGiveFlowAndNonCornersAreSkipped) {
+  const SensorGeometry g{64, 64};
+  std::vector<CornerEvent> in;
+  for (int i = 0; i < 20; ++i) {
+    in.push_back({make_event(i * 10000, static_cast<std::uint16_t>(10 + i / 4), 20, 1), 0, true});
+    in.push_back({make_event(i * 10000 + 1, 50, 50, 0), 0, false});
+  }
+  CornerTracker tracker(g, TrackerParameters{});
+  std::vector<FlowEvent> flow;
+  tracker.process(in, flow);
+  EXPECT_EQ(flow.size(), 20u - 14u);  // from the 15th event on
+  for (const FlowEvent& f : flow) {
+    EXPECT_TRUE(std::isfinite(f.vx) && std::isfinite(f.vy));
+    EXPECT_GE(f.cluster_events, 15u);
+  }
+  EXPECT_EQ(tracker.statistics().corner_events, 20u);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.informative_events = 60}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.max_distance_px = -1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace imd
