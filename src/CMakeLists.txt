@@ -56,7 +56,9 @@ add_library(imd_tracking STATIC
   tracking/line_fit.cpp)
 target_link_libraries(imd_tracking PUBLIC imd_events Eigen3::Eigen)
 
-add_library(imd_eval STATIC eval/corner_quality.cpp)
+add_library(imd_eval STATIC
+  eval/corner_quality.cpp
+  eval/flow_quality.cpp)
 target_link_libraries(imd_eval PUBLIC imd_events)
 
 add_executable(imd
@@ -70,5 +72,7 @@ add_executable(imd
   cli/progress.cpp
   cli/read_options.cpp
   cli/render_command.cpp
-  cli/simulate_command.cpp)
-target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cli/simulate_command.cpp
+  cli/track_command.cpp
+  cli/tracker_options.cpp)
+target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,5 +12,6 @@ void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_corners_command(CLI::App& app);
 void add_corner_quality_command(CLI::App& app);
+void add_track_command(CLI::App& app);
 
 }  // namespace imd::cli

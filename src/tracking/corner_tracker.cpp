@@ -16,10 +16,13 @@ void TrackerParameters::validate() const {
   require(refresh_s > 0 && std::isfinite(refresh_s), "t_refresh must be a positive number of seconds");
   require(informative_events >= 2 && informative_events <= fifo_events, "m must be within 2..S");
   require(time_scale_px_per_s > 0 && std::isfinite(time_scale_px_per_s), "the time scale must be positive");
+  require(max_span_s >= 0 && std::isfinite(max_span_s), "the FIFO time span must be 0 (none) or positive seconds");
+  require(join_window_s >= 0 && std::isfinite(join_window_s), "the join window must be 0 (none) or positive seconds");
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
-    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px) {
+    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px),
+      join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)) {
   parameters.validate();
   if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   columns_ = static_cast<int>(std::ceil(geometry.width / cell_size_)) + 1;
@@ -33,7 +36,7 @@ std::size_t CornerTracker::cell_of(double x, double y) const {
   return static_cast<std::size_t>(cy) * columns_ + cx;
 }
 
-std::uint32_t CornerTracker::nearest(double x, double y) const {
+std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
   // Cells are D wide, so every cluster nearer than D sits in the 3 x 3 cells around (x, y).
   const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_);
   const double limit = parameters_.max_distance_px * parameters_.max_distance_px;
@@ -43,6 +46,7 @@ std::uint32_t CornerTracker::nearest(double x, double y) const {
     for (int gx = std::max(0, cx - 1); gx <= std::min(columns_ - 1, cx + 1); ++gx)
       for (const std::uint32_t s : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
         const Cluster& c = slots_[s].state;
+        if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
         const double d2 = (c.x - x) * (c.x - x) + (c.y - y) * (c.y - y);
         // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
         if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < slots_[best].state.id)) {
@@ -130,7 +134,8 @@ void CornerTracker::append(std::uint32_t s, const Event& e) {
   const int capacity = parameters_.fifo_events;
   Event* ring = fifo_.data() + static_cast<std::size_t>(s) * capacity;
   const double x = e.x, y = e.y;
-  if (c.events == capacity) {  // the oldest leaves
+  // The oldest leave: one when the FIFO is full, and all older than the time span allows.
+  while (c.events > 0 && (c.events == capacity || (max_span_us_ > 0 && e.t - ring[slot.head].t > max_span_us_))) {
     const Event& old = ring[slot.head];
     slot.fit.remove(old.x, old.y, old.t);
     slot.sum_x -= old.x;
@@ -175,7 +180,7 @@ void CornerTracker::process(std::span<const CornerEvent> events, std::vector<Flo
     if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("tracking: corner event outside the sensor");
     advance_to(e.t);
     ++statistics_.corner_events;
-    std::uint32_t s = nearest(e.x, e.y);
+    std::uint32_t s = nearest(e.x, e.y, e.t);
     if (s == kNone) s = create(e.t);
     append(s, e);
     statistics_.active_sum += static_cast<double>(active_);

@@ -62,7 +62,7 @@ class CornerTracker {
     std::uint32_t older = kNone, newer = kNone;
   };
 
-  std::uint32_t nearest(double x, double y) const;
+  std::uint32_t nearest(double x, double y, std::int64_t t) const;
   std::uint32_t create(std::int64_t t);
   void expire(std::uint32_t slot);
   void append(std::uint32_t slot, const Event& e);
@@ -74,6 +74,7 @@ class CornerTracker {
   SensorGeometry geometry_;
   TrackerParameters parameters_;
   double cell_size_;
+  std::int64_t join_window_us_, max_span_us_;
   int columns_, rows_;
   std::vector<std::vector<std::uint32_t>> grid_;
   std::vector<Slot> slots_;

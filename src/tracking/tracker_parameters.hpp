@@ -11,6 +11,13 @@ struct TrackerParameters {
   double refresh_s = 1.0;       // t_refresh: clusters not updated for this long are deleted
   int informative_events = 15;  // m: a cluster gives velocities from this many events
   bool to_centroid = false;     // distance to the cluster's centroid, not its most recent event
+  // A cluster idle longer than this takes no new events (it still lives until t_refresh). 0: no
+  // limit, the paper's rule. In scenes rich in corners moving alike, a corner trailing another
+  // along the same path otherwise joins the first one's idle cluster and the fit spans both.
+  double join_window_s = 0;
+  // Events older than this relative to a cluster's newest leave its FIFO early (0: only the
+  // count S limits it, the paper's rule), so that a fit never spans a change of velocity.
+  double max_span_s = 0;
   // The line is fitted in (x, y, time_scale·t). Timestamps are exact and positions jitter, so
   // time should dominate the fit: at 1e4 px/s, 10 ms of events spread as far as 100 px do.
   double time_scale_px_per_s = 1e4;
