@@ -97,7 +97,8 @@ CpuAvx512Detector::CpuAvx512Detector(SensorGeometry geometry, const HarrisParame
   stride_ = geometry.width + 2 * static_cast<std::size_t>(l);
   plane_ = stride_ * (geometry.height + 2 * static_cast<std::size_t>(l));
   // Never-fired pixels and the margin start as old as a clamped pixel: never fresh.
-  stamps_.assign(plane_ * planes, 0u - 2 * refresh_period);
+  // (16 words of slack: a row load spans 16 lanes, the window's and the masked-off rest.)
+  stamps_.assign(plane_ * planes + 16, 0u - 2 * refresh_period);
   thresholds_.assign(stamps_.size(), 0);
   sequence_numbers_.assign(static_cast<std::size_t>(geometry.width) * geometry.height * planes, 0);
   scratch_.reserve(static_cast<std::size_t>(side * side));
