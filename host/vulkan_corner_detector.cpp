@@ -16,11 +16,9 @@ void check(VkResult r, const char* what) {
 }
 
 constexpr std::uint32_t kWorkgroup = 64;
-constexpr std::uint32_t kMaxWindowEvents = 128;  // MAX_Q in the shader
-constexpr std::uint32_t kMaxWindowSide = 31;     // MAX_SIDE
 
 struct PushConstants {
-  std::uint32_t width, height, radius, window_events, sobel_size, response_side, split_polarity, weights_offset;
+  std::uint32_t width, height, split_polarity, weights_offset;
   std::int32_t k_numerator, k_denominator;
 };
 
@@ -40,9 +38,6 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   if (batch_size == 0 || batch_size > std::size_t{65535} * kWorkgroup)
     throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
-  if (static_cast<std::uint32_t>(parameters.window_events) > kMaxWindowEvents ||
-      static_cast<std::uint32_t>(parameters.window_side()) > kMaxWindowSide)
-    throw std::invalid_argument("the Vulkan backend supports q <= 128 and l <= 15");
   const VkDevice device = context.device();
   const std::size_t planes = parameters.split_polarity ? 2 : 1;
   const std::size_t pixels = static_cast<std::size_t>(geometry.width) * geometry.height * planes;
@@ -85,8 +80,11 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   pipeline_layout_info.pPushConstantRanges = &push;
   check(vkCreatePipelineLayout(device, &pipeline_layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
   for (std::int32_t pass = 0; pass < 2; ++pass) {
-    VkSpecializationMapEntry entry{0, 0, sizeof(std::int32_t)};
-    VkSpecializationInfo specialization{1, &entry, sizeof pass, &pass};
+    // PASS, RADIUS, SOBEL, Q: the shader's loops get constant trip counts.
+    const std::array<std::int32_t, 4> constants{pass, parameters.radius, parameters.sobel_size, parameters.window_events};
+    std::array<VkSpecializationMapEntry, 4> entries{};
+    for (std::uint32_t k = 0; k < entries.size(); ++k) entries[k] = {k, k * 4, 4};
+    VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof constants, constants.data()};
     VkComputePipelineCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -168,10 +166,6 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   check(vkResetCommandPool(device, command_pool_, 0), "vkResetCommandPool");
   const PushConstants constants{geometry.width,
                                 geometry.height,
-                                static_cast<std::uint32_t>(parameters.radius),
-                                static_cast<std::uint32_t>(parameters.window_events),
-                                static_cast<std::uint32_t>(parameters.sobel_size),
-                                static_cast<std::uint32_t>(parameters.response_side()),
                                 parameters.split_polarity ? 1u : 0u,
                                 weights_offset,
                                 static_cast<std::int32_t>(tables_.k_numerator),

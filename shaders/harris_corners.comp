@@ -5,12 +5,20 @@
 //   pass 0: the surface takes the batch's last event at each pixel (the host marks them);
 //   pass 1: each event rebuilds its window as of itself, walking back from the surface through
 //           `previous` (the sequence number of the previous event at the same pixel, which the
-//           host computes in its pass over the batch), takes the q newest pixels as the patch and
-//           computes the exact integer Harris score, as corners/harris_score.cpp does.
+//           host computes in its pass over the batch), finds the q-th newest pixel by bisection
+//           on counts, and computes the exact integer Harris score with the separable Sobel
+//           kernels, as corners/harris_score.cpp specifies.
+// The window size, Sobel size and q are specialisation constants, so every loop has a constant
+// trip count and the window lives in registers once the compiler unrolls it.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const int PASS = 0;
+layout(constant_id = 1) const int RADIUS = 5;
+layout(constant_id = 2) const int SOBEL = 5;
+layout(constant_id = 3) const uint Q = 36u;
+const int SIDE = 2 * RADIUS + 1;
+const int RESPONSE = SIDE + 1 - SOBEL;
 
 // What changes from batch to batch lives in a buffer, so that command buffers are recorded once.
 layout(std430, set = 0, binding = 5) readonly buffer Batch {
@@ -21,10 +29,6 @@ layout(std430, set = 0, binding = 5) readonly buffer Batch {
 layout(push_constant) uniform Parameters {
   uint width;
   uint height;
-  uint radius;              // l
-  uint window_events;       // q
-  uint sobel_size;          // n
-  uint response_side;       // 2l + 2 - n
   uint split_polarity;      // 1: one surface plane per polarity
   uint weights_offset;      // into `tables`, after kernel_x and kernel_y
   int k_numerator;
@@ -36,11 +40,11 @@ layout(std430, set = 0, binding = 0) readonly buffer Events { uvec2 events[]; };
 layout(std430, set = 0, binding = 1) buffer Surface { uint64_t surface[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Previous { uint64_t previous[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Scores { int64_t scores[]; };
-// kernel_x (n²), kernel_y (n²), weights (m²).
+// kernel_x (n²), kernel_y (n²), weights (m²): kernel_x[0][b] is the derivative row d[b],
+// kernel_y[0][b] the smoothing row s[b], and kernel_x[a][b] = s[a]·d[b].
 layout(std430, set = 0, binding = 4) readonly buffer Tables { int tables[]; };
 
-const uint MAX_Q = 128u;
-const uint MAX_SIDE = 31u;
+const uint NEVER = 0xFFFFFFFFu;  // the age of a pixel that has not fired (or lies off the sensor)
 
 uint plane_offset(uint p) { return params.split_polarity != 0u ? p * params.width * params.height : 0u; }
 
@@ -62,58 +66,90 @@ void main() {
     if ((e.y & 2u) != 0u) surface[plane + y * params.width + x] = sequence;
     return;
   }
-  const int l = int(params.radius), side = 2 * l + 1;
-  // The q largest sequence numbers of the window: a sorted list, largest first.
-  uint64_t top[MAX_Q];
-  uint kept = 0u;
-  const uint q = params.window_events;
-  for (int dy = -l; dy <= l; ++dy)
-    for (int dx = -l; dx <= l; ++dx) {
-      const int px = int(x) + dx, py = int(y) + dy;
-      if (px < 0 || py < 0 || px >= int(params.width) || py >= int(params.height)) continue;
-      const uint64_t s = as_of(plane + uint(py) * params.width + uint(px), sequence);
-      if (s == 0ul) continue;
-      if (kept == q && s <= top[q - 1u]) continue;
-      uint k = kept < q ? kept++ : q - 1u;
-      while (k > 0u && top[k - 1u] < s) {
-        top[k] = top[k - 1u];
-        --k;
-      }
-      top[k] = s;
-    }
-  const uint64_t newest_kept = kept == 0u ? ~0ul : top[kept - 1u];
-  // The patch as one bit mask per row: pixel (row, col) is in it iff its event is among the q newest.
-  uint rows[MAX_SIDE];
-  for (int r = 0; r < side; ++r) {
-    uint bits = 0u;
-    const int py = int(y) + r - l;
-    if (py >= 0 && py < int(params.height))
-      for (int c = 0; c < side; ++c) {
-        const int px = int(x) + c - l;
-        if (px < 0 || px >= int(params.width)) continue;
+  // Ages (events since the pixel fired, as of this event), saturated below NEVER: only their
+  // order matters, and a window whose q-th newest is 2^32 events old has none newer anyway.
+  uint ages[SIDE * SIDE];
+  uint fired = 0u;
+  for (int r = 0; r < SIDE; ++r)
+    for (int c = 0; c < SIDE; ++c) {
+      const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
+      uint age = NEVER;
+      if (px >= 0 && py >= 0 && px < int(params.width) && py < int(params.height)) {
         const uint64_t s = as_of(plane + uint(py) * params.width + uint(px), sequence);
-        if (s != 0ul && s >= newest_kept) bits |= 1u << c;
+        if (s != 0ul) age = uint(min(sequence - s, uint64_t(NEVER - 1u)));
       }
+      ages[r * SIDE + c] = age;
+      fired += age != NEVER ? 1u : 0u;
+    }
+  // The patch: the q newest (smallest ages); every fired pixel when at most q have fired.
+  // Bisection for the smallest limit within which q pixels lie: first on the bit length of the
+  // ages, then within that power-of-two range.
+  uint limit = NEVER - 1u;
+  if (fired > Q) {
+    uint low = 0u, high = 32u;  // count(age < 2^low) < q <= count(age < 2^high), as bit lengths
+    while (high - low > 1u) {
+      const uint middle = (low + high) / 2u;
+      const uint bound = (1u << middle) - 1u;  // ages below 2^middle
+      uint n = 0u;
+      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= bound ? 1u : 0u;
+      if (n >= Q) high = middle;
+      else low = middle;
+    }
+    // The q-th smallest age lies in [2^low, 2^high) (or is 0 when low is 0).
+    uint below = low == 0u ? 0u : (1u << low) - 1u, enough = high == 32u ? NEVER - 1u : (1u << high) - 1u;
+    if (low == 0u) {
+      uint n = 0u;
+      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] == 0u ? 1u : 0u;
+      if (n >= Q) enough = 0u;
+    }
+    while (enough - below > 1u) {  // count(age <= below) < q <= count(age <= enough)
+      const uint middle = below + (enough - below) / 2u;
+      uint n = 0u;
+      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= middle ? 1u : 0u;
+      if (n >= Q) enough = middle;
+      else below = middle;
+    }
+    limit = enough;
+  }
+  // The patch as one bit mask per row.
+  uint rows[SIDE];
+  for (int r = 0; r < SIDE; ++r) {
+    uint bits = 0u;
+    for (int c = 0; c < SIDE; ++c) bits |= ages[r * SIDE + c] <= limit ? (1u << c) : 0u;
     rows[r] = bits;
   }
-  const int n = int(params.sobel_size), m = int(params.response_side);
-  int64_t xx = 0l, xy = 0l, yy = 0l;
-  for (int r = 0; r < m; ++r)
-    for (int c = 0; c < m; ++c) {
-      int gx = 0, gy = 0;
-      for (int a = 0; a < n; ++a) {
-        const uint row = rows[r + a] >> c;
-        for (int b = 0; b < n; ++b)
-          if ((row & (1u << b)) != 0u) {
-            gx += tables[a * n + b];
-            gy += tables[n * n + a * n + b];
-          }
-      }
-      const int64_t weight = int64_t(tables[params.weights_offset + uint(r * m + c)]);
-      xx += weight * int64_t(gx * gx);
-      xy += weight * int64_t(gx * gy);
-      yy += weight * int64_t(gy * gy);
+  // Separable Sobel: per column c of the response, the rows' horizontal smoothing and derivative
+  // sums, then vertical sums; weighted squares accumulate exactly in 32 bits (|g| <= 96, and
+  // the weights sum to about 1024).
+  int smoothing[SOBEL], derivative[SOBEL];
+  for (int b = 0; b < SOBEL; ++b) {
+    derivative[b] = tables[b];
+    smoothing[b] = tables[SOBEL * SOBEL + b];
+  }
+  int xx = 0, xy = 0, yy = 0;
+  for (int c = 0; c < RESPONSE; ++c) {
+    int s[SIDE], d[SIDE];
+    for (int r = 0; r < SIDE; ++r) {
+      s[r] = 0;
+      d[r] = 0;
+      for (int b = 0; b < SOBEL; ++b)
+        if (((rows[r] >> uint(c + b)) & 1u) != 0u) {
+          s[r] += smoothing[b];
+          d[r] += derivative[b];
+        }
     }
-  const int64_t det = xx * yy - xy * xy, trace = xx + yy;
+    for (int r = 0; r < RESPONSE; ++r) {
+      int gx = 0, gy = 0;
+      for (int a = 0; a < SOBEL; ++a) {
+        gx += smoothing[a] * d[r + a];
+        gy += derivative[a] * s[r + a];
+      }
+      const int w = tables[params.weights_offset + uint(r * RESPONSE + c)];
+      xx += w * gx * gx;
+      xy += w * gx * gy;
+      yy += w * gy * gy;
+    }
+  }
+  const int64_t det = int64_t(xx) * int64_t(yy) - int64_t(xy) * int64_t(xy), trace = int64_t(xx) + int64_t(yy);
   scores[i] = int64_t(params.k_denominator) * det - int64_t(params.k_numerator) * trace * trace;
 }

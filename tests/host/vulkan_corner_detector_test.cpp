@@ -82,7 +82,8 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
     auto reader = open_event_reader(test::data_file(std::string("uzh_event_camera_dataset/") + slice + "/events.txt"));
     const EventBuffer events = test::read_all(*reader);
     const SensorGeometry g = reader->info().geometry;
-    for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.split_polarity = true}}) {
+    for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.split_polarity = true},
+                                      HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
       const auto want = reference(g, p, events);
       for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}}) {
         VulkanCornerDetector d(context, g, p, batch);
@@ -113,7 +114,8 @@ TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
   IMD_REQUIRE_VULKAN();
   VulkanContext context;
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 0), std::invalid_argument);
-  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.radius = 8, .window_events = 200}), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, std::size_t{65535} * 64 + 1), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.window_events = 200}), std::invalid_argument);  // q > (2l+1)²
 }
 
 }  // namespace
