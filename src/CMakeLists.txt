@@ -56,6 +56,24 @@ add_library(imd_tracking STATIC
   tracking/line_fit.cpp)
 target_link_libraries(imd_tracking PUBLIC imd_events Eigen3::Eigen)
 
+add_library(imd_egomotion STATIC
+  egomotion/adaptive_window_estimator.cpp
+  egomotion/egomotion_model.cpp
+  egomotion/flow_statistics.cpp
+  egomotion/svr_regressor.cpp
+  egomotion/velocity_source.cpp)
+target_include_directories(imd_egomotion PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE svm Threads::Threads)
+
+add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
+target_link_libraries(imd_classify PUBLIC imd_egomotion)
+
+add_library(imd_pipeline STATIC
+  pipeline/recording_velocities.cpp
+  pipeline/training_samples.cpp
+  pipeline/velocity_schedule.cpp)
+target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_egomotion imd_classify)
+
 add_library(imd_eval STATIC
   eval/corner_quality.cpp
   eval/flow_quality.cpp)
@@ -66,6 +84,7 @@ add_executable(imd
   cli/convert_command.cpp
   cli/corner_quality_command.cpp
   cli/corners_command.cpp
+  cli/detect_command.cpp
   cli/devices_command.cpp
   cli/harris_options.cpp
   cli/info_command.cpp
@@ -74,5 +93,6 @@ add_executable(imd
   cli/render_command.cpp
   cli/simulate_command.cpp
   cli/track_command.cpp
+  cli/train_command.cpp
   cli/tracker_options.cpp)
-target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

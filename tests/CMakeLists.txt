@@ -2,9 +2,12 @@ include(GoogleTest)
 
 add_executable(imd_tests
   test_support.cpp
+  classify/mahalanobis_classifier_test.cpp
   corners/cpu_avx512_detector_test.cpp
   corners/cpu_fast_detector_test.cpp
   corners/cpu_reference_detector_test.cpp
+  egomotion/adaptive_window_estimator_test.cpp
+  egomotion/egomotion_model_test.cpp
   eval/corner_quality_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp
@@ -15,6 +18,7 @@ add_executable(imd_tests
   io/proprioception_logs_test.cpp
   io/text_format_test.cpp
   io/yarp_log_test.cpp
+  pipeline/velocity_schedule_test.cpp
   sim/event_generator_test.cpp
   sim/head_kinematics_test.cpp
   sim/simulator_test.cpp
@@ -30,6 +34,6 @@ target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")
 add_dependencies(imd_tests imd)
-target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_eval imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
+target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
   PkgConfig::LZ4 PkgConfig::ZSTD nlohmann_json::nlohmann_json)
 gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

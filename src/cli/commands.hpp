@@ -13,5 +13,7 @@ void add_render_command(CLI::App& app);
 void add_corners_command(CLI::App& app);
 void add_corner_quality_command(CLI::App& app);
 void add_track_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_detect_command(CLI::App& app);
 
 }  // namespace imd::cli

@@ -20,7 +20,7 @@ void add_harris_options(CLI::App& sub, HarrisArgs& a) {
   sub.add_option("--sobel", a.parameters.sobel_size, "Sobel size n: 3 or 5");
   sub.add_option("--sigma", a.parameters.sigma, "Gaussian weights' sigma")->check(CLI::PositiveNumber);
   sub.add_option("--k", a.parameters.k, "Harris k")->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--threshold", a.parameters.threshold, "corner threshold on the normalised score");
+  sub.add_option("--corner-threshold", a.parameters.threshold, "Harris score above which an event is a corner (normalised units)");
   sub.add_flag("--split-polarity", a.parameters.split_polarity, "one surface per polarity");
 }
 

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   imd::cli::add_corners_command(app);
   imd::cli::add_corner_quality_command(app);
   imd::cli::add_track_command(app);
+  imd::cli::add_train_command(app);
+  imd::cli::add_detect_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,7 +8,9 @@
 //   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s),
 //                 3 corner score (int64, the exact Harris score),
 //                 4 flow event (32 bytes: the 16-byte event, vx, vy float32 px/s, cluster id,
-//                   cluster size uint32): a flow file carries its events itself
+//                   cluster size uint32): a flow file carries its events itself,
+//                 5 labelled event (40 bytes: the flow event, Mahalanobis distance float32,
+//                   independent uint32 0/1)
 //   16      8     element count
 //   24      ...   elements
 
@@ -20,6 +22,7 @@
 
 #include "events/flow_event.hpp"
 #include "events/ground_truth.hpp"
+#include "events/labelled_event.hpp"
 #include "io/atomic_output.hpp"
 #include "io/binary_input.hpp"
 #include "io/format_error.hpp"
@@ -52,6 +55,12 @@ template <>
 struct ArrayKind<FlowEvent> {
   static constexpr std::uint32_t code = 4;
   static constexpr const char* name = "flow events";
+};
+
+template <>
+struct ArrayKind<LabelledEvent> {
+  static constexpr std::uint32_t code = 5;
+  static constexpr const char* name = "labelled events";
 };
 
 template <typename T>

@@ -1,0 +1,105 @@
+// imd train REC... --out MODEL: the ego-motion model from recordings of a static scene.
+
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/harris_options.hpp"
+#include "cli/progress.hpp"
+#include "cli/tracker_options.hpp"
+#include "egomotion/egomotion_model.hpp"
+#include "io/event_files.hpp"
+#include "pipeline/recording_velocities.hpp"
+#include "pipeline/training_samples.hpp"
+
+namespace imd::cli {
+
+namespace {
+
+struct TrainArgs {
+  std::vector<std::string> recordings;
+  std::string out, velocity = "auto";
+  HarrisArgs harris;
+  TrackerParameters tracker;
+  AdaptiveWindowParameters estimator;
+  TrainingOptions training;
+  int min_clusters = 5;
+  bool json = false, quiet = false;
+};
+
+void run_train(const TrainArgs& a) {
+  a.training.validate();
+  TrainingRunOptions run{a.harris.resolved(), a.tracker, a.min_clusters};
+  std::vector<TrainingSample> samples;
+  nlohmann::json per_recording = nlohmann::json::array();
+  std::string source;
+  for (const std::string& rec : a.recordings) {
+    const RecordingPaths paths{rec};
+    const RecordingVelocities v = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
+    if (!source.empty() && v.source != source)
+      throw std::runtime_error(rec + ": velocities from " + v.source + ", the other recordings' from " + source);
+    source = v.source;
+    auto events = open_event_reader(paths.events());
+    Progress progress("train: " + rec, a.quiet || a.json);
+    TrainingRunSummary summary;
+    std::vector<TrainingSample> s = collect_training_samples(*events, v.samples, run, summary,
+                                                             [&](std::uint64_t n, double f) { progress.update(n, f); });
+    progress.finish();
+    if (!s.empty() && !samples.empty() && s.front().velocity.size() != samples.front().velocity.size())
+      throw std::runtime_error(rec + ": " + std::to_string(s.front().velocity.size()) + " velocity values per sample, the others " +
+                               std::to_string(samples.front().velocity.size()));
+    samples.insert(samples.end(), s.begin(), s.end());
+    per_recording.push_back({{"recording", rec},
+                             {"events", summary.events},
+                             {"corner_events", summary.corner_events},
+                             {"velocity_samples", summary.velocity_samples},
+                             {"training_samples", summary.training_samples}});
+  }
+  const Stopwatch fit;
+  EgoMotionModel model = EgoMotionModel::train(samples, a.training);
+  const double fit_s = fit.seconds();
+  model.save(a.out);
+  nlohmann::json j = model.report();
+  j["velocity_source"] = source;
+  j["recordings"] = per_recording;
+  j["out"] = a.out;
+  j["training_seconds"] = fit_s;
+  if (a.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else if (!a.quiet) {
+    std::fprintf(stderr, "imd train: %zu samples (%s) → %s in %.1f s\n", samples.size(), source.c_str(), a.out.c_str(), fit_s);
+    for (const auto& t : j["targets"])
+      std::fprintf(stderr, "  %-7s C %-6g gamma %-6g nu %-5g cross-validation RMSE %.3g\n", t["name"].get<std::string>().c_str(),
+                   t["c"].get<double>(), t["gamma"].get<double>(), t["nu"].get<double>(), t["cv_rmse"].get<double>());
+  }
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* sub = app.add_subcommand("train", "learn the ego-motion model (five nu-SVR regressors) from recordings of a static scene");
+  sub->add_option("REC", args->recordings, "recording folders: events plus joints.txt (encoders) or imu.txt (gyro)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--out", args->out, "the model folder to write")->required();
+  sub->add_option("--velocity", args->velocity, "velocity source: auto (encoders if present), encoders or gyro")
+      ->check(CLI::IsMember({"auto", "encoders", "gyro"}));
+  sub->add_option("--cv", args->training.folds, "cross-validation folds");
+  sub->add_option("--c-grid", args->training.c_grid, "values of C to try");
+  sub->add_option("--gamma-grid", args->training.gamma_grid, "values of gamma to try (inputs scaled to [-1, 1])");
+  sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try");
+  sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
+  sub->add_option("--min-clusters", args->min_clusters, "n: informative clusters a sample needs");
+  sub->add_option("--window", args->estimator.max_window, "velocity estimator's longest window, samples");
+  sub->add_option("--noise-bound", args->estimator.noise_bound, "velocity estimator's noise bound, degrees");
+  add_tracker_options(*sub, args->tracker);
+  add_harris_options(*sub, args->harris);
+  sub->add_flag("--json", args->json, "print the model's report as JSON");
+  sub->add_flag("--quiet", args->quiet, "no progress display");
+  sub->callback([args] { run_train(*args); });
+}
+
+}  // namespace imd::cli

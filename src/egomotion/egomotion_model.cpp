@@ -1,0 +1,259 @@
+#include "egomotion/egomotion_model.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "version.hpp"
+
+namespace imd {
+
+namespace fs = std::filesystem;
+
+void TrainingOptions::validate() const {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("impossible training option: " + what);
+  };
+  require(folds >= 2 && folds <= 50, "cross-validation folds must be within 2..50");
+  require(!c_grid.empty() && !gamma_grid.empty() && !nu_grid.empty(), "every hyper-parameter grid needs a value");
+  for (const double c : c_grid) require(c > 0, "C must be positive");
+  for (const double g : gamma_grid) require(g > 0, "gamma must be positive");
+  for (const double n : nu_grid) require(n > 0 && n <= 1, "nu must be within (0, 1]");
+  require(max_samples >= 10, "at least 10 samples must be kept");
+  require(variance_floor > 0, "the variance floor must be positive");
+}
+
+std::array<double, 5> EgoMotionModel::targets_of(const FlowStatistics& s, double variance_floor) {
+  const auto l = covariance_to_cholesky(s.s_vx, s.s_vxvy, s.s_vy, variance_floor);
+  return {s.mu_vx, s.mu_vy, l[0], l[1], l[2]};
+}
+
+std::vector<double> EgoMotionModel::scale_input(const std::vector<double>& v) const {
+  if (v.size() != input_min_.size())
+    throw std::invalid_argument("ego-motion model: " + std::to_string(v.size()) + " velocity values, the model takes " +
+                                std::to_string(input_min_.size()));
+  std::vector<double> x(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    // svm-scale's rule: a constant feature is left out (zero).
+    const double span = input_max_[i] - input_min_[i];
+    x[i] = span > 0 ? -1 + 2 * (v[i] - input_min_[i]) / span : 0;
+  }
+  return x;
+}
+
+namespace {
+
+struct Choice {
+  SvrHyperParameters h;
+  double cv_mse = INFINITY;  // scaled units
+};
+
+// k-fold cross-validation of one regressor over the grid; folds are i mod k.
+Choice cross_validate(const std::vector<std::vector<double>>& x, const std::vector<double>& y, const TrainingOptions& o) {
+  Choice best;
+  for (const double c : o.c_grid)
+    for (const double g : o.gamma_grid)
+      for (const double nu : o.nu_grid) {
+        const SvrHyperParameters h{c, g, nu};
+        double se = 0;
+        for (int f = 0; f < o.folds; ++f) {
+          std::vector<std::vector<double>> tx;
+          std::vector<double> ty;
+          for (std::size_t i = 0; i < x.size(); ++i)
+            if (static_cast<int>(i % static_cast<std::size_t>(o.folds)) != f) {
+              tx.push_back(x[i]);
+              ty.push_back(y[i]);
+            }
+          const SvrRegressor r = SvrRegressor::train(tx, ty, h);
+          for (std::size_t i = static_cast<std::size_t>(f); i < x.size(); i += static_cast<std::size_t>(o.folds)) {
+            const double e = r.predict(x[i]) - y[i];
+            se += e * e;
+          }
+        }
+        const double mse = se / static_cast<double>(x.size());
+        if (mse < best.cv_mse) best = {h, mse};
+      }
+  return best;
+}
+
+}  // namespace
+
+EgoMotionModel EgoMotionModel::train(const std::vector<TrainingSample>& all, const TrainingOptions& o) {
+  o.validate();
+  if (all.size() < static_cast<std::size_t>(2 * o.folds))
+    throw std::invalid_argument("ego-motion model: " + std::to_string(all.size()) + " training samples, need at least " +
+                                std::to_string(2 * o.folds) + " (was the scene moving, with enough informative clusters?)");
+  const std::size_t dims = all.front().velocity.size();
+  for (const auto& s : all)
+    if (s.velocity.size() != dims) throw std::invalid_argument("ego-motion model: training samples of different velocity sizes");
+  // Evenly thinned to bound the cost of cross-validation.
+  std::vector<const TrainingSample*> used;
+  const std::size_t step = (all.size() + o.max_samples - 1) / o.max_samples;
+  for (std::size_t i = 0; i < all.size(); i += step) used.push_back(&all[i]);
+
+  EgoMotionModel m;
+  m.input_min_.assign(dims, INFINITY);
+  m.input_max_.assign(dims, -INFINITY);
+  for (const auto* s : used)
+    for (std::size_t d = 0; d < dims; ++d) {
+      m.input_min_[d] = std::min(m.input_min_[d], s->velocity[d]);
+      m.input_max_[d] = std::max(m.input_max_[d], s->velocity[d]);
+    }
+  std::vector<std::vector<double>> x;
+  std::vector<std::array<double, 5>> targets;
+  for (const auto* s : used) {
+    x.push_back(m.scale_input(s->velocity));
+    targets.push_back(targets_of(s->statistics, o.variance_floor));
+  }
+  std::array<std::vector<double>, 5> y;
+  for (int k = 0; k < 5; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    double mean = 0, var = 0;
+    for (const auto& t : targets) mean += t[ku];
+    mean /= static_cast<double>(targets.size());
+    for (const auto& t : targets) var += (t[ku] - mean) * (t[ku] - mean);
+    const double sd = std::sqrt(var / static_cast<double>(targets.size()));
+    m.target_mean_[ku] = mean;
+    m.target_scale_[ku] = sd > 1e-12 ? sd : 1.0;
+    for (const auto& t : targets) y[ku].push_back((t[ku] - mean) / m.target_scale_[ku]);
+  }
+  // The five regressors are independent: cross-validate them on separate threads.
+  std::array<Choice, 5> choices;
+  std::vector<std::thread> workers;
+  std::array<std::exception_ptr, 5> failures{};
+  const unsigned threads = std::max(1u, std::min(5u, std::thread::hardware_concurrency()));
+  for (unsigned w = 0; w < threads; ++w)
+    workers.emplace_back([&, w] {
+      for (unsigned k = w; k < 5; k += threads) try {
+          choices[k] = cross_validate(x, y[k], o);
+        } catch (...) {
+          failures[k] = std::current_exception();
+        }
+    });
+  for (auto& t : workers) t.join();
+  for (const auto& f : failures)
+    if (f) std::rethrow_exception(f);
+  nlohmann::json report_targets = nlohmann::json::array();
+  for (int k = 0; k < 5; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    m.regressors_.push_back(SvrRegressor::train(x, y[ku], choices[ku].h).as_saved());
+    report_targets.push_back({{"name", kTargets[ku]},
+                              {"mean", m.target_mean_[ku]},
+                              {"scale", m.target_scale_[ku]},
+                              {"c", choices[ku].h.c},
+                              {"gamma", choices[ku].h.gamma},
+                              {"nu", choices[ku].h.nu},
+                              {"cv_rmse", std::sqrt(choices[ku].cv_mse) * m.target_scale_[ku]},
+                              {"support_vectors", m.regressors_.back().support_vectors()}});
+  }
+  m.report_ = {{"format", "imd ego-motion model"},
+               {"version", 1},
+               {"program", std::string("imd ") + kImdVersion},
+               {"input_dimensions", dims},
+               {"variance_floor", o.variance_floor},
+               {"folds", o.folds},
+               {"grid", {{"c", o.c_grid}, {"gamma", o.gamma_grid}, {"nu", o.nu_grid}}},
+               {"targets", report_targets},
+               {"training", {{"samples", all.size()}, {"samples_used", used.size()},
+                             {"first_us", all.front().t}, {"last_us", all.back().t}}}};
+  return m;
+}
+
+FlowPrediction EgoMotionModel::predict(const std::vector<double>& velocity) const {
+  const std::vector<double> x = scale_input(velocity);
+  std::array<double, 5> t;
+  for (int k = 0; k < 5; ++k) t[static_cast<std::size_t>(k)] = unscale_target(k, regressors_[static_cast<std::size_t>(k)].predict(x));
+  const auto s = cholesky_to_covariance({t[2], t[3], t[4]});
+  return {t[0], t[1], s[0], s[1], s[2]};
+}
+
+void EgoMotionModel::save(const std::string& folder) const {
+  const fs::path final_path(folder);
+  if (final_path.has_parent_path()) fs::create_directories(final_path.parent_path());
+  std::string temporary = folder + ".partial-XXXXXX";
+  if (!mkdtemp(temporary.data())) throw std::runtime_error(folder + ": cannot make a temporary folder beside it");
+  try {
+    for (int k = 0; k < 5; ++k)
+      regressors_[static_cast<std::size_t>(k)].save(temporary + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm");
+    std::ofstream range(temporary + "/inputs.range");
+    range.precision(17);
+    range << "x\n-1 1\n";
+    for (std::size_t d = 0; d < input_min_.size(); ++d) range << d + 1 << ' ' << input_min_[d] << ' ' << input_max_[d] << '\n';
+    std::ofstream json(temporary + "/model.json");
+    json << report_.dump(2) << '\n';
+    if (!range || !json) throw std::runtime_error(folder + ": cannot write the model's files");
+    range.close();
+    json.close();
+    fs::permissions(temporary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                                   fs::perms::others_exec);
+    if (fs::exists(final_path)) fs::remove_all(final_path);
+    fs::rename(temporary, final_path);
+  } catch (...) {
+    fs::remove_all(temporary);
+    throw;
+  }
+}
+
+EgoMotionModel EgoMotionModel::load(const std::string& folder) {
+  if (!fs::is_directory(folder)) throw std::runtime_error(folder + ": not a model folder (imd train writes one)");
+  const std::string json_path = folder + "/model.json";
+  std::ifstream json_in(json_path);
+  if (!json_in) throw std::runtime_error(json_path + ": missing");
+  EgoMotionModel m;
+  try {
+    m.report_ = nlohmann::json::parse(json_in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(json_path + ": not JSON: " + e.what());
+  }
+  const auto& r = m.report_;
+  if (!r.is_object() || r.value("format", "") != "imd ego-motion model")
+    throw std::runtime_error(json_path + ": not an imd ego-motion model (\"format\" should be \"imd ego-motion model\")");
+  if (r.value("version", 0) != 1) throw std::runtime_error(json_path + ": unsupported model version (expected 1)");
+  std::size_t dims = 0;
+  try {
+    dims = r.at("input_dimensions").get<std::size_t>();
+    const auto& targets = r.at("targets");
+    if (!targets.is_array() || targets.size() != 5) throw std::runtime_error("five targets expected");
+    for (int k = 0; k < 5; ++k) {
+      const auto& t = targets[static_cast<std::size_t>(k)];
+      if (t.at("name").get<std::string>() != kTargets[static_cast<std::size_t>(k)])
+        throw std::runtime_error(std::string("target ") + std::to_string(k + 1) + " should be " + kTargets[static_cast<std::size_t>(k)]);
+      m.target_mean_[static_cast<std::size_t>(k)] = t.at("mean").get<double>();
+      m.target_scale_[static_cast<std::size_t>(k)] = t.at("scale").get<double>();
+      if (!(m.target_scale_[static_cast<std::size_t>(k)] > 0)) throw std::runtime_error(std::string(kTargets[static_cast<std::size_t>(k)]) + ": scale must be positive");
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error(json_path + ": " + e.what());
+  }
+  const std::string range_path = folder + "/inputs.range";
+  std::ifstream range(range_path);
+  if (!range) throw std::runtime_error(range_path + ": missing");
+  std::string line;
+  double lower = 0, upper = 0;
+  if (!std::getline(range, line) || line != "x" || !(range >> lower >> upper) || lower != -1 || upper != 1)
+    throw std::runtime_error(range_path + ": line 1–2: expected svm-scale's \"x\" and \"-1 1\"");
+  m.input_min_.assign(dims, 0);
+  m.input_max_.assign(dims, 0);
+  for (std::size_t d = 0; d < dims; ++d) {
+    std::size_t index = 0;
+    if (!(range >> index >> m.input_min_[d] >> m.input_max_[d]) || index != d + 1)
+      throw std::runtime_error(range_path + ": line " + std::to_string(d + 3) + ": expected \"" + std::to_string(d + 1) + " min max\"");
+  }
+  for (int k = 0; k < 5; ++k) {
+    m.regressors_.push_back(SvrRegressor::load(folder + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm"));
+    if (m.regressors_.back().input_dimensions() > static_cast<int>(dims))
+      throw std::runtime_error(folder + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm: support vectors have " +
+                               std::to_string(m.regressors_.back().input_dimensions()) + " inputs, model.json says " +
+                               std::to_string(dims));
+  }
+  return m;
+}
+
+}  // namespace imd

@@ -1,0 +1,79 @@
+#pragma once
+// The ego-motion model (paper, Section III-C): from the robot's velocity, the expected mean and
+// covariance of the scene's corner flow, as five nu-SVR regressors with RBF kernels — mean vx,
+// mean vy, and the covariance's three Cholesky parameters (so every prediction is symmetric
+// positive definite). Inputs are scaled to [−1, 1] per dimension (libsvm's svm-scale range
+// file), targets to zero mean and unit variance; each regressor's (C, gamma, nu) is chosen by
+// k-fold cross-validation over a grid.
+//
+// A model is a folder: mu_vx.svm, mu_vy.svm, chol_a.svm, chol_b.svm, chol_c.svm (libsvm model
+// files), inputs.range (svm-scale's format) and model.json (targets' scaling, the chosen
+// hyper-parameters, cross-validation errors, a summary of the training data, the program
+// version).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "egomotion/flow_statistics.hpp"
+#include "egomotion/svr_regressor.hpp"
+
+namespace imd {
+
+struct TrainingSample {
+  std::int64_t t = 0;
+  std::vector<double> velocity;  // the input: joint or gyro velocities
+  FlowStatistics statistics;     // the targets
+};
+
+struct TrainingOptions {
+  int folds = 5;
+  std::vector<double> c_grid = {0.1, 1, 10, 100};
+  std::vector<double> gamma_grid = {0.03, 0.1, 0.3, 1, 3};  // on inputs scaled to [−1, 1]
+  std::vector<double> nu_grid = {0.25, 0.5, 0.75};
+  std::size_t max_samples = 1500;  // evenly thinned beyond this, to bound training time
+  double variance_floor = 1.0;     // (px/s)²
+  void validate() const;
+};
+
+struct FlowPrediction {
+  double mu_vx = 0, mu_vy = 0;
+  double s_vx = 0, s_vxvy = 0, s_vy = 0;  // symmetric positive definite
+};
+
+class EgoMotionModel {
+ public:
+  static constexpr std::array<const char*, 5> kTargets = {"mu_vx", "mu_vy", "chol_a", "chol_b", "chol_c"};
+
+  static EgoMotionModel train(const std::vector<TrainingSample>& samples, const TrainingOptions& options);
+  // Throws std::runtime_error naming the folder's file that is missing or wrong.
+  static EgoMotionModel load(const std::string& folder);
+  // Writes the folder (under a temporary name, then renamed over any old one).
+  void save(const std::string& folder) const;
+
+  FlowPrediction predict(const std::vector<double>& velocity) const;
+  int input_dimensions() const { return static_cast<int>(input_min_.size()); }
+  // Chosen hyper-parameters, cross-validation errors and the training summary.
+  const nlohmann::json& report() const { return report_; }
+  // The inputs as the regressors see them (libsvm's scaling of inputs.range).
+  std::vector<double> scale_input(const std::vector<double>& velocity) const;
+  // A target as its regressor sees it, and back.
+  double scale_target(int k, double value) const { return (value - target_mean_[static_cast<std::size_t>(k)]) / target_scale_[static_cast<std::size_t>(k)]; }
+  double unscale_target(int k, double value) const { return value * target_scale_[static_cast<std::size_t>(k)] + target_mean_[static_cast<std::size_t>(k)]; }
+  const SvrRegressor& regressor(int k) const { return regressors_[static_cast<std::size_t>(k)]; }
+
+  // The five targets of a sample, unscaled: mu_vx, mu_vy and the Cholesky parameters.
+  static std::array<double, 5> targets_of(const FlowStatistics& s, double variance_floor);
+
+ private:
+  EgoMotionModel() = default;
+  std::vector<double> input_min_, input_max_;
+  std::array<double, 5> target_mean_{}, target_scale_{};
+  std::vector<SvrRegressor> regressors_;
+  nlohmann::json report_;
+};
+
+}  // namespace imd

@@ -1,0 +1,33 @@
+#pragma once
+// Training samples from a recording of a static scene (paper, Algorithm 2): events through the
+// corner and tracking stages, and at every velocity sample the scene's flow statistics, when
+// enough clusters are informative, paired with that velocity.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "corners/harris_parameters.hpp"
+#include "egomotion/egomotion_model.hpp"
+#include "egomotion/velocity_source.hpp"
+#include "events/event_stream.hpp"
+#include "tracking/tracker_parameters.hpp"
+
+namespace imd {
+
+struct TrainingRunOptions {
+  HarrisParameters harris;
+  TrackerParameters tracker;
+  int min_clusters = 5;  // n
+};
+
+struct TrainingRunSummary {
+  std::uint64_t events = 0, corner_events = 0, flow_events = 0, velocity_samples = 0, training_samples = 0;
+};
+
+// progress(events so far, fraction of the input) after each block, if given.
+std::vector<TrainingSample> collect_training_samples(EventStream& events, const std::vector<VelocitySample>& velocities,
+                                                     const TrainingRunOptions& options, TrainingRunSummary& summary,
+                                                     const std::function<void(std::uint64_t, double)>& progress = {});
+
+}  // namespace imd
