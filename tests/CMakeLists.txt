@@ -29,7 +29,8 @@ add_executable(imd_tests
   host/vulkan_corner_detector_test.cpp
   cli/corner_quality_cli_test.cpp
   cli/imd_cli_test.cpp
-  cli/track_cli_test.cpp)
+  cli/track_cli_test.cpp
+  cli/train_detect_cli_test.cpp)
 target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")

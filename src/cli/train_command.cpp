@@ -88,9 +88,10 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--velocity", args->velocity, "velocity source: auto (encoders if present), encoders or gyro")
       ->check(CLI::IsMember({"auto", "encoders", "gyro"}));
   sub->add_option("--cv", args->training.folds, "cross-validation folds");
-  sub->add_option("--c-grid", args->training.c_grid, "values of C to try");
-  sub->add_option("--gamma-grid", args->training.gamma_grid, "values of gamma to try (inputs scaled to [-1, 1])");
-  sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try");
+  // One argument each, comma-separated, so that they never swallow the recordings after them.
+  sub->add_option("--c-grid", args->training.c_grid, "values of C to try, e.g. 0.1,1,10,100")->delimiter(',')->allow_extra_args(false);
+  sub->add_option("--gamma-grid", args->training.gamma_grid, "values of gamma to try (inputs scaled to [-1, 1])")->delimiter(',')->allow_extra_args(false);
+  sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try")->delimiter(',')->allow_extra_args(false);
   sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
   sub->add_option("--min-clusters", args->min_clusters, "n: informative clusters a sample needs");
   sub->add_option("--window", args->estimator.max_window, "velocity estimator's longest window, samples");

@@ -1,0 +1,69 @@
+// imd train and imd detect as a user runs them, on short simulated recordings: a model folder
+// libsvm can read, labelled flow whose summary agrees with the file, clear refusals.
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/event_array_format.hpp"
+#include "test_support.hpp"
+
+namespace imd {
+namespace {
+
+std::string imd() { return test::imd_binary(); }
+
+TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
+  test::TempDir dir;
+  const std::string train = dir.file("train"), test_rec = dir.file("test"), model = dir.file("model");
+  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
+  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + test_rec).exit_code, 0);
+  const auto t = test::run_command(imd() + " train --json --cv 2 --c-grid 1,10 --gamma-grid 1 --nu-grid 0.5 " + train + " --out " + model);
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const auto report = nlohmann::json::parse(t.output);
+  EXPECT_EQ(report["velocity_source"], "encoders");
+  EXPECT_EQ(report["input_dimensions"], 6);
+  EXPECT_GT(report["training"]["samples"].get<int>(), 50);
+  for (const char* f : {"mu_vx.svm", "mu_vy.svm", "chol_a.svm", "chol_b.svm", "chol_c.svm", "inputs.range", "model.json"})
+    EXPECT_TRUE(std::filesystem::exists(model + "/" + f)) << f;
+  const auto d = test::run_command(imd() + " detect --json " + test_rec + " --model " + model + " --out " + dir.file("l.imdlab"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const auto j = nlohmann::json::parse(d.output);
+  EventArrayReader<LabelledEvent> labelled(dir.file("l.imdlab"));
+  EXPECT_EQ(labelled.count(), j["flow_events"].get<std::uint64_t>());
+  std::vector<LabelledEvent> all(labelled.count());
+  labelled.read(all);
+  std::uint64_t independent = 0;
+  for (const auto& l : all) {
+    independent += l.independent;
+    if (std::isfinite(l.distance)) {
+      EXPECT_EQ(l.independent, l.distance > 4.0f ? 1u : 0u);
+    }
+  }
+  EXPECT_EQ(independent, j["independent_events"].get<std::uint64_t>());
+  EXPECT_GT(j["truth"]["object_flow_events"].get<std::uint64_t>(), 0u);
+  // The same labels at another threshold follow the distances.
+  const auto d8 = nlohmann::json::parse(test::run_command(imd() + " detect --json --threshold 8 " + test_rec + " --model " + model +
+                                                          " --out " + dir.file("l8.imdlab")).output);
+  EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);
+}
+
+TEST(TrainDetectCli, RefusesWhatItCannotUse) {
+  test::TempDir dir;
+  const std::string rec = dir.file("rec");
+  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 0.2 --out " + rec).exit_code, 0);
+  std::filesystem::remove(rec + "/joints.txt");
+  const auto no_velocity = test::run_command(imd() + " train " + rec + " --out " + dir.file("m"));
+  EXPECT_NE(no_velocity.exit_code, 0);
+  EXPECT_NE(no_velocity.output.find("joints.txt"), std::string::npos) << no_velocity.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("m")));
+  const auto no_model = test::run_command(imd() + " detect " + rec + " --model " + dir.file("none") + " --out " + dir.file("l.imdlab"));
+  EXPECT_NE(no_model.exit_code, 0);
+  EXPECT_NE(no_model.output.find("not a model folder"), std::string::npos) << no_model.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("l.imdlab")));
+}
+
+}  // namespace
+}  // namespace imd
