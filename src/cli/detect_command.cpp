@@ -141,6 +141,8 @@ void add_detect_command(CLI::App& app) {
   sub->add_option("--velocity", args->velocity, "velocity source: auto, encoders or gyro")->check(CLI::IsMember({"auto", "encoders", "gyro"}));
   sub->add_option("--window", args->estimator.max_window, "velocity estimator's longest window, samples");
   sub->add_option("--noise-bound", args->estimator.noise_bound, "velocity estimator's noise bound, degrees");
+  sub->add_option("--velocity-fit", args->estimator.order, "velocity estimator's fit per window: 1 a line, 2 a parabola")
+      ->check(CLI::IsMember({1, 2}));
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   sub->add_flag("--json", args->json, "print a JSON summary");
