@@ -76,7 +76,9 @@ target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_eg
 
 add_library(imd_eval STATIC
   eval/corner_quality.cpp
-  eval/flow_quality.cpp)
+  eval/flow_quality.cpp
+  eval/gnuplot_figure.cpp
+  eval/precision_recall.cpp)
 target_link_libraries(imd_eval PUBLIC imd_events)
 
 add_executable(imd
@@ -86,6 +88,7 @@ add_executable(imd
   cli/corners_command.cpp
   cli/detect_command.cpp
   cli/devices_command.cpp
+  cli/eval_command.cpp
   cli/harris_options.cpp
   cli/info_command.cpp
   cli/progress.cpp

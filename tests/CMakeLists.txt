@@ -9,6 +9,7 @@ add_executable(imd_tests
   egomotion/adaptive_window_estimator_test.cpp
   egomotion/egomotion_model_test.cpp
   eval/corner_quality_test.cpp
+  eval/precision_recall_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp
   io/dsec_hdf5_test.cpp

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   imd::cli::add_track_command(app);
   imd::cli::add_train_command(app);
   imd::cli::add_detect_command(app);
+  imd::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

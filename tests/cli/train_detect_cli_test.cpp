@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -48,6 +49,23 @@ TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   const auto d8 = nlohmann::json::parse(test::run_command(imd() + " detect --json --threshold 8 " + test_rec + " --model " + model +
                                                           " --out " + dir.file("l8.imdlab")).output);
   EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);
+  // imd eval: the same positives as detect counted, a curve, its figure.
+  const auto e = test::run_command(imd() + " eval --json " + dir.file("l.imdlab") + " --truth " + test_rec + " --out " + dir.file("eval"));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const auto pr = nlohmann::json::parse(e.output);
+  EXPECT_EQ(pr["positives"], j["truth"]["object_flow_events"]);
+  EXPECT_EQ(pr["flow_events"], j["flow_events"]);
+  EXPECT_GE(pr["average_precision"].get<double>(), 0.0);
+  EXPECT_LE(pr["average_precision"].get<double>(), 1.0);
+  std::ifstream png(dir.file("eval/precision_recall.png"), std::ios::binary);
+  char signature[8] = {};
+  png.read(signature, 8);
+  EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("eval/precision_recall.csv")));
+  // Labels from one recording do not evaluate against another.
+  const auto wrong = test::run_command(imd() + " eval " + dir.file("l.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
+  EXPECT_NE(wrong.exit_code, 0);
+  EXPECT_NE(wrong.output.find("not labelled from this recording"), std::string::npos) << wrong.output;
 }
 
 TEST(TrainDetectCli, RefusesWhatItCannotUse) {
