@@ -48,8 +48,22 @@ TrainingOptions small_grid() {
   return o;
 }
 
-const EgoMotionModel& trained() {
+// Each test runs in a process of its own: the accuracy test trains over a grid, the others on
+// one grid point, which is all they need.
+const EgoMotionModel& accurate() {
   static const EgoMotionModel model = EgoMotionModel::train(samples(300, 1), small_grid());
+  return model;
+}
+
+const EgoMotionModel& trained() {
+  static const EgoMotionModel model = [] {
+    TrainingOptions o;
+    o.folds = 2;
+    o.c_grid = {10};
+    o.gamma_grid = {1};
+    o.nu_grid = {0.5};
+    return EgoMotionModel::train(samples(300, 1), o);
+  }();
   return model;
 }
 
@@ -57,7 +71,7 @@ TEST(EgoMotionModel, PredictsHeldOutFlowStatisticsWithinFivePercent) {
   const auto held_out = samples(100, 2, 8);
   double se_x = 0, se_y = 0, ss_x = 0, ss_y = 0;
   for (const auto& s : held_out) {
-    const FlowPrediction p = trained().predict(s.velocity);
+    const FlowPrediction p = accurate().predict(s.velocity);
     se_x += std::pow(p.mu_vx - s.statistics.mu_vx, 2), ss_x += std::pow(s.statistics.mu_vx, 2);
     se_y += std::pow(p.mu_vy - s.statistics.mu_vy, 2), ss_y += std::pow(s.statistics.mu_vy, 2);
     EXPECT_NEAR(p.s_vx, s.statistics.s_vx, 0.05 * s.statistics.s_vx);
@@ -68,7 +82,7 @@ TEST(EgoMotionModel, PredictsHeldOutFlowStatisticsWithinFivePercent) {
   EXPECT_LT(std::sqrt(se_x / ss_x), 0.05);
   EXPECT_LT(std::sqrt(se_y / ss_y), 0.05);
   // The report names what cross-validation chose, from the grid.
-  for (const auto& t : trained().report()["targets"]) {
+  for (const auto& t : accurate().report()["targets"]) {
     EXPECT_TRUE(t["c"] == 10.0 || t["c"] == 100.0);
     EXPECT_GT(t["cv_rmse"].get<double>(), 0);
   }
