@@ -1,13 +1,13 @@
-# Thin entry points; CMake does the work. `make test` on a fresh Debian 12 machine (as root)
-# installs what is missing, builds, and runs the suite twice: a Release build and an
-# address/undefined-sanitizer build.
+# Thin entry points; CMake does the work. On a fresh Debian 12 machine (as root) each installs
+# what is missing and builds: `make demo` runs the main job on simulated data (demo/), `make
+# test` runs the suite twice, a Release build and an address/undefined-sanitizer build.
 
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build test test-release test-sanitize bench clean
+.PHONY: all deps build demo test test-release test-sanitize bench clean
 
 all: build
 
@@ -28,6 +28,10 @@ test-sanitize: deps
 		ctest --output-on-failure -j $(JOBS)
 
 test: test-release test-sanitize
+
+# The paper's protocol on built-in simulated data; results in demo/.
+demo: build
+	bash scripts/demo.sh demo
 
 bench: build
 	$(BUILD)/bin/bench_readers

@@ -10,7 +10,7 @@ packages=(
   glslang-tools spirv-tools
   libeigen3-dev libsvm-dev libsvm-tools
   liblz4-dev libzstd-dev libflatbuffers-dev flatbuffers-compiler libhdf5-dev hdf5-filter-plugin-blosc-serial
-  libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox
+  libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
 )
 
 missing=()

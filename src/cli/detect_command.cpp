@@ -63,6 +63,7 @@ void run_detect(const DetectArgs& a) {
   std::vector<LabelledEvent> labelled;
   std::vector<float> background_d, object_d;
   std::uint64_t events_in = 0, independent = 0, true_positive = 0, false_positive = 0, object_flow = 0;
+  const Stopwatch wall;
   const auto feed = [&](std::span<const CornerEvent> run) {
     flow.clear();
     tracker.process(run, flow);
@@ -107,7 +108,9 @@ void run_detect(const DetectArgs& a) {
                       {"events", events_in},
                       {"corner_events", s.corner_events},
                       {"flow_events", s.flow_events},
-                      {"independent_events", independent}};
+                      {"independent_events", independent},
+                      {"seconds", wall.seconds()},
+                      {"mev_per_s", static_cast<double>(events_in) / std::max(wall.seconds(), 1e-9) / 1e6}};
   if (truth) {
     const std::uint64_t labelled_positive = true_positive + false_positive;
     j["truth"] = {{"object_flow_events", object_flow},
