@@ -17,6 +17,7 @@ void TrackerParameters::validate() const {
   require(informative_events >= 2 && informative_events <= fifo_events, "m must be within 2..S");
   require(time_scale_px_per_s > 0 && std::isfinite(time_scale_px_per_s), "the time scale must be positive");
   require(max_span_s >= 0 && std::isfinite(max_span_s), "the FIFO time span must be 0 (none) or positive seconds");
+  require(border_px >= 0 && border_px <= 1000, "the border must be within 0..1000 px");
   require(join_window_s >= 0 && std::isfinite(join_window_s), "the join window must be 0 (none) or positive seconds");
 }
 
@@ -179,6 +180,11 @@ void CornerTracker::process(std::span<const CornerEvent> events, std::vector<Flo
     const Event& e = ce.event;
     if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("tracking: corner event outside the sensor");
     advance_to(e.t);
+    const int b = parameters_.border_px;
+    if (e.x < b || e.y < b || e.x >= static_cast<int>(geometry_.width) - b || e.y >= static_cast<int>(geometry_.height) - b) {
+      ++statistics_.border_events;
+      continue;
+    }
     ++statistics_.corner_events;
     std::uint32_t s = nearest(e.x, e.y, e.t);
     if (s == kNone) s = create(e.t);

@@ -33,6 +33,7 @@ class CornerTracker {
   };
   struct Statistics {
     std::uint64_t corner_events = 0, flow_events = 0, clusters_created = 0, clusters_expired = 0;
+    std::uint64_t border_events = 0;  // corner events left untracked near the sensor's edge
     double active_sum = 0;  // active clusters summed over corner events: the mean is active_sum / corner_events
   };
 

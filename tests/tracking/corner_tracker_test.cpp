@@ -160,5 +160,19 @@ TEST(CornerTracker, InformativeClustersGiveFlowAndNonCornersAreSkipped) {
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.max_distance_px = -1}), std::invalid_argument);
 }
 
+TEST(CornerTracker, LeavesCornerEventsNearTheSensorsEdgeUntracked) {
+  const SensorGeometry g{64, 48};
+  std::vector<CornerEvent> in;
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{4, 20}, {5, 20}, {58, 20}, {59, 20}, {30, 4}, {30, 43}, {30, 42}, {0, 0}})
+    in.push_back({make_event(static_cast<std::int64_t>(in.size()) * 1000, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), 1), 0, true});
+  CornerTracker tracker(g, TrackerParameters{.border_px = 5});
+  std::vector<FlowEvent> flow;
+  tracker.process(in, flow);
+  // Tracked: x 5..58, y 5..42 — (5, 20), (58, 20), (30, 42).
+  EXPECT_EQ(tracker.statistics().corner_events, 3u);
+  EXPECT_EQ(tracker.statistics().border_events, 5u);
+  EXPECT_EQ(tracker.statistics().clusters_created, 3u);
+}
+
 }  // namespace
 }  // namespace imd
