@@ -20,6 +20,7 @@ add_executable(imd_tests
   io/text_format_test.cpp
   io/yarp_log_test.cpp
   pipeline/recording_velocities_test.cpp
+  pipeline/source_events_test.cpp
   pipeline/velocity_schedule_test.cpp
   sim/event_generator_test.cpp
   sim/head_kinematics_test.cpp

@@ -17,6 +17,7 @@
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
 #include "pipeline/recording_velocities.hpp"
+#include "pipeline/source_events.hpp"
 #include "pipeline/velocity_schedule.hpp"
 #include "tracking/corner_tracker.hpp"
 
@@ -80,17 +81,15 @@ void run_detect(const DetectArgs& a) {
     schedule.run(corner_events, feed, on_sample);
     if (truth) {
       if (truth->read(std::span(labels).first(n)) != n) throw std::runtime_error(paths.labels() + ": ends before the events");
-      // Labelled events are a subsequence of the corner events: walk both.
-      std::size_t k = 0;
-      for (std::size_t i = 0; i < n && k < labelled.size(); ++i)
-        if (corner_events[i].corner && labelled[k].flow.event == corner_events[i].event) {
-          const LabelledEvent& l = labelled[k++];
-          const bool object = labels[i] == EventLabel::object;
-          if (std::isfinite(l.distance)) (object ? object_d : background_d).push_back(l.distance);
-          object_flow += object;
-          true_positive += object && l.independent;
-          false_positive += !object && l.independent;
-        }
+      for_each_source(std::span<const CornerEvent>(corner_events), std::span<const LabelledEvent>(labelled),
+                      [](const LabelledEvent& l) { return l.flow.event; },
+                      [&](std::size_t i, const LabelledEvent& l) {
+                        const bool object = labels[i] == EventLabel::object;
+                        if (std::isfinite(l.distance)) (object ? object_d : background_d).push_back(l.distance);
+                        object_flow += object;
+                        true_positive += object && l.independent;
+                        false_positive += !object && l.independent;
+                      });
     }
     for (const LabelledEvent& l : labelled) independent += l.independent;
     writer.write(labelled);

@@ -18,6 +18,7 @@
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
 #include "io/recording.hpp"
+#include "pipeline/source_events.hpp"
 #include "tracking/corner_tracker.hpp"
 
 namespace imd::cli {
@@ -73,13 +74,9 @@ void run_track(const TrackArgs& a) {
     if (labels) {
       if (labels->read(std::span(block_labels).first(n)) != n || velocities->read(std::span(block_velocities).first(n)) != n)
         throw std::runtime_error(a.in + ": labels or velocities end before the events");
-      // Flow events are a subsequence of the corner events: walk both to find each one's truth.
-      std::size_t f = 0;
-      for (std::size_t i = 0; i < n && f < flow.size(); ++i)
-        if (corner_events[i].corner && flow[f].event == corner_events[i].event) {
-          quality.add({flow[f].vx, flow[f].vy}, block_velocities[i], block_labels[i]);
-          ++f;
-        }
+      for_each_source(std::span<const CornerEvent>(corner_events), std::span<const FlowEvent>(flow),
+                      [](const FlowEvent& f) { return f.event; },
+                      [&](std::size_t i, const FlowEvent& f) { quality.add({f.vx, f.vy}, block_velocities[i], block_labels[i]); });
     }
     writer.write(flow);
     events += n;
