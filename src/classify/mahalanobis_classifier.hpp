@@ -24,7 +24,6 @@ class MahalanobisClassifier {
   // nothing is labelled independent.
   void process(std::span<const FlowEvent> flow, std::vector<LabelledEvent>& out) const;
   const FlowPrediction* prediction() const { return has_prediction_ ? &prediction_ : nullptr; }
-  double threshold() const { return threshold_; }
 
  private:
   const EgoMotionModel& model_;

@@ -18,9 +18,4 @@ std::vector<VelocitySample> gyro_velocities(const std::vector<ImuSample>& imu) {
   return out;
 }
 
-const VelocitySample* VelocityTimeline::at(std::int64_t t) {
-  while (next_ < samples_.size() && samples_[next_].t <= t) ++next_;
-  return next_ == 0 ? nullptr : &samples_[next_ - 1];
-}
-
 }  // namespace imd

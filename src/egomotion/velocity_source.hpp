@@ -20,16 +20,4 @@ struct VelocitySample {
 std::vector<VelocitySample> encoder_velocities(const std::vector<JointSample>& joints, const AdaptiveWindowParameters& parameters);
 std::vector<VelocitySample> gyro_velocities(const std::vector<ImuSample>& imu);
 
-// Steps through a velocity series in time: the latest sample at or before each time asked for.
-class VelocityTimeline {
- public:
-  explicit VelocityTimeline(const std::vector<VelocitySample>& samples) : samples_(samples) {}
-  // nullptr before the first sample; times must not go back.
-  const VelocitySample* at(std::int64_t t);
-
- private:
-  const std::vector<VelocitySample>& samples_;
-  std::size_t next_ = 0;
-};
-
 }  // namespace imd
