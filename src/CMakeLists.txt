@@ -97,5 +97,6 @@ add_executable(imd
   cli/simulate_command.cpp
   cli/track_command.cpp
   cli/train_command.cpp
-  cli/tracker_options.cpp)
+  cli/tracker_options.cpp
+  cli/velocity_options.cpp)
 target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

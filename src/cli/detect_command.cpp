@@ -13,6 +13,7 @@
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/tracker_options.hpp"
+#include "cli/velocity_options.hpp"
 #include "corners/cpu_detector.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
@@ -140,11 +141,7 @@ void add_detect_command(CLI::App& app) {
   sub->add_option("--model", args->model, "a model folder from imd train")->required();
   sub->add_option("--out", args->out, "the labelled flow events (.imdlab)")->required();
   sub->add_option("--threshold", args->threshold, "T: Mahalanobis distance above which a flow event is independent motion");
-  sub->add_option("--velocity", args->velocity, "velocity source: auto, encoders or gyro")->check(CLI::IsMember({"auto", "encoders", "gyro"}));
-  sub->add_option("--window", args->estimator.max_window, "velocity estimator's longest window, samples");
-  sub->add_option("--noise-bound", args->estimator.noise_bound, "velocity estimator's noise bound, degrees");
-  sub->add_option("--velocity-fit", args->estimator.order, "velocity estimator's fit per window: 1 a line, 2 a parabola")
-      ->check(CLI::IsMember({1, 2}));
+  add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   sub->add_flag("--json", args->json, "print a JSON summary");

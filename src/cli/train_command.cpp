@@ -9,6 +9,7 @@
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/tracker_options.hpp"
+#include "cli/velocity_options.hpp"
 #include "egomotion/egomotion_model.hpp"
 #include "io/event_files.hpp"
 #include "pipeline/recording_velocities.hpp"
@@ -85,8 +86,6 @@ void add_train_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out, "the model folder to write")->required();
-  sub->add_option("--velocity", args->velocity, "velocity source: auto (encoders if present), encoders or gyro")
-      ->check(CLI::IsMember({"auto", "encoders", "gyro"}));
   sub->add_option("--cv", args->training.folds, "cross-validation folds");
   // One argument each, comma-separated, so that they never swallow the recordings after them.
   sub->add_option("--c-grid", args->training.c_grid, "values of C to try, e.g. 0.1,1,10,100")->delimiter(',')->allow_extra_args(false);
@@ -94,10 +93,7 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try")->delimiter(',')->allow_extra_args(false);
   sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
   sub->add_option("--min-clusters", args->min_clusters, "n: informative clusters a sample needs");
-  sub->add_option("--window", args->estimator.max_window, "velocity estimator's longest window, samples");
-  sub->add_option("--noise-bound", args->estimator.noise_bound, "velocity estimator's noise bound, degrees");
-  sub->add_option("--velocity-fit", args->estimator.order, "velocity estimator's fit per window: 1 a line, 2 a parabola")
-      ->check(CLI::IsMember({1, 2}));
+  add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   sub->add_flag("--json", args->json, "print the model's report as JSON");
