@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "corners/cpu_reference_detector.hpp"
+#include "corners/reference_comparison.hpp"
 #include "io/event_files.hpp"
 #include "test_support.hpp"
 
@@ -17,16 +17,8 @@ namespace {
 
 CpuAvx512Detector::Statistics expect_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events,
                                                        const std::string& what, std::uint32_t refresh_period = 1u << 30) {
-  CpuReferenceDetector reference(g, p);
   CpuAvx512Detector fast(g, p, refresh_period);
-  std::vector<CornerEvent> want, got;
-  reference.process(events, want);
-  fast.process(EventSpan(events).first(events.size() / 3), got);
-  fast.process(EventSpan(events).subspan(events.size() / 3), got);
-  EXPECT_EQ(got.size(), want.size());
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < std::min(got.size(), want.size()); ++i) differ += !(got[i] == want[i]);
-  EXPECT_EQ(differ, 0u) << what;
+  test::expect_same_as_reference(fast, g, p, events, what);
   return fast.statistics();
 }
 

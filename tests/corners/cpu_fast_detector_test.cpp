@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "corners/cpu_reference_detector.hpp"
+#include "corners/reference_comparison.hpp"
 #include "io/event_files.hpp"
 #include "test_support.hpp"
 
@@ -12,17 +12,8 @@ namespace imd {
 namespace {
 
 void expect_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events, const std::string& what) {
-  CpuReferenceDetector reference(g, p);
   CpuFastDetector fast(g, p);
-  std::vector<CornerEvent> want, got;
-  reference.process(events, want);
-  // In uneven spans, to show the state carries over.
-  fast.process(EventSpan(events).first(events.size() / 3), got);
-  fast.process(EventSpan(events).subspan(events.size() / 3), got);
-  ASSERT_EQ(got.size(), want.size());
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < got.size(); ++i) differ += !(got[i] == want[i]);
-  EXPECT_EQ(differ, 0u) << what;
+  test::expect_same_as_reference(fast, g, p, events, what);
 }
 
 TEST(CpuFastDetector, MatchesTheReferenceOnDenseSyntheticEventsForManyParameters) {
