@@ -64,6 +64,7 @@ void CornerTracker::place(std::uint32_t s) {
   auto& cell = grid_[slot.cell];
   slot.cell_index = cell.size();
   cell.push_back(s);
+  slot.placed = true;
 }
 
 void CornerTracker::unplace(std::uint32_t s) {
@@ -72,6 +73,7 @@ void CornerTracker::unplace(std::uint32_t s) {
   cell[i] = cell.back();
   slots_[cell[i]].cell_index = i;
   cell.pop_back();
+  slots_[s].placed = false;
 }
 
 void CornerTracker::touch(std::uint32_t s) {
@@ -164,8 +166,9 @@ void CornerTracker::append(std::uint32_t s, const Event& e) {
   c.informative = c.events >= parameters_.informative_events;
   c.velocity = c.informative ? slot.fit.velocity() : std::nullopt;
   const double px = parameters_.to_centroid ? slot.sum_x / c.events : x, py = parameters_.to_centroid ? slot.sum_y / c.events : y;
-  if (cell_of(px, py) != slot.cell || c.events == 1) {
-    if (c.events > 1) unplace(s);
+  // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.
+  if (!slot.placed || cell_of(px, py) != slot.cell) {
+    if (slot.placed) unplace(s);
     c.x = px, c.y = py;
     place(s);
   } else {

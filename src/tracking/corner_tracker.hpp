@@ -60,6 +60,7 @@ class CornerTracker {
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid
     std::size_t cell = 0, cell_index = 0;
+    bool placed = false;  // in the grid
     std::uint32_t older = kNone, newer = kNone;
   };
 

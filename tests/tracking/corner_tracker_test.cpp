@@ -127,6 +127,28 @@ TEST(CornerTracker, ClustersExpireAfterRefreshSeconds) {
   EXPECT_THROW(tracker.advance_to(5), std::invalid_argument);
 }
 
+TEST(CornerTracker, AClusterWhoseFifoTheTimeSpanEmptiedStaysOneClusterAndExpiresOnce) {
+  TrackerParameters p;
+  p.max_span_s = 0.1;
+  CornerTracker tracker(SensorGeometry{64, 64}, p);
+  std::vector<FlowEvent> flow;
+  const auto at = [](std::int64_t t, std::uint16_t x) { return CornerEvent{make_event(t, x, 20, 1), 0, true}; };
+  tracker.process(std::vector<CornerEvent>{at(0, 20), at(10000, 21)}, flow);
+  // 0.3 s later (within t_refresh, beyond the span): the FIFO starts again, in the same cluster.
+  tracker.process(std::vector<CornerEvent>{at(300000, 21), at(310000, 22)}, flow);
+  ASSERT_EQ(tracker.active_count(), 1u);
+  EXPECT_EQ(tracker.active_clusters()[0].events, 2);
+  EXPECT_EQ(tracker.statistics().clusters_created, 1u);
+  tracker.advance_to(310000 + 1000001);
+  EXPECT_EQ(tracker.active_count(), 0u);
+  EXPECT_TRUE(tracker.active_clusters().empty());
+  // Nothing of it is left in the grid: an event there starts a new cluster.
+  tracker.process(std::vector<CornerEvent>{at(1400000, 22)}, flow);
+  EXPECT_EQ(tracker.active_count(), 1u);
+  EXPECT_EQ(tracker.statistics().clusters_created, 2u);
+  EXPECT_EQ(tracker.statistics().clusters_expired, 1u);
+}
+
 TEST(CornerTracker, JoinsByTheMostRecentEventOrTheCentroid) {
   const SensorGeometry g{64, 64};
   const std::vector<CornerEvent> walk = {{make_event(0, 10, 10, 1), 0, true}, {make_event(1000, 12, 10, 1), 0, true},
