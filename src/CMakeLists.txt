@@ -69,6 +69,7 @@ add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
 target_link_libraries(imd_classify PUBLIC imd_egomotion)
 
 add_library(imd_pipeline STATIC
+  pipeline/independent_motion_pipeline.cpp
   pipeline/recording_velocities.cpp
   pipeline/training_samples.cpp
   pipeline/velocity_schedule.cpp)
@@ -76,9 +77,11 @@ target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_eg
 
 add_library(imd_eval STATIC
   eval/corner_quality.cpp
+  eval/distance_timeline.cpp
   eval/flow_quality.cpp
   eval/gnuplot_figure.cpp
-  eval/precision_recall.cpp)
+  eval/precision_recall.cpp
+  eval/window_detection.cpp)
 target_link_libraries(imd_eval PUBLIC imd_events)
 
 add_executable(imd
@@ -86,7 +89,6 @@ add_executable(imd
   cli/convert_command.cpp
   cli/corner_quality_command.cpp
   cli/corners_command.cpp
-  cli/detect_command.cpp
   cli/devices_command.cpp
   cli/eval_command.cpp
   cli/harris_options.cpp
@@ -94,6 +96,7 @@ add_executable(imd
   cli/progress.cpp
   cli/read_options.cpp
   cli/render_command.cpp
+  cli/run_command.cpp
   cli/simulate_command.cpp
   cli/track_command.cpp
   cli/train_command.cpp

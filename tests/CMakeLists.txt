@@ -19,6 +19,7 @@ add_executable(imd_tests
   io/proprioception_logs_test.cpp
   io/text_format_test.cpp
   io/yarp_log_test.cpp
+  pipeline/independent_motion_pipeline_test.cpp
   pipeline/recording_velocities_test.cpp
   pipeline/source_events_test.cpp
   pipeline/velocity_schedule_test.cpp
@@ -33,7 +34,7 @@ add_executable(imd_tests
   cli/corner_quality_cli_test.cpp
   cli/imd_cli_test.cpp
   cli/track_cli_test.cpp
-  cli/train_detect_cli_test.cpp)
+  cli/train_run_cli_test.cpp)
 target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")

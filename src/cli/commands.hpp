@@ -14,7 +14,7 @@ void add_corners_command(CLI::App& app);
 void add_corner_quality_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_train_command(CLI::App& app);
-void add_detect_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 
 }  // namespace imd::cli

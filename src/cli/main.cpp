@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   imd::cli::add_corner_quality_command(app);
   imd::cli::add_track_command(app);
   imd::cli::add_train_command(app);
-  imd::cli::add_detect_command(app);
+  imd::cli::add_run_command(app);
   imd::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);

@@ -1,6 +1,6 @@
-// imd detect REC --model MODEL --out LABELLED: corners, tracking and classification on a
-// recording; flow events labelled ego-motion or independent motion. A simulated recording's
-// labels score the result.
+// imd run REC --model MODEL --out DIR: the whole pipeline on a recording (corners on Vulkan by
+// default, tracking, classification), streamed in blocks; the labelled flow events and a JSON
+// summary with each stage's throughput. A simulated recording's labels score the result.
 
 #include <algorithm>
 #include <cstdio>
@@ -8,26 +8,26 @@
 
 #include <nlohmann/json.hpp>
 
-#include "classify/mahalanobis_classifier.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
-#include "corners/cpu_detector.hpp"
+#include "corner_backend.hpp"
+#include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
+#include "pipeline/independent_motion_pipeline.hpp"
 #include "pipeline/recording_velocities.hpp"
 #include "pipeline/source_events.hpp"
-#include "pipeline/velocity_schedule.hpp"
-#include "tracking/corner_tracker.hpp"
 
 namespace imd::cli {
 
 namespace {
 
-struct DetectArgs {
-  std::string recording, model, out, velocity = "auto";
+struct RunArgs {
+  std::string recording, model, out, velocity = "auto", backend = "vulkan";
+  std::size_t batch = 65536;
   double threshold = 4;
   HarrisArgs harris;
   TrackerParameters tracker;
@@ -41,112 +41,144 @@ double median(std::vector<float> v) {
   return v[v.size() / 2];
 }
 
-void run_detect(const DetectArgs& a) {
-  const EgoMotionModel model = EgoMotionModel::load(a.model);
+// Per-event labels of a simulated recording, against the flow events' labels at T.
+class TruthScore {
+ public:
+  explicit TruthScore(const std::string& path) : path_(path), labels_(path) {}
+  void add(std::span<const CornerEvent> corner_events, std::span<const LabelledEvent> labelled) {
+    labels_block_.resize(corner_events.size());
+    if (labels_.read(labels_block_) != corner_events.size()) throw std::runtime_error(path_ + ": ends before the events");
+    for_each_source(corner_events, labelled, [](const LabelledEvent& l) { return l.flow.event; },
+                    [&](std::size_t i, const LabelledEvent& l) {
+                      const bool object = labels_block_[i] == EventLabel::object;
+                      if (std::isfinite(l.distance)) (object ? object_d_ : background_d_).push_back(l.distance);
+                      object_flow_ += object;
+                      flow_ += 1;
+                      true_positive_ += object && l.independent;
+                      false_positive_ += !object && l.independent;
+                    });
+  }
+  nlohmann::json summary() const {
+    const std::uint64_t positive = true_positive_ + false_positive_;
+    return {{"object_flow_events", object_flow_},
+            {"background_flow_events", flow_ - object_flow_},
+            {"median_distance_background", median(background_d_)},
+            {"median_distance_object", median(object_d_)},
+            {"precision", positive ? static_cast<double>(true_positive_) / static_cast<double>(positive) : 0.0},
+            {"recall", object_flow_ ? static_cast<double>(true_positive_) / static_cast<double>(object_flow_) : 0.0}};
+  }
+
+ private:
+  std::string path_;
+  EventArrayReader<EventLabel> labels_;
+  std::vector<EventLabel> labels_block_;
+  std::vector<float> background_d_, object_d_;
+  std::uint64_t flow_ = 0, object_flow_ = 0, true_positive_ = 0, false_positive_ = 0;
+};
+
+nlohmann::json stage(double seconds, std::uint64_t items) {
+  return {{"seconds", seconds}, {"mev_per_s", static_cast<double>(items) / std::max(seconds, 1e-9) / 1e6}};
+}
+
+void run_pipeline(const RunArgs& a) {
+  EgoMotionModel model = EgoMotionModel::load(a.model);
   const RecordingPaths paths{a.recording};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
-  if (!velocities.samples.empty() && static_cast<int>(velocities.samples.front().v.size()) != model.input_dimensions())
-    throw std::runtime_error(a.recording + ": " + std::to_string(velocities.samples.front().v.size()) + " velocity values (" +
-                             velocities.source + "), the model takes " + std::to_string(model.input_dimensions()));
   auto events = open_event_reader(paths.events());
   const SensorGeometry g = events->info().geometry;
-  CpuDetector corners = make_cpu_detector(g, a.harris.resolved());
-  CornerTracker tracker(g, a.tracker);
-  MahalanobisClassifier classifier(model, a.threshold);
-  VelocitySchedule schedule(velocities.samples);
-  std::unique_ptr<EventArrayReader<EventLabel>> truth;
-  if (std::filesystem::exists(paths.labels())) truth = std::make_unique<EventArrayReader<EventLabel>>(paths.labels());
-  EventArrayWriter<LabelledEvent> writer(a.out);
-  Progress progress("detect", a.quiet || a.json);
-  EventBuffer block(1 << 16);
-  std::vector<EventLabel> labels(block.size());
-  std::vector<CornerEvent> corner_events;
-  std::vector<FlowEvent> flow;
-  std::vector<LabelledEvent> labelled;
-  std::vector<float> background_d, object_d;
-  std::uint64_t events_in = 0, independent = 0, true_positive = 0, false_positive = 0, object_flow = 0;
-  const Stopwatch wall;
-  const auto feed = [&](std::span<const CornerEvent> run) {
-    flow.clear();
-    tracker.process(run, flow);
-    classifier.process(flow, labelled);
-  };
-  const auto on_sample = [&](const VelocitySample& v) {
-    tracker.advance_to(v.t);
-    classifier.set_velocity(v.v);
-  };
-  while (const std::size_t n = events->read(block)) {
-    corner_events.clear();
-    labelled.clear();
-    corners.detector->process(EventSpan(block.data(), n), corner_events);
-    schedule.run(corner_events, feed, on_sample);
-    if (truth) {
-      if (truth->read(std::span(labels).first(n)) != n) throw std::runtime_error(paths.labels() + ": ends before the events");
-      for_each_source(std::span<const CornerEvent>(corner_events), std::span<const LabelledEvent>(labelled),
-                      [](const LabelledEvent& l) { return l.flow.event; },
-                      [&](std::size_t i, const LabelledEvent& l) {
-                        const bool object = labels[i] == EventLabel::object;
-                        if (std::isfinite(l.distance)) (object ? object_d : background_d).push_back(l.distance);
-                        object_flow += object;
-                        true_positive += object && l.independent;
-                        false_positive += !object && l.independent;
-                      });
-    }
-    for (const LabelledEvent& l : labelled) independent += l.independent;
-    writer.write(labelled);
-    events_in += n;
-    progress.update(events_in, events->fraction_done());
+  vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch);
+  if (!backend.fallback_reason.empty())
+    std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
+                 backend.name.c_str());
+  IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker, std::move(model), a.threshold);
+  for (const VelocitySample& v : velocities.samples) {
+    if (static_cast<int>(v.v.size()) != pipeline.input_dimensions())
+      throw std::runtime_error(a.recording + ": " + std::to_string(v.v.size()) + " velocity values (" + velocities.source +
+                               "), the model in " + a.model + " takes " + std::to_string(pipeline.input_dimensions()));
+    pipeline.push_velocity(v);
   }
+  std::unique_ptr<TruthScore> truth;
+  if (std::filesystem::exists(paths.labels())) truth = std::make_unique<TruthScore>(paths.labels());
+  std::filesystem::create_directories(a.out);
+  EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
+  Progress progress("run", a.quiet || a.json);
+  EventBuffer block(1 << 16);
+  std::vector<LabelledEvent> labelled;
+  double reading_seconds = 0;
+  const Stopwatch wall;
+  while (true) {
+    const Stopwatch reading;
+    const std::size_t n = events->read(block);
+    reading_seconds += reading.seconds();
+    if (n == 0) break;
+    labelled.clear();
+    pipeline.process(EventSpan(block.data(), n), labelled);
+    if (truth) truth->add(pipeline.corner_events(), labelled);
+    writer.write(labelled);
+    progress.update(pipeline.statistics().events, events->fraction_done());
+  }
+  pipeline.finish();
   writer.commit();
   progress.finish();
-  const auto& s = tracker.statistics();
+  const PipelineStatistics& s = pipeline.statistics();
   nlohmann::json j = {{"recording", a.recording},
                       {"model", a.model},
-                      {"out", a.out},
+                      {"labelled", a.out + "/labelled.imdlab"},
                       {"threshold", a.threshold},
                       {"velocity_source", velocities.source},
-                      {"events", events_in},
+                      {"backend", backend.name},
+                      {"device", backend.device},
+                      {"events", s.events},
                       {"corner_events", s.corner_events},
                       {"flow_events", s.flow_events},
-                      {"independent_events", independent},
+                      {"independent_events", s.independent_events},
+                      {"velocity_samples", s.velocity_samples},
                       {"seconds", wall.seconds()},
-                      {"mev_per_s", static_cast<double>(events_in) / std::max(wall.seconds(), 1e-9) / 1e6}};
-  if (truth) {
-    const std::uint64_t labelled_positive = true_positive + false_positive;
-    j["truth"] = {{"object_flow_events", object_flow},
-                  {"background_flow_events", s.flow_events - object_flow},
-                  {"median_distance_background", median(background_d)},
-                  {"median_distance_object", median(object_d)},
-                  {"precision", labelled_positive ? static_cast<double>(true_positive) / static_cast<double>(labelled_positive) : 0.0},
-                  {"recall", object_flow ? static_cast<double>(true_positive) / static_cast<double>(object_flow) : 0.0}};
-  }
+                      {"mev_per_s", static_cast<double>(s.events) / std::max(wall.seconds(), 1e-9) / 1e6},
+                      // Each stage's rate is over its own input: events, corner events, flow events.
+                      {"stages",
+                       {{"reading", stage(reading_seconds, s.events)},
+                        {"corners", stage(s.corner_seconds, s.events)},
+                        {"tracking", stage(s.tracking_seconds, s.corner_events)},
+                        {"classification", stage(s.classification_seconds, s.flow_events)}}}};
+  if (truth) j["truth"] = truth->summary();
+  AtomicOutput summary(a.out + "/run.json");
+  summary.write(j.dump(2) + "\n");
+  summary.commit();
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {
-    std::fprintf(stderr, "imd detect: %llu flow events, %llu labelled independent (T = %g)\n",
-                 static_cast<unsigned long long>(s.flow_events), static_cast<unsigned long long>(independent), a.threshold);
+    std::fprintf(stderr, "imd run: %llu events, %llu corner events (%s), %llu flow events, %llu labelled independent (T = %g); %.2f M ev/s\n",
+                 static_cast<unsigned long long>(s.events), static_cast<unsigned long long>(s.corner_events), backend.name.c_str(),
+                 static_cast<unsigned long long>(s.flow_events), static_cast<unsigned long long>(s.independent_events), a.threshold,
+                 j["mev_per_s"].get<double>());
     if (truth)
       std::fprintf(stderr, "  median distance: background %.2f, object %.2f; precision %.1f %%, recall %.1f %%\n",
                    j["truth"]["median_distance_background"].get<double>(), j["truth"]["median_distance_object"].get<double>(),
                    100 * j["truth"]["precision"].get<double>(), 100 * j["truth"]["recall"].get<double>());
+    std::fprintf(stderr, "  wrote %s/labelled.imdlab and %s/run.json\n", a.out.c_str(), a.out.c_str());
   }
 }
 
 }  // namespace
 
-void add_detect_command(CLI::App& app) {
-  auto args = std::make_shared<DetectArgs>();
-  CLI::App* sub = app.add_subcommand("detect", "label flow events ego-motion or independent motion with a trained model");
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* sub = app.add_subcommand("run", "the whole pipeline: label a recording's events ego-motion or independent motion");
   sub->add_option("REC", args->recording, "a recording folder: events plus joints.txt or imu.txt")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", args->model, "a model folder from imd train")->required();
-  sub->add_option("--out", args->out, "the labelled flow events (.imdlab)")->required();
+  sub->add_option("--out", args->out, "folder for labelled.imdlab (the labelled flow events) and run.json")->required();
+  sub->add_option("--backend", args->backend, "corner stage: vulkan (default; the CPU with a warning when there is no device) or cpu")
+      ->check(CLI::IsMember({"vulkan", "cpu"}));
+  sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--threshold", args->threshold, "T: Mahalanobis distance above which a flow event is independent motion");
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
-  sub->add_flag("--json", args->json, "print a JSON summary");
+  sub->add_flag("--json", args->json, "print the JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");
-  sub->callback([args] { run_detect(*args); });
+  sub->callback([args] { run_pipeline(*args); });
 }
 
 }  // namespace imd::cli

@@ -1,10 +1,23 @@
 #include "io/recording.hpp"
 
+#include <filesystem>
+
 #include "io/atomic_output.hpp"
 #include "io/format_error.hpp"
 #include "io/line_reader.hpp"
 
 namespace imd {
+
+std::string RecordingPaths::events() const {
+  for (const char* ext : {"imdev", "txt", "raw", "aedat4", "dat", "h5", "hdf5"})
+    if (std::filesystem::exists(dir + "/events." + ext)) return dir + "/events." + ext;
+  return dir + "/events.imdev";
+}
+
+std::string RecordingPaths::imu() const {
+  if (!std::filesystem::exists(dir + "/imu.txt") && std::filesystem::exists(dir + "/gyro.txt")) return dir + "/gyro.txt";
+  return dir + "/imu.txt";
+}
 
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi) {
   AtomicOutput out(path);

@@ -3,12 +3,15 @@
 //
 //   events.imdev    the events (native format)
 //   joints.txt      encoder positions `t_us q0 ... q5` (degrees)
-//   labels.imdarr   per event: 0 background, 1 moving object (simulated recordings)
+//   labels.imdarr   per event: 0 background, 1 the object while it moves (simulated recordings)
 //   velocity.imdarr per event: true image velocity, px/s (simulated recordings)
-//   roi.txt         the object's bounding box `t_us x_min y_min x_max y_max` every 10 ms
+//   roi.txt         the moving object's box `t_us x_min y_min x_max y_max` every 10 ms while it
+//                   moves; each box holds for that period (the smallest gap between two lines)
 //   meta.json       sensor, intrinsics, how it was made
 //
-// A recording of one's own needs events plus joints.txt or imu.txt (`t_us gx gy gz`).
+// A recording of one's own needs events plus joints.txt or imu.txt (`t_us gx gy gz`, or
+// gyro.txt). Its events may be in any format imd reads, named events.<ext>: events.imdev
+// first, then events.txt, .raw, .aedat4, .dat, .h5, .hdf5.
 
 #include <string>
 #include <vector>
@@ -19,9 +22,10 @@ namespace imd {
 
 struct RecordingPaths {
   std::string dir;
-  std::string events() const { return dir + "/events.imdev"; }
+  std::string events() const;  // the first of the names above that exists; else events.imdev
   std::string joints() const { return dir + "/joints.txt"; }
-  std::string imu() const { return dir + "/imu.txt"; }
+  std::string imu() const;  // imu.txt, else gyro.txt if that exists
+
   std::string labels() const { return dir + "/labels.imdarr"; }
   std::string velocity() const { return dir + "/velocity.imdarr"; }
   std::string roi() const { return dir + "/roi.txt"; }

@@ -17,7 +17,7 @@ VelocitySourceKind parse_velocity_source(const std::string& name) {
 RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySourceKind kind, const AdaptiveWindowParameters& estimator) {
   const bool joints = std::filesystem::exists(paths.joints()), imu = std::filesystem::exists(paths.imu());
   if (kind == VelocitySourceKind::automatic) {
-    if (!joints && !imu) throw std::runtime_error(paths.dir + ": no joints.txt or imu.txt: the robot's velocity is needed");
+    if (!joints && !imu) throw std::runtime_error(paths.dir + ": no joints.txt, imu.txt or gyro.txt: the robot's velocity is needed");
     kind = joints ? VelocitySourceKind::encoders : VelocitySourceKind::gyro;
   }
   if (kind == VelocitySourceKind::encoders) {

@@ -1,10 +1,14 @@
 #pragma once
 // Interleaves time-ordered events with velocity samples: a stage fed events up to each
-// sample's time, then told of the sample, sees both in the order they happened.
+// sample's time, then told of the sample, sees both in the order they happened. Samples are
+// given all at once (a recording) or pushed as they arrive (a live robot); one pushed after
+// later events were already run takes effect at once.
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "egomotion/velocity_source.hpp"
@@ -14,7 +18,9 @@ namespace imd {
 
 class VelocitySchedule {
  public:
-  explicit VelocitySchedule(const std::vector<VelocitySample>& samples) : samples_(samples) {}
+  VelocitySchedule() = default;
+  explicit VelocitySchedule(const std::vector<VelocitySample>& samples) : pending_(samples.begin(), samples.end()) {}
+  void push(VelocitySample sample) { pending_.push_back(std::move(sample)); }
   // Calls feed(run) with consecutive runs of `events`, and between them on_sample(s) for every
   // sample whose time is reached: all events at or before s.t come before it. Samples after
   // the last event wait for the next call.
@@ -24,8 +30,8 @@ class VelocitySchedule {
   void finish(const std::function<void(const VelocitySample&)>& on_sample);
 
  private:
-  const std::vector<VelocitySample>& samples_;
-  std::size_t next_ = 0;
+  void hand_out(const std::function<void(const VelocitySample&)>& on_sample);
+  std::deque<VelocitySample> pending_;  // in time order, not yet handed out
 };
 
 }  // namespace imd

@@ -83,12 +83,15 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
     events.clear();
     labels.clear();
     velocities.clear();
+    // The box is independent motion only while the hand turns it; paused, its events come
+    // from the head's motion like the room's.
+    const bool box_moving = world.hand_angle(t1) != world.hand_angle(t);
     for (const PixelEvent& pe : step_events) {
       const auto pixel = static_cast<std::size_t>(pe.pixel);
       const auto x = static_cast<std::uint16_t>(pixel % static_cast<std::size_t>(camera.width));
       const auto y = static_cast<std::uint16_t>(pixel / static_cast<std::size_t>(camera.width));
       events.push_back(make_event(static_cast<std::int64_t>(std::floor(pe.t_us)), x, y, pe.p));
-      const bool object = !pe.noise && (previous.sees_object[pixel] || current.sees_object[pixel]);
+      const bool object = box_moving && !pe.noise && (previous.sees_object[pixel] || current.sees_object[pixel]);
       labels.push_back(object ? EventLabel::object : EventLabel::background);
       velocities.push_back(world.velocity(previous, pixel, t, t1, p0, p1));
       summary.object_events += object;
@@ -99,8 +102,11 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
     velocity_out.write(velocities);
     summary.events += events.size();
     ++summary.frames;
-    for (; static_cast<double>(next_roi) * period_s <= t1 && static_cast<double>(next_roi) * period_s < c.duration_s; ++next_roi)
-      if (const auto r = world.roi(static_cast<double>(next_roi) * period_s)) roi.push_back(*r);
+    for (; static_cast<double>(next_roi) * period_s <= t1 && static_cast<double>(next_roi) * period_s < c.duration_s; ++next_roi) {
+      const double t_roi = static_cast<double>(next_roi) * period_s;
+      if (world.hand_angle(t_roi) == world.hand_angle(t_roi + period_s)) continue;  // the box rests
+      if (const auto r = world.roi(t_roi)) roi.push_back(*r);
+    }
     std::swap(previous, current);
     t = t1;
     if (progress && t - last_report >= 0.1) {

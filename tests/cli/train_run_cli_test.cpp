@@ -1,5 +1,6 @@
-// imd train and imd detect as a user runs them, on short simulated recordings: a model folder
-// libsvm can read, labelled flow whose summary agrees with the file, clear refusals.
+// imd train and imd run as a user runs them, on short simulated recordings: a model folder
+// libsvm can read, labelled flow whose summary agrees with the file, the same labels from the
+// Vulkan and the CPU corner backends, clear refusals.
 
 #include <cmath>
 #include <filesystem>
@@ -16,7 +17,7 @@ namespace {
 
 std::string imd() { return test::imd_binary(); }
 
-TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
+TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   test::TempDir dir;
   const std::string train = dir.file("train"), test_rec = dir.file("test"), model = dir.file("model");
   ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
@@ -29,10 +30,14 @@ TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   EXPECT_GT(report["training"]["samples"].get<int>(), 50);
   for (const char* f : {"mu_vx.svm", "mu_vy.svm", "chol_a.svm", "chol_b.svm", "chol_c.svm", "inputs.range", "model.json"})
     EXPECT_TRUE(std::filesystem::exists(model + "/" + f)) << f;
-  const auto d = test::run_command(imd() + " detect --json " + test_rec + " --model " + model + " --out " + dir.file("l.imdlab"));
+  IMD_REQUIRE_VULKAN();
+  const auto d = test::run_command(imd() + " run --json --backend vulkan " + test_rec + " --model " + model + " --out " + dir.file("run"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
   const auto j = nlohmann::json::parse(d.output);
-  EventArrayReader<LabelledEvent> labelled(dir.file("l.imdlab"));
+  EXPECT_EQ(j["backend"], "vulkan");
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.file("run/run.json"))), j);
+  for (const char* s : {"reading", "corners", "tracking", "classification"}) EXPECT_GT(j["stages"][s]["mev_per_s"].get<double>(), 0.0) << s;
+  EventArrayReader<LabelledEvent> labelled(dir.file("run/labelled.imdlab"));
   EXPECT_EQ(labelled.count(), j["flow_events"].get<std::uint64_t>());
   std::vector<LabelledEvent> all(labelled.count());
   labelled.read(all);
@@ -45,12 +50,22 @@ TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   }
   EXPECT_EQ(independent, j["independent_events"].get<std::uint64_t>());
   EXPECT_GT(j["truth"]["object_flow_events"].get<std::uint64_t>(), 0u);
-  // The same labels at another threshold follow the distances.
-  const auto d8 = nlohmann::json::parse(test::run_command(imd() + " detect --json --threshold 8 " + test_rec + " --model " + model +
-                                                          " --out " + dir.file("l8.imdlab")).output);
+  // The CPU corner backend gives the same file; labels at another threshold follow the distances.
+  const auto d8 = nlohmann::json::parse(test::run_command(imd() + " run --json --backend cpu --threshold 8 " + test_rec + " --model " +
+                                                          model + " --out " + dir.file("run8")).output);
+  EXPECT_NE(d8["backend"], "vulkan");
+  EXPECT_EQ(d8["flow_events"], j["flow_events"]);
   EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);
-  // imd eval: the same positives as detect counted, a curve, its figure.
-  const auto e = test::run_command(imd() + " eval --json " + dir.file("l.imdlab") + " --truth " + test_rec + " --out " + dir.file("eval"));
+  EventArrayReader<LabelledEvent> labelled8(dir.file("run8/labelled.imdlab"));
+  std::vector<LabelledEvent> all8(labelled8.count());
+  labelled8.read(all8);
+  ASSERT_EQ(all8.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    ASSERT_EQ(all8[i].flow.event, all[i].flow.event) << i;
+    ASSERT_EQ(all8[i].distance, all[i].distance) << i;
+  }
+  // imd eval: the same positives as run counted, a curve, its figure.
+  const auto e = test::run_command(imd() + " eval --json " + dir.file("run/labelled.imdlab") + " --truth " + test_rec + " --out " + dir.file("eval"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const auto pr = nlohmann::json::parse(e.output);
   EXPECT_EQ(pr["positives"], j["truth"]["object_flow_events"]);
@@ -63,12 +78,12 @@ TEST(TrainDetectCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_TRUE(std::filesystem::exists(dir.file("eval/precision_recall.csv")));
   // Labels from one recording do not evaluate against another.
-  const auto wrong = test::run_command(imd() + " eval " + dir.file("l.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
+  const auto wrong = test::run_command(imd() + " eval " + dir.file("run/labelled.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
   EXPECT_NE(wrong.exit_code, 0);
   EXPECT_NE(wrong.output.find("not labelled from this recording"), std::string::npos) << wrong.output;
 }
 
-TEST(TrainDetectCli, RefusesWhatItCannotUse) {
+TEST(TrainRunCli, RefusesWhatItCannotUse) {
   test::TempDir dir;
   const std::string rec = dir.file("rec");
   ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 0.2 --out " + rec).exit_code, 0);
@@ -77,10 +92,10 @@ TEST(TrainDetectCli, RefusesWhatItCannotUse) {
   EXPECT_NE(no_velocity.exit_code, 0);
   EXPECT_NE(no_velocity.output.find("joints.txt"), std::string::npos) << no_velocity.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("m")));
-  const auto no_model = test::run_command(imd() + " detect " + rec + " --model " + dir.file("none") + " --out " + dir.file("l.imdlab"));
+  const auto no_model = test::run_command(imd() + " run --backend cpu " + rec + " --model " + dir.file("none") + " --out " + dir.file("run"));
   EXPECT_NE(no_model.exit_code, 0);
   EXPECT_NE(no_model.output.find("not a model folder"), std::string::npos) << no_model.output;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("l.imdlab")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("run/labelled.imdlab")));
 }
 
 }  // namespace

@@ -27,5 +27,22 @@ TEST(VelocitySchedule, SamplesComeAfterEveryEventAtOrBeforeTheirTime) {
   EXPECT_EQ(order, "e5 e10 v10 e15 e20 e20 v20 v20 v45 e50 v90 ");
 }
 
+TEST(VelocitySchedule, PushedSamplesAreScheduledAsGivenAndLateOnesAtOnce) {
+  VelocitySchedule schedule;
+  std::string order;
+  const auto feed = [&](std::span<const CornerEvent> run) {
+    for (const auto& e : run) order.append("e").append(std::to_string(e.event.t)).append(" ");
+  };
+  const auto on_sample = [&](const VelocitySample& s) { order.append("v").append(std::to_string(s.t)).append(" "); };
+  const auto at = [](std::int64_t t) { return CornerEvent{make_event(t, 0, 0, 1), 0, true}; };
+  schedule.push({10, {1}});
+  schedule.run(std::vector<CornerEvent>{at(5), at(15)}, feed, on_sample);
+  EXPECT_EQ(order, "e5 v10 e15 ");
+  schedule.push({12, {2}});  // arrives after an event at 15: applies before the next events
+  schedule.push({30, {3}});
+  schedule.run(std::vector<CornerEvent>{at(20), at(40)}, feed, on_sample);
+  EXPECT_EQ(order, "e5 v10 e15 v12 e20 v30 e40 ");
+}
+
 }  // namespace
 }  // namespace imd

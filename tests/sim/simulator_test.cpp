@@ -36,9 +36,14 @@ std::vector<T> read_array(const std::string& path) {
 TEST(Simulator, TheSameSeedGivesTheSameBytesAndAnotherSeedAnotherWorld) {
   test::TempDir dir;
   const auto a = dir.file("a"), b = dir.file("b"), c = dir.file("c");
-  simulate(short_config("test-hand-140", 0.3, 5), a);
-  simulate(short_config("test-hand-140", 0.3, 5), b);
-  simulate(short_config("test-hand-140", 0.3, 6), c);
+  const auto config = [](std::uint64_t seed) {
+    SimulationConfig s = short_config("test-hand-140", 0.3, seed);
+    s.hand_motion.pause_min_s = s.hand_motion.pause_max_s = 0.05;  // the box moves within the 0.3 s: an ROI to compare
+    return s;
+  };
+  simulate(config(5), a);
+  simulate(config(5), b);
+  simulate(config(6), c);
   for (const char* file : {"events.imdev", "labels.imdarr", "velocity.imdarr", "joints.txt", "roi.txt", "meta.json"}) {
     EXPECT_EQ(test::read_bytes(a + "/" + file), test::read_bytes(b + "/" + file)) << file;
     if (std::string(file) != "meta.json") {

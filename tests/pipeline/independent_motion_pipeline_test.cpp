@@ -1,0 +1,129 @@
+// The pipeline end to end on short simulated recordings: a model learned from the static scene,
+// then a test recording labelled. Fed live (packets of any size, velocity samples as they
+// arrive, corners on Vulkan) it gives the same labels as fed from a file; the labels agree with
+// the simulator's well above chance.
+
+#include "pipeline/independent_motion_pipeline.hpp"
+
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "corner_backend.hpp"
+#include "corners/cpu_detector.hpp"
+#include "eval/precision_recall.hpp"
+#include "io/event_array_format.hpp"
+#include "io/native_format.hpp"
+#include "pipeline/recording_velocities.hpp"
+#include "pipeline/source_events.hpp"
+#include "pipeline/training_samples.hpp"
+#include "sim/simulator.hpp"
+#include "test_support.hpp"
+
+namespace imd {
+namespace {
+
+std::string simulated(const test::TempDir& dir, const std::string& preset, double seconds, std::uint64_t seed) {
+  sim::SimulationConfig c = sim::preset_config(preset);
+  c.duration_s = seconds;
+  c.seed = seed;
+  const std::string out = dir.file(preset);
+  sim::simulate(c, out);
+  return out;
+}
+
+std::vector<VelocitySample> velocities_of(const std::string& rec) {
+  return recording_velocities(RecordingPaths{rec}, VelocitySourceKind::encoders, {}).samples;
+}
+
+EgoMotionModel trained_on(const std::string& rec) {
+  NativeReader events(RecordingPaths{rec}.events());
+  TrainingRunSummary summary;
+  const std::vector<TrainingSample> samples = collect_training_samples(events, velocities_of(rec), {}, summary);
+  TrainingOptions o;
+  o.folds = 2;
+  o.c_grid = {1, 10};
+  o.gamma_grid = {1};
+  o.nu_grid = {0.5};
+  return EgoMotionModel::train(samples, o);
+}
+
+TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
+  test::TempDir dir;
+  const std::string train = simulated(dir, "train", 3, 1), rec = simulated(dir, "test-hand-130", 2, 1);
+  const EgoMotionModel model = trained_on(train);
+  const std::string model_dir = dir.file("model");
+  model.save(model_dir);
+  NativeReader reader(RecordingPaths{rec}.events());
+  const SensorGeometry g = reader.info().geometry;
+  const EventBuffer events = test::read_all(reader);
+  const std::vector<VelocitySample> velocities = velocities_of(rec);
+
+  // From a file: every velocity sample known in advance, events in large blocks, CPU corners.
+  IndependentMotionPipeline batch(make_cpu_detector(g, {}).detector, g, {}, EgoMotionModel::load(model_dir), 4.0);
+  for (const VelocitySample& v : velocities) batch.push_velocity(v);
+  std::vector<LabelledEvent> from_file;
+  std::vector<CornerEvent> corner_events;
+  for (std::size_t i = 0; i < events.size(); i += 65536) {
+    batch.process(EventSpan(events).subspan(i, std::min<std::size_t>(65536, events.size() - i)), from_file);
+    corner_events.insert(corner_events.end(), batch.corner_events().begin(), batch.corner_events().end());
+  }
+  batch.finish();
+
+  // Live: packets of random sizes; a velocity sample is pushed once the events have reached its
+  // time, as a robot's would arrive; corners on the Vulkan device in small batches.
+  IMD_REQUIRE_VULKAN();
+  vk::CornerBackend vulkan = vk::open_corner_backend(vk::CornerBackendKind::vulkan, g, {}, 777);
+  ASSERT_EQ(vulkan.name, "vulkan") << vulkan.fallback_reason;
+  IndependentMotionPipeline live(std::move(vulkan.detector), g, {}, EgoMotionModel::load(model_dir), 4.0);
+  std::vector<LabelledEvent> from_live;
+  std::mt19937 random(5);
+  std::size_t next_sample = 0;
+  for (std::size_t i = 0; i < events.size();) {
+    const std::size_t n = std::min<std::size_t>(std::uniform_int_distribution<std::size_t>(1, 5000)(random), events.size() - i);
+    const std::int64_t packet_end = events[i + n - 1].t;
+    while (next_sample < velocities.size() && velocities[next_sample].t <= packet_end) live.push_velocity(velocities[next_sample++]);
+    live.process(EventSpan(events).subspan(i, n), from_live);
+    i += n;
+  }
+  ASSERT_EQ(from_live.size(), from_file.size());
+  for (std::size_t i = 0; i < from_file.size(); ++i) {
+    ASSERT_EQ(from_live[i].flow.event, from_file[i].flow.event) << i;
+    ASSERT_EQ(from_live[i].distance, from_file[i].distance) << i;
+    ASSERT_EQ(from_live[i].independent, from_file[i].independent) << i;
+  }
+  EXPECT_EQ(live.statistics().independent_events, batch.statistics().independent_events);
+
+  // Against the simulator's per-event labels.
+  EventArrayReader<EventLabel> label_reader(RecordingPaths{rec}.labels());
+  std::vector<EventLabel> labels(label_reader.count());
+  label_reader.read(labels);
+  PrecisionRecall pr;
+  std::uint64_t object = 0, true_positive = 0, positive = 0;
+  for_each_source(std::span<const CornerEvent>(corner_events), std::span<const LabelledEvent>(from_file),
+                  [](const LabelledEvent& l) { return l.flow.event; },
+                  [&](std::size_t i, const LabelledEvent& l) {
+                    const bool is_object = labels[i] == EventLabel::object;
+                    pr.add(l.distance, is_object);
+                    object += is_object;
+                    positive += l.independent;
+                    true_positive += is_object && l.independent;
+                  });
+  ASSERT_GT(object, 0u);
+  const double prevalence = static_cast<double>(object) / static_cast<double>(from_file.size());
+  const double precision = static_cast<double>(true_positive) / static_cast<double>(positive);
+  const double recall = static_cast<double>(true_positive) / static_cast<double>(object);
+  const PrCurve curve = pr.curve();
+  std::printf("prevalence %.3f, at T = 4 precision %.3f recall %.3f; precision at recall 0.2 %.3f, AP %.3f\n", prevalence, precision, recall,
+              curve.precision_at_recall(0.2), curve.average_precision);
+  // Floors, against chance (the prevalence, 0.043 here). Measured when set: at T = 4 precision
+  // 0.224, recall 0.437; precision at recall 0.2 0.361; AP 0.294.
+  EXPECT_GT(precision, 3 * prevalence);
+  EXPECT_GT(recall, 0.25);
+  EXPECT_GT(curve.precision_at_recall(0.2), 5 * prevalence);
+  EXPECT_GT(curve.average_precision, 4 * prevalence);
+}
+
+}  // namespace
+}  // namespace imd
