@@ -9,7 +9,10 @@ add_executable(imd_tests
   egomotion/adaptive_window_estimator_test.cpp
   egomotion/egomotion_model_test.cpp
   eval/corner_quality_test.cpp
+  eval/distance_timeline_test.cpp
+  eval/even_sample_test.cpp
   eval/precision_recall_test.cpp
+  eval/window_detection_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp
   io/dsec_hdf5_test.cpp
