@@ -79,6 +79,7 @@ add_library(imd_eval STATIC
   eval/corner_quality.cpp
   eval/distance_timeline.cpp
   eval/flow_quality.cpp
+  eval/frame_canvas.cpp
   eval/gnuplot_figure.cpp
   eval/precision_recall.cpp
   eval/window_detection.cpp)

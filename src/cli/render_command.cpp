@@ -1,14 +1,18 @@
-// imd render REC: event frames as PNG, so that a person can look at a recording.
+// imd render REC: event frames as PNG, so that a person can look at a recording; with
+// --labelled, the pipeline's output over them (the paper's Fig. 6): events black, flow events
+// blue, those labelled independent motion red, each cluster's velocity an arrow.
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "eval/frame_canvas.hpp"
 #include "events/stream_slicer.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
@@ -20,20 +24,42 @@ namespace imd::cli {
 namespace {
 
 struct RenderArgs {
-  std::string recording, out, window = "10ms";
+  std::string recording, out, labelled, window = "10ms";
+  double arrow_seconds = 0.2;
   unsigned every = 1;
   unsigned max_frames = 0;
   unsigned scale = 2;
   bool quiet = false;
 };
 
-struct Colour {
-  std::uint8_t r, g, b;
-};
 // Background white; ON blue, OFF red; events the ground truth gives to the object green (ON)
-// and orange (OFF).
+// and orange (OFF). Over labelled output: events black, ego-motion blue, independent red.
 constexpr Colour kBackground{255, 255, 255}, kOn{30, 80, 220}, kOff{210, 40, 40}, kObjectOn{0, 170, 60},
-    kObjectOff{245, 150, 0};
+    kObjectOff{245, 150, 0}, kEvent{40, 40, 40}, kEgoMotion{30, 90, 230}, kIndependent{230, 20, 20};
+
+// The labelled events of one frame's time window, read alongside the frames.
+class LabelledWindows {
+ public:
+  explicit LabelledWindows(const std::string& path) : reader_(path) {}
+  // The labelled events before t_end, after those of the previous call.
+  const std::vector<LabelledEvent>& until(std::int64_t t_end) {
+    window_.clear();
+    while (true) {
+      if (next_ == count_) {
+        count_ = reader_.read(block_);
+        next_ = 0;
+        if (count_ == 0) return window_;
+      }
+      if (block_[next_].flow.event.t >= t_end) return window_;
+      window_.push_back(block_[next_++]);
+    }
+  }
+
+ private:
+  EventArrayReader<LabelledEvent> reader_;
+  std::vector<LabelledEvent> block_ = std::vector<LabelledEvent>(1 << 14), window_;
+  std::size_t next_ = 0, count_ = 0;
+};
 
 void run_render(const RenderArgs& a) {
   const RecordingPaths rec{a.recording};
@@ -46,11 +72,13 @@ void run_render(const RenderArgs& a) {
   if (window <= 0) throw std::invalid_argument("--window must be positive");
   std::filesystem::create_directories(a.out);
   const SensorGeometry g = stream->info().geometry;
-  const int w = static_cast<int>(g.width * a.scale), h = static_cast<int>(g.height * a.scale);
+  std::unique_ptr<LabelledWindows> labelled;
+  if (!a.labelled.empty()) labelled = std::make_unique<LabelledWindows>(a.labelled);
+  FrameCanvas canvas(static_cast<int>(g.width), static_cast<int>(g.height), static_cast<int>(a.scale));
   StreamSlicer slicer(*stream);
   EventBuffer slice;
   std::vector<EventLabel> slice_labels;
-  std::vector<std::uint8_t> rgb;
+  std::unordered_map<std::uint32_t, const LabelledEvent*> newest_of_cluster;
   nlohmann::json frames = nlohmann::json::array();
   Progress progress("render", a.quiet);
   std::uint64_t done = 0;
@@ -62,32 +90,49 @@ void run_render(const RenderArgs& a) {
     }
     done += slice.size();
     progress.update(done, stream->fraction_done());
+    const std::int64_t t_start = slicer.last_window_start();
+    const std::vector<LabelledEvent>* flow = labelled ? &labelled->until(t_start + window) : nullptr;
     if (k % a.every != 0) continue;
-    rgb.assign(static_cast<std::size_t>(w) * h * 3, 255);
-    std::size_t object_events = 0;
+    canvas.clear(kBackground);
+    std::size_t object_events = 0, independent_events = 0;
     for (std::size_t i = 0; i < slice.size(); ++i) {
       const Event& e = slice[i];
       const bool object = labels && slice_labels[i] == EventLabel::object;
       object_events += object;
-      const Colour c = object ? (e.p ? kObjectOn : kObjectOff) : (e.p ? kOn : kOff);
-      for (unsigned dy = 0; dy < a.scale; ++dy)
-        for (unsigned dx = 0; dx < a.scale; ++dx) {
-          const std::size_t p = (static_cast<std::size_t>(e.y * a.scale + dy) * w + e.x * a.scale + dx) * 3;
-          rgb[p] = c.r, rgb[p + 1] = c.g, rgb[p + 2] = c.b;
-        }
+      canvas.pixel(e.x, e.y, flow ? kEvent : object ? (e.p ? kObjectOn : kObjectOff) : (e.p ? kOn : kOff));
+    }
+    nlohmann::json frame = {{"t_start_us", t_start}, {"t_end_us", t_start + window}, {"events", slice.size()}, {"object_events", object_events}};
+    if (flow) {
+      newest_of_cluster.clear();
+      for (const LabelledEvent& l : *flow) {
+        canvas.dot(l.flow.event.x, l.flow.event.y, l.independent ? 1 : 0, l.independent ? kIndependent : kEgoMotion);
+        independent_events += l.independent;
+        newest_of_cluster[l.flow.cluster] = &l;
+      }
+      for (const auto& [cluster, l] : newest_of_cluster) {
+        const double x = l->flow.event.x, y = l->flow.event.y;
+        canvas.arrow(x, y, x + l->flow.vx * a.arrow_seconds, y + l->flow.vy * a.arrow_seconds, l->independent ? kIndependent : kEgoMotion);
+      }
+      frame["flow_events"] = flow->size();
+      frame["independent_events"] = independent_events;
+      frame["clusters"] = newest_of_cluster.size();
     }
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05u.png", k);
-    write_png_rgb(a.out + "/" + name, w, h, rgb);
-    frames.push_back({{"file", name}, {"t_start_us", slicer.last_window_start()}, {"t_end_us", slicer.last_window_start() + window},
-                      {"events", slice.size()}, {"object_events", object_events}});
+    write_png_rgb(a.out + "/" + name, canvas.width(), canvas.height(), canvas.rgb());
+    frame["file"] = name;
+    frames.push_back(frame);
     if (a.max_frames > 0 && frames.size() >= a.max_frames) break;
   }
   progress.finish();
   const nlohmann::json index = {{"recording", a.recording},
                                 {"window_us", window},
-                                {"colours", {{"background", "white"}, {"on", "blue"}, {"off", "red"},
-                                             {"object_on", "green"}, {"object_off", "orange"}}},
+                                {"labelled", a.labelled},
+                                {"colours", labelled ? nlohmann::json{{"background", "white"}, {"events", "black"}, {"ego_motion", "blue"},
+                                                                      {"independent", "red"}, {"velocity", "arrows, px/s x arrow_seconds"}}
+                                                     : nlohmann::json{{"background", "white"}, {"on", "blue"}, {"off", "red"},
+                                                                      {"object_on", "green"}, {"object_off", "orange"}}},
+                                {"arrow_seconds", a.arrow_seconds},
                                 {"frames", frames}};
   AtomicOutput out(a.out + "/frames.json");
   out.write(index.dump(2) + "\n");
@@ -100,9 +145,12 @@ void run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* sub = app.add_subcommand("render", "event frames as PNG: ON blue, OFF red; with a simulator's labels, "
-                                               "object events green (ON) and orange (OFF)");
+                                               "object events green (ON) and orange (OFF); with --labelled, the pipeline's labels");
   sub->add_option("REC", args->recording, "recording folder (or an event file)")->required()->check(CLI::ExistingPath);
   sub->add_option("--out", args->out, "folder for frame_NNNNN.png and frames.json")->required();
+  sub->add_option("--labelled", args->labelled, "labelled flow events of this recording (from imd run) drawn over the events")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time")->check(CLI::PositiveNumber);
   sub->add_option("--window", args->window, "time per frame (10ms, 350ms, 2000us)");
   sub->add_option("--every", args->every, "write every Nth frame only")->check(CLI::PositiveNumber);
   sub->add_option("--max-frames", args->max_frames, "stop after this many frames (0: all)");
