@@ -10,3 +10,6 @@ target_link_libraries(bench_corners PRIVATE imd_sim imd_corners imd_vulkan CLI11
 
 add_executable(bench_tracking bench_tracking.cpp)
 target_link_libraries(bench_tracking PRIVATE imd_sim imd_corners imd_tracking CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(bench_latency bench_latency.cpp)
+target_link_libraries(bench_latency PRIVATE imd_sim imd_pipeline imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
