@@ -76,7 +76,28 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   char signature[8] = {};
   png.read(signature, 8);
   EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  EXPECT_TRUE(std::filesystem::exists(dir.file("eval/precision_recall.csv")));
+  for (const char* f : {"precision_recall.csv", "distance_over_time.csv", "distance_over_time.png", "independent_x_over_time.csv",
+                        "independent_x_over_time.png", "detection_windows.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file("eval/") + f)) << f;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.file("eval/eval.json")))["positives"], pr["positives"]);
+  const auto& windows = pr["windows"];
+  EXPECT_EQ(windows["window_us"], 10000);
+  EXPECT_GE(windows["windows"].get<int>(), 99);  // 1 s in 10 ms windows
+  EXPECT_LE(windows["object_windows"].get<int>(), windows["windows"].get<int>());
+  EXPECT_GE(windows["mean_iou"].get<double>(), 0.0);
+  EXPECT_LE(windows["mean_iou"].get<double>(), 1.0);
+  // imd render --labelled: every labelled event drawn in the frame of its time.
+  ASSERT_EQ(test::run_command(imd() + " render --quiet " + test_rec + " --labelled " + dir.file("run/labelled.imdlab") +
+                              " --window 100ms --out " + dir.file("frames")).exit_code, 0);
+  const auto frames = nlohmann::json::parse(std::ifstream(dir.file("frames/frames.json")));
+  std::uint64_t drawn = 0, drawn_independent = 0;
+  for (const auto& f : frames["frames"]) {
+    drawn += f["flow_events"].get<std::uint64_t>();
+    drawn_independent += f["independent_events"].get<std::uint64_t>();
+    EXPECT_TRUE(std::filesystem::exists(dir.file("frames/") + f["file"].get<std::string>()));
+  }
+  EXPECT_EQ(drawn, j["flow_events"].get<std::uint64_t>());
+  EXPECT_EQ(drawn_independent, j["independent_events"].get<std::uint64_t>());
   // Labels from one recording do not evaluate against another.
   const auto wrong = test::run_command(imd() + " eval " + dir.file("run/labelled.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
   EXPECT_NE(wrong.exit_code, 0);
