@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "corner_backend.hpp"
+#include "eval/quantile.hpp"
 #include "io/native_format.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
 #include "pipeline/recording_velocities.hpp"
@@ -27,13 +28,6 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 }  // namespace
 
@@ -116,8 +110,8 @@ int main(int argc, char** argv) {
                               {"input_rate_mev_per_s", rate / 1e6},
                               {"achieved_rate_mev_per_s", static_cast<double>(events.size()) / wall / 1e6},
                               {"packet_us", packet_us},
-                              {"latency_from_arrival_us", {{"median", percentile(from_arrival, 0.5)}, {"p99", percentile(from_arrival, 0.99)}}},
-                              {"latency_from_handover_us", {{"median", percentile(from_handover, 0.5)}, {"p99", percentile(from_handover, 0.99)}}}};
+                              {"latency_from_arrival_us", {{"median", quantile(from_arrival, 0.5)}, {"p99", quantile(from_arrival, 0.99)}}},
+                              {"latency_from_handover_us", {{"median", quantile(from_handover, 0.5)}, {"p99", quantile(from_handover, 0.99)}}}};
     std::printf("%-9s %-34s input %.2f M ev/s, achieved %.2f; latency from arrival median %.0f µs, p99 %.0f µs; from hand-over median %.0f, p99 %.0f\n",
                 backend.name.c_str(), backend.device.c_str(), rate / 1e6, r["achieved_rate_mev_per_s"].get<double>(),
                 r["latency_from_arrival_us"]["median"].get<double>(), r["latency_from_arrival_us"]["p99"].get<double>(),

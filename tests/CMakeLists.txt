@@ -12,6 +12,7 @@ add_executable(imd_tests
   eval/distance_timeline_test.cpp
   eval/even_sample_test.cpp
   eval/precision_recall_test.cpp
+  eval/quantile_test.cpp
   eval/window_detection_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp

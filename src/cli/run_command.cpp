@@ -14,6 +14,7 @@
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "corner_backend.hpp"
+#include "eval/quantile.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
@@ -34,12 +35,6 @@ struct RunArgs {
   AdaptiveWindowParameters estimator;
   bool json = false, quiet = false;
 };
-
-double median(std::vector<float> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 // Per-event labels of a simulated recording, against the flow events' labels at T.
 class TruthScore {
@@ -62,8 +57,8 @@ class TruthScore {
     const std::uint64_t positive = true_positive_ + false_positive_;
     return {{"object_flow_events", object_flow_},
             {"background_flow_events", flow_ - object_flow_},
-            {"median_distance_background", median(background_d_)},
-            {"median_distance_object", median(object_d_)},
+            {"median_distance_background", quantile(background_d_, 0.5)},
+            {"median_distance_object", quantile(object_d_, 0.5)},
             {"precision", positive ? static_cast<double>(true_positive_) / static_cast<double>(positive) : 0.0},
             {"recall", object_flow_ ? static_cast<double>(true_positive_) / static_cast<double>(object_flow_) : 0.0}};
   }

@@ -1,20 +1,10 @@
 #include "eval/flow_quality.hpp"
 
-#include <algorithm>
 #include <cmath>
 
+#include "eval/quantile.hpp"
+
 namespace imd {
-
-namespace {
-
-double quantile(std::vector<float> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-}  // namespace
 
 void FlowQualityMeter::add(ImageVelocity estimate, ImageVelocity truth, EventLabel label) {
   ++flow_events_;
