@@ -1,6 +1,6 @@
 #pragma once
 // The velocity-source options on a command line, shared by the subcommands that read a robot's
-// velocity (train, detect).
+// velocity (train, run).
 
 #include <string>
 
