@@ -44,13 +44,7 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
         classifier_.process(flow_, out);
         statistics_.classification_seconds += seconds_since(start);
       },
-      [&](const VelocitySample& v) {
-        ++statistics_.velocity_samples;
-        tracker_.advance_to(v.t);
-        start = std::chrono::steady_clock::now();
-        classifier_.set_velocity(v.v);
-        statistics_.classification_seconds += seconds_since(start);
-      });
+      [&](const VelocitySample& v) { apply(v); });
   statistics_.events += events.size();
   statistics_.corner_events = tracker_.statistics().corner_events;
   statistics_.flow_events = tracker_.statistics().flow_events;
@@ -58,11 +52,15 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
 }
 
 void IndependentMotionPipeline::finish() {
-  schedule_.finish([&](const VelocitySample& v) {
-    ++statistics_.velocity_samples;
-    tracker_.advance_to(v.t);
-    classifier_.set_velocity(v.v);
-  });
+  schedule_.finish([&](const VelocitySample& v) { apply(v); });
+}
+
+void IndependentMotionPipeline::apply(const VelocitySample& v) {
+  ++statistics_.velocity_samples;
+  tracker_.advance_to(v.t);
+  const auto start = std::chrono::steady_clock::now();
+  classifier_.set_velocity(v.v);
+  statistics_.classification_seconds += seconds_since(start);
 }
 
 }  // namespace imd

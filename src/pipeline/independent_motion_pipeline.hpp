@@ -44,10 +44,11 @@ class IndependentMotionPipeline {
   // The last packet's corner events, one per input event (to pair the labels with per-event truth).
   std::span<const CornerEvent> corner_events() const { return corner_events_; }
   const PipelineStatistics& statistics() const { return statistics_; }
-  const CornerTracker::Statistics& tracker_statistics() const { return tracker_.statistics(); }
   int input_dimensions() const { return model_.input_dimensions(); }
 
  private:
+  // A velocity sample's time is reached: idle clusters expire, the prediction changes.
+  void apply(const VelocitySample& v);
   std::unique_ptr<CornerDetector> corners_;
   CornerTracker tracker_;
   EgoMotionModel model_;
