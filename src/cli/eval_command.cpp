@@ -103,12 +103,6 @@ struct IndependentPoint {
   bool object;
 };
 
-void write_file(const std::string& path, const std::string& text) {
-  AtomicOutput out(path);
-  out.write(text);
-  out.commit();
-}
-
 std::string plot_header(const std::string& title, const std::string& xlabel, const std::string& ylabel) {
   return "set terminal pngcairo size 800,600 font 'sans,11'\nset output out\nset datafile separator ','\nset grid\n"
          "set title '" + title + "'\nset xlabel '" + xlabel + "'\nset ylabel '" + ylabel + "'\n";
@@ -151,7 +145,7 @@ void run_eval(const EvalArgs& a) {
                   static_cast<unsigned long long>(p.labelled), static_cast<unsigned long long>(p.true_positives));
     csv += line;
   }
-  write_file(dir + "precision_recall.csv", csv);
+  write_file_atomically(dir + "precision_recall.csv", csv);
   render_gnuplot_png(plot_header("independent motion: precision against recall as T sweeps", "recall", "precision") +
                          "set xrange [0:1]\nset yrange [0:1.02]\nset key bottom left\n"
                          "plot '" + dir + "precision_recall.csv' every ::1 using 3:2 with lines lw 2 title '" + name + "'\n",
@@ -167,7 +161,7 @@ void run_eval(const EvalArgs& a) {
                   d.detection.y_max, intersection_over_union(d.object, d.detection));
     csv += line;
   }
-  write_file(dir + "detection_windows.csv", csv);
+  write_file_atomically(dir + "detection_windows.csv", csv);
 
   csv = "t_s,background_mean_distance,background_events,object_mean_distance,object_events\n";
   for (const DistanceBin& b : timeline.bins()) {
@@ -177,7 +171,7 @@ void run_eval(const EvalArgs& a) {
                   static_cast<unsigned long long>(b.object));
     csv += line;
   }
-  write_file(dir + "distance_over_time.csv", csv);
+  write_file_atomically(dir + "distance_over_time.csv", csv);
   render_gnuplot_png(plot_header("mean Mahalanobis distance over time: " + name, "time (s)", "mean distance") +
                          "set datafile missing 'nan'\nset key top left\n"
                          "plot '" + dir + "distance_over_time.csv' every ::1 using 1:($3 > 0 ? $2 : NaN) with lines lw 2 lc rgb '#3060c0' "
@@ -194,7 +188,7 @@ void run_eval(const EvalArgs& a) {
     std::snprintf(line, sizeof line, "%.6f,%d,%d\n", static_cast<double>(p.t) * 1e-6, p.x, p.object ? 1 : 0);
     csv += line;
   }
-  write_file(dir + "independent_x_over_time.csv", csv);
+  write_file_atomically(dir + "independent_x_over_time.csv", csv);
   render_gnuplot_png(plot_header("x of the events labelled independent motion: " + name, "time (s)", "x (px)") +
                          "set key top right\nset yrange [0:" + std::to_string(truth.geometry().width) + "]\n" + time_range +
                          "plot '" + dir + "independent_x_over_time.csv' every ::1 using 1:($3 == 1 ? $2 : NaN) with points pt 7 ps 0.3 "
@@ -218,7 +212,7 @@ void run_eval(const EvalArgs& a) {
         {"mean_iou", w.mean_iou},
         {"detection_rate", w.detection_rate},
         {"false_alarm_windows", w.false_alarm_windows}}}};
-  write_file(dir + "eval.json", summary.dump(2) + "\n");
+  write_file_atomically(dir + "eval.json", summary.dump(2) + "\n");
   if (a.json) {
     std::printf("%s\n", summary.dump(2).c_str());
   } else {

@@ -134,9 +134,7 @@ void run_render(const RenderArgs& a) {
                                                                       {"object_on", "green"}, {"object_off", "orange"}}},
                                 {"arrow_seconds", a.arrow_seconds},
                                 {"frames", frames}};
-  AtomicOutput out(a.out + "/frames.json");
-  out.write(index.dump(2) + "\n");
-  out.commit();
+  write_file_atomically(a.out + "/frames.json", index.dump(2) + "\n");
   if (!a.quiet) std::fprintf(stderr, "imd render: %zu frames in %s\n", frames.size(), a.out.c_str());
 }
 

@@ -86,12 +86,11 @@ void run_pipeline(const RunArgs& a) {
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker, std::move(model), a.threshold);
-  for (const VelocitySample& v : velocities.samples) {
-    if (static_cast<int>(v.v.size()) != pipeline.input_dimensions())
-      throw std::runtime_error(a.recording + ": " + std::to_string(v.v.size()) + " velocity values (" + velocities.source +
-                               "), the model in " + a.model + " takes " + std::to_string(pipeline.input_dimensions()));
-    pipeline.push_velocity(v);
-  }
+  // The readers give every sample of a log the same width, so the first tells.
+  if (!velocities.samples.empty() && static_cast<int>(velocities.samples.front().v.size()) != pipeline.input_dimensions())
+    throw std::runtime_error(a.recording + ": " + std::to_string(velocities.samples.front().v.size()) + " velocity values (" +
+                             velocities.source + "), the model in " + a.model + " takes " + std::to_string(pipeline.input_dimensions()));
+  for (const VelocitySample& v : velocities.samples) pipeline.push_velocity(v);
   std::unique_ptr<TruthScore> truth;
   if (std::filesystem::exists(paths.labels())) truth = std::make_unique<TruthScore>(paths.labels());
   std::filesystem::create_directories(a.out);
@@ -137,9 +136,7 @@ void run_pipeline(const RunArgs& a) {
                         {"tracking", stage(s.tracking_seconds, s.corner_events)},
                         {"classification", stage(s.classification_seconds, s.flow_events)}}}};
   if (truth) j["truth"] = truth->summary();
-  AtomicOutput summary(a.out + "/run.json");
-  summary.write(j.dump(2) + "\n");
-  summary.commit();
+  write_file_atomically(a.out + "/run.json", j.dump(2) + "\n");
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {

@@ -62,4 +62,10 @@ void AtomicOutput::commit() {
   committed_ = true;
 }
 
+void write_file_atomically(const std::string& path, const std::string& text) {
+  AtomicOutput out(path);
+  out.write(text);
+  out.commit();
+}
+
 }  // namespace imd

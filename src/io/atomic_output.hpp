@@ -31,4 +31,7 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+// The whole of `text` as the file `path`, atomically.
+void write_file_atomically(const std::string& path, const std::string& text);
+
 }  // namespace imd

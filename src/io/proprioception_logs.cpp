@@ -93,7 +93,6 @@ std::vector<ImuSample> read_imu_log(const std::string& path) {
 }
 
 void write_joint_log(const std::string& path, const std::vector<JointSample>& samples) {
-  AtomicOutput out(path);
   std::string text = "# t_us q0 ... qN (degrees)\n";
   char buf[32];
   for (const JointSample& s : samples) {
@@ -104,8 +103,7 @@ void write_joint_log(const std::string& path, const std::vector<JointSample>& sa
     }
     text += '\n';
   }
-  out.write(text);
-  out.commit();
+  write_file_atomically(path, text);
 }
 
 void write_imu_log(const std::string& path, const std::vector<ImuSample>& samples) {

@@ -20,13 +20,11 @@ std::string RecordingPaths::imu() const {
 }
 
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi) {
-  AtomicOutput out(path);
   std::string text = "# t_us x_min y_min x_max y_max (pixels, inclusive): the moving object's bounding box\n";
   for (const RegionOfInterest& r : roi)
     text += std::to_string(r.t) + " " + std::to_string(r.x_min) + " " + std::to_string(r.y_min) + " " +
             std::to_string(r.x_max) + " " + std::to_string(r.y_max) + "\n";
-  out.write(text);
-  out.commit();
+  write_file_atomically(path, text);
 }
 
 std::vector<RegionOfInterest> read_roi_log(const std::string& path) {

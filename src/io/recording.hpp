@@ -25,7 +25,6 @@ struct RecordingPaths {
   std::string events() const;  // the first of the names above that exists; else events.imdev
   std::string joints() const { return dir + "/joints.txt"; }
   std::string imu() const;  // imu.txt, else gyro.txt if that exists
-
   std::string labels() const { return dir + "/labels.imdarr"; }
   std::string velocity() const { return dir + "/velocity.imdarr"; }
   std::string roi() const { return dir + "/roi.txt"; }
