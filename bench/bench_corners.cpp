@@ -80,6 +80,10 @@ int main(int argc, char** argv) {
     if (CpuAvx512Detector::supported(p)) add(in, "cpu avx-512", std::make_unique<CpuAvx512Detector>(in.geometry, p), false);
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
       add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, batch), false);
+    // The step (events per surface update on the device) at one batch size.
+    for (const std::size_t step : {std::size_t{512}, std::size_t{1024}, std::size_t{4096}, std::size_t{65536}})
+      add(in, "vulkan batch 65536 step " + std::to_string(step),
+          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, 65536, step), false);
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes transfers)\n",

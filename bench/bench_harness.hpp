@@ -61,9 +61,9 @@ inline std::vector<Result> run_interleaved(const std::vector<Candidate>& candida
 }
 
 inline void print_results(const std::vector<Result>& results, const char* unit) {
-  std::printf("%-44s %12s %12s %10s\n", "candidate", "items", unit, "vs base");
+  std::printf("%-52s %12s %12s %10s\n", "candidate", "items", unit, "vs base");
   for (const auto& r : results)
-    std::printf("%-44s %12llu %12.2f %9.2fx\n", r.name.c_str(), static_cast<unsigned long long>(r.items), r.mitems_per_s,
+    std::printf("%-52s %12llu %12.2f %9.2fx\n", r.name.c_str(), static_cast<unsigned long long>(r.items), r.mitems_per_s,
                 r.ratio_to_baseline);
 }
 

@@ -1,6 +1,7 @@
 #include "vulkan_corner_detector.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -20,7 +21,14 @@ constexpr std::uint32_t kWorkgroup = 64;
 struct PushConstants {
   std::uint32_t width, height, split_polarity, weights_offset;
   std::int32_t k_numerator, k_denominator;
+  std::uint32_t step_size;
+  std::uint32_t step_first;  // set per step, when the command buffer is recorded
 };
+
+// On a CPU device a step of this many events keeps the walks short while the two dispatches and
+// barriers per step (~30 µs each on lavapipe) stay a small share (bench_corners measures it).
+constexpr std::size_t kCpuDeviceStep = 2048;
+constexpr std::size_t kMaxSteps = 4096;  // per batch: each is recorded into the command buffers
 
 struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
   std::uint64_t base_sequence;
@@ -31,18 +39,22 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
 }  // namespace
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
-                                           const HarrisParameters& parameters, std::size_t batch_size)
+                                           const HarrisParameters& parameters, std::size_t batch_size, std::size_t step_size)
     : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
-      batch_size_(batch_size) {
+      batch_size_(batch_size), step_size_(step_size == 0 ? default_step_size(context, batch_size) : std::min(step_size, batch_size)),
+      steps_((batch_size + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
   if (!geometry.valid() || geometry.width > 65535 || geometry.height > 65535)
     throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   if (batch_size == 0 || batch_size > std::size_t{65535} * kWorkgroup)
     throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
+  if (steps_ > kMaxSteps)
+    throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size) +
+                                " would take more than " + std::to_string(kMaxSteps) + " steps");
   const VkDevice device = context.device();
   const std::size_t planes = parameters.split_polarity ? 2 : 1;
   const std::size_t pixels = static_cast<std::size_t>(geometry.width) * geometry.height * planes;
   last_sequence_.assign(pixels, 0);
-  last_batch_.assign(pixels, ~std::uint64_t{0});
+  last_step_.assign(pixels, ~std::uint64_t{0});
 
   surface_ = std::make_unique<Buffer>(context, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                       Buffer::Where::device_local);
@@ -115,7 +127,7 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     slot.previous = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
     slot.scores = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
     slot.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::host_visible);
-    slot.indirect = std::make_unique<Buffer>(context, sizeof(VkDispatchIndirectCommand), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+    slot.indirect = std::make_unique<Buffer>(context, steps_ * sizeof(VkDispatchIndirectCommand), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                                              Buffer::Where::host_visible);
     VkDescriptorSetAllocateInfo alloc{};
     alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
@@ -169,7 +181,9 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
                                 parameters.split_polarity ? 1u : 0u,
                                 weights_offset,
                                 static_cast<std::int32_t>(tables_.k_numerator),
-                                static_cast<std::int32_t>(kKDenominator)};
+                                static_cast<std::int32_t>(kKDenominator),
+                                static_cast<std::uint32_t>(step_size_),
+                                0};
   VkCommandBufferBeginInfo reusable{};
   reusable.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   for (Slot& slot : slots_) {
@@ -181,19 +195,36 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
     vkCmdBindDescriptorSets(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &slot.descriptors, 0, nullptr);
     vkCmdPushConstants(slot.commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof constants, &constants);
-    vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[0]);
-    vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), 0);
-    VkMemoryBarrier surface_written{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_READ_BIT};
-    vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                         &surface_written, 0, nullptr, 0, nullptr);
-    vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[1]);
-    vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), 0);
+    // Per step: the surface takes the step's events, then they are scored; the next step's
+    // update waits for the scoring's reads. Steps beyond a short batch dispatch no workgroups.
+    VkMemoryBarrier surface_written{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT,
+                                    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT};
+    VkMemoryBarrier surface_read{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_READ_BIT, VK_ACCESS_SHADER_WRITE_BIT};
+    for (std::size_t k = 0; k < steps_; ++k) {
+      if (k > 0)
+        vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                             &surface_read, 0, nullptr, 0, nullptr);
+      const auto first = static_cast<std::uint32_t>(k * step_size_);
+      vkCmdPushConstants(slot.commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, offsetof(PushConstants, step_first),
+                         sizeof first, &first);
+      const VkDeviceSize groups = k * sizeof(VkDispatchIndirectCommand);
+      vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[0]);
+      vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), groups);
+      vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                           &surface_written, 0, nullptr, 0, nullptr);
+      vkCmdBindPipeline(slot.commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[1]);
+      vkCmdDispatchIndirect(slot.commands, slot.indirect->handle(), groups);
+    }
     // Scores become visible to the host once the fence signals.
     VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
     vkCmdPipelineBarrier(slot.commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &to_host, 0,
                          nullptr, 0, nullptr);
     check(vkEndCommandBuffer(slot.commands), "vkEndCommandBuffer");
   }
+}
+
+std::size_t VulkanCornerDetector::default_step_size(const VulkanContext& context, std::size_t batch_size) {
+  return context.description().type == "cpu" ? std::min(batch_size, kCpuDeviceStep) : batch_size;
 }
 
 VulkanCornerDetector::~VulkanCornerDetector() {
@@ -212,7 +243,8 @@ VulkanCornerDetector::~VulkanCornerDetector() {
 
 void VulkanCornerDetector::prepare(Slot& slot, EventSpan batch) {
   const std::uint64_t base = sequence_;
-  const std::uint64_t id = batches_++;
+  const std::uint64_t first_step = steps_begun_;
+  steps_begun_ += steps_;
   const std::size_t plane = static_cast<std::size_t>(geometry_.width) * geometry_.height;
   auto* packed = static_cast<std::uint32_t*>(slot.events->mapped());
   auto* previous = static_cast<std::uint64_t*>(slot.previous->mapped());
@@ -226,20 +258,24 @@ void VulkanCornerDetector::prepare(Slot& slot, EventSpan batch) {
     packed[2 * j] = static_cast<std::uint32_t>(e.x) | (static_cast<std::uint32_t>(e.y) << 16);
     packed[2 * j + 1] = e.p & 1u;
   }
-  // Mark each pixel's last event of the batch: it alone writes the surface in pass 0.
+  // Mark each pixel's last event of each step: it alone writes the surface in pass 0.
   for (std::size_t j = batch.size(); j-- > 0;) {
     const Event& e = batch[j];
     const std::size_t pixel = (parameters_.split_polarity ? e.p * plane : 0) + static_cast<std::size_t>(e.y) * geometry_.width + e.x;
-    if (last_batch_[pixel] != id) {
-      last_batch_[pixel] = id;
+    const std::uint64_t step = first_step + j / step_size_;
+    if (last_step_[pixel] != step) {
+      last_step_[pixel] = step;
       packed[2 * j + 1] |= 2u;
     }
   }
   sequence_ += batch.size();
   const BatchParameters parameters{base, static_cast<std::uint32_t>(batch.size()), 0};
   std::memcpy(slot.batch->mapped(), &parameters, sizeof parameters);
-  const VkDispatchIndirectCommand groups{static_cast<std::uint32_t>((batch.size() + kWorkgroup - 1) / kWorkgroup), 1, 1};
-  std::memcpy(slot.indirect->mapped(), &groups, sizeof groups);
+  auto* groups = static_cast<VkDispatchIndirectCommand*>(slot.indirect->mapped());
+  for (std::size_t k = 0; k < steps_; ++k) {
+    const std::size_t first = k * step_size_, events = first < batch.size() ? std::min(step_size_, batch.size() - first) : 0;
+    groups[k] = {static_cast<std::uint32_t>((events + kWorkgroup - 1) / kWorkgroup), 1, 1};
+  }
 }
 
 void VulkanCornerDetector::submit(Slot& slot) {

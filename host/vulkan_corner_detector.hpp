@@ -3,6 +3,11 @@
 // and every event gets exactly the score the CPU reference gives it (the batch is only a
 // transport unit). Pipelines, buffers and command buffers are made once; two batch slots let the
 // host prepare batch k+1 while the device computes batch k.
+//
+// The device works through a batch in steps: each step updates the surface once, then scores its
+// events, each walking back from the surface to its own moment. A walk is as long as the number of
+// the step's later events at a window pixel, so on a CPU device (lavapipe), whose SIMD lanes wait
+// for the longest walk, short steps pay; a real GPU wants the whole batch in one step.
 
 #include <array>
 #include <memory>
@@ -19,7 +24,10 @@ namespace imd::vk {
 class VulkanCornerDetector : public CornerDetector {
  public:
   VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
-                       std::size_t batch_size = 65536);
+                       std::size_t batch_size = 65536, std::size_t step_size = 0);
+  // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
+  static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
+  std::size_t step_size() const { return step_size_; }
   ~VulkanCornerDetector() override;
   VulkanCornerDetector(const VulkanCornerDetector&) = delete;
   VulkanCornerDetector& operator=(const VulkanCornerDetector&) = delete;
@@ -44,6 +52,8 @@ class VulkanCornerDetector : public CornerDetector {
   HarrisParameters parameters_;
   HarrisTables tables_;
   std::size_t batch_size_;
+  std::size_t step_size_;
+  std::size_t steps_;  // per batch, at most
   std::unique_ptr<Buffer> surface_, table_buffer_;
   VkShaderModule shader_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
@@ -54,11 +64,11 @@ class VulkanCornerDetector : public CornerDetector {
   std::array<Slot, 2> slots_;
   std::size_t next_slot_ = 0;
   // The host's pass over each batch: the sequence number of the newest event at each pixel
-  // (for the `previous` links) and the batch that last touched it (for the last-at-pixel marks).
+  // (for the `previous` links) and the step that last touched it (for the last-at-pixel marks).
   std::vector<std::uint64_t> last_sequence_;
-  std::vector<std::uint64_t> last_batch_;
+  std::vector<std::uint64_t> last_step_;
   std::uint64_t sequence_ = 0;
-  std::uint64_t batches_ = 0;
+  std::uint64_t steps_begun_ = 0;
 };
 
 }  // namespace imd::vk

@@ -2,7 +2,8 @@
 // The corner stage on the GPU, exact: event i of a batch sees the surface as it is after events
 // 0..i (DESIGN §2.2), whatever the batch size. Two entry points share this file, selected by
 // the PASS specialisation constant:
-//   pass 0: the surface takes the batch's last event at each pixel (the host marks them);
+// Both run once per step of the batch (see vulkan_corner_detector.hpp):
+//   pass 0: the surface takes the step's last event at each pixel (the host marks them);
 //   pass 1: each event rebuilds its window as of itself, walking back from the surface through
 //           `previous` (the sequence number of the previous event at the same pixel, which the
 //           host computes in its pass over the batch), finds the q-th newest pixel by bisection
@@ -11,6 +12,7 @@
 // The window size, Sobel size and q are specialisation constants, so every loop has a constant
 // trip count and the window lives in registers once the compiler unrolls it.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_control_flow_attributes : require
 
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const int PASS = 0;
@@ -33,6 +35,8 @@ layout(push_constant) uniform Parameters {
   uint weights_offset;      // into `tables`, after kernel_x and kernel_y
   int k_numerator;
   int k_denominator;
+  uint step_size;
+  uint step_first;          // the step's first event in the batch
 } params;
 
 // Per event: x | y << 16, and polarity | last-at-its-pixel << 1.
@@ -55,9 +59,34 @@ uint64_t as_of(uint pixel, uint64_t sequence) {
   return s;
 }
 
+// Ages (events since the pixel fired, as of this invocation's event) of the window's pixels.
+uint ages[SIDE * SIDE];
+
+const uint STEP_LIMIT = 6u;            // pixels off the answer that are stepped over one at a time
+const uint INTERPOLATION_ROUNDS = 4u;  // before the search falls back to bisection
+
+uint count_within(uint limit) {
+  uint n = 0u;
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= limit ? 1u : 0u;
+  return n;
+}
+
+// The oldest age at most `limit`, and the newest beyond it.
+uint oldest_within(uint limit) {
+  uint oldest = 0u;
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) oldest = ages[k] <= limit ? max(oldest, ages[k]) : oldest;
+  return oldest;
+}
+
+uint newest_beyond(uint limit) {
+  uint newest = NEVER;
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) newest = ages[k] > limit ? min(newest, ages[k]) : newest;
+  return newest;
+}
+
 void main() {
-  const uint i = gl_GlobalInvocationID.x;
-  if (i >= batch.count) return;
+  const uint i = params.step_first + gl_GlobalInvocationID.x;
+  if (gl_GlobalInvocationID.x >= params.step_size || i >= batch.count) return;
   const uvec2 e = events[i];
   const uint x = e.x & 0xFFFFu, y = e.x >> 16;
   const uint plane = plane_offset(e.y & 1u);
@@ -68,7 +97,6 @@ void main() {
   }
   // Ages (events since the pixel fired, as of this event), saturated below NEVER: only their
   // order matters, and a window whose q-th newest is 2^32 events old has none newer anyway.
-  uint ages[SIDE * SIDE];
   uint fired = 0u;
   for (int r = 0; r < SIDE; ++r)
     for (int c = 0; c < SIDE; ++c) {
@@ -81,35 +109,60 @@ void main() {
       ages[r * SIDE + c] = age;
       fired += age != NEVER ? 1u : 0u;
     }
-  // The patch: the q newest (smallest ages); every fired pixel when at most q have fired.
-  // Bisection for the smallest limit within which q pixels lie: first on the bit length of the
-  // ages, then within that power-of-two range.
+  // The patch: the q newest (smallest ages); every fired pixel when at most q have fired. The
+  // limit is any age within which exactly q pixels lie (ages are unique), found as on the CPU:
+  // bisection on the bit length brackets it within a power of two, then interpolation on the
+  // counts narrows the bracket until one end is a few pixels off, and steps finish from there.
   uint limit = NEVER - 1u;
   if (fired > Q) {
-    uint low = 0u, high = 32u;  // count(age < 2^low) < q <= count(age < 2^high), as bit lengths
-    while (high - low > 1u) {
-      const uint middle = (low + high) / 2u;
-      const uint bound = (1u << middle) - 1u;  // ages below 2^middle
-      uint n = 0u;
-      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= bound ? 1u : 0u;
-      if (n >= Q) high = middle;
-      else low = middle;
+    // count(age <= below) < q <= count(age <= enough); the own pixel has age 0.
+    uint below = 0u, enough = NEVER - 1u;
+    uint below_count = count_within(0u), enough_count = fired;
+    if (below_count >= Q) {
+      enough = 0u;
+      enough_count = below_count;
+    } else {
+      uint low = 0u, high = 32u;  // as bit lengths: below = 2^low - 1, enough = 2^high - 1
+      while (high - low > 1u) {
+        const uint middle = (low + high) / 2u;
+        const uint bound = (1u << middle) - 1u;
+        const uint n = count_within(bound);
+        if (n >= Q) {
+          high = middle;
+          enough = bound;
+          enough_count = n;
+        } else {
+          low = middle;
+          below = bound;
+          below_count = n;
+        }
+      }
     }
-    // The q-th smallest age lies in [2^low, 2^high) (or is 0 when low is 0).
-    uint below = low == 0u ? 0u : (1u << low) - 1u, enough = high == 32u ? NEVER - 1u : (1u << high) - 1u;
-    if (low == 0u) {
-      uint n = 0u;
-      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] == 0u ? 1u : 0u;
-      if (n >= Q) enough = 0u;
+    for (uint round = 0u;; ++round) {
+      if (enough_count - Q <= STEP_LIMIT || enough - below <= 1u) {  // drop the oldest, one at a time
+        limit = enough;
+        for (uint k = Q; k < enough_count; ++k) limit = oldest_within(limit) - 1u;
+        break;
+      }
+      if (Q - below_count <= STEP_LIMIT) {  // take the next newest, one at a time
+        limit = below;
+        for (uint k = below_count; k < Q; ++k) limit = newest_beyond(limit);
+        break;
+      }
+      const uint span = enough - below;
+      const uint step = round < INTERPOLATION_ROUNDS
+                            ? uint(uint64_t(span) * uint64_t(Q - below_count) / uint64_t(enough_count - below_count))
+                            : span / 2u;
+      const uint middle = below + clamp(step, 1u, span - 1u);
+      const uint n = count_within(middle);
+      if (n >= Q) {
+        enough = middle;
+        enough_count = n;
+      } else {
+        below = middle;
+        below_count = n;
+      }
     }
-    while (enough - below > 1u) {  // count(age <= below) < q <= count(age <= enough)
-      const uint middle = below + (enough - below) / 2u;
-      uint n = 0u;
-      for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= middle ? 1u : 0u;
-      if (n >= Q) enough = middle;
-      else below = middle;
-    }
-    limit = enough;
   }
   // The patch as one bit mask per row.
   uint rows[SIDE];

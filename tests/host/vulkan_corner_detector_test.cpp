@@ -74,6 +74,27 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnSimulatedEventsForEveryBatchS
   }
 }
 
+TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
+  IMD_REQUIRE_VULKAN();
+  const EventBuffer events = simulated_events();
+  const SensorGeometry g{304, 240};
+  const HarrisParameters p;
+  const auto want = reference(g, p, events);
+  VulkanContext context;
+  // (batch, step): single-event steps, steps that do not divide the batch, one step per batch.
+  for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {65536, 65536},
+                                   {events.size(), 2048}}) {
+    const EventBuffer& input = step == 1 ? EventBuffer(events.begin(), events.begin() + 3000) : events;
+    const auto expected = step == 1 ? reference(g, p, input) : want;
+    VulkanCornerDetector d(context, g, p, batch, step);
+    EXPECT_EQ(d.step_size(), step);
+    std::vector<CornerEvent> got;
+    d.process(input, got);
+    expect_identical(got, expected, "batch " + std::to_string(batch) + " step " + std::to_string(step));
+  }
+  EXPECT_EQ(VulkanCornerDetector(context, g, p, 100, 5000).step_size(), 100u) << "a step never exceeds its batch";
+}
+
 TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
   IMD_REQUIRE_VULKAN();
   IMD_REQUIRE_DATA();
@@ -116,6 +137,7 @@ TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 0), std::invalid_argument);
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, std::size_t{65535} * 64 + 1), std::invalid_argument);
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.window_events = 200}), std::invalid_argument);  // q > (2l+1)²
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 65536, 1), std::invalid_argument);  // 65536 steps
 }
 
 }  // namespace
