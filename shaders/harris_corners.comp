@@ -65,23 +65,25 @@ uint ages[SIDE * SIDE];
 const uint STEP_LIMIT = 6u;            // pixels off the answer that are stepped over one at a time
 const uint INTERPOLATION_ROUNDS = 4u;  // before the search falls back to bisection
 
+// Four accumulators each: a CPU device runs these as chains of vector operations, and one
+// accumulator would make every step wait for the one before.
 uint count_within(uint limit) {
-  uint n = 0u;
-  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) n += ages[k] <= limit ? 1u : 0u;
-  return n;
+  uvec4 n = uvec4(0u);
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) n[k % 4] += ages[k] <= limit ? 1u : 0u;
+  return n.x + n.y + n.z + n.w;
 }
 
 // The oldest age at most `limit`, and the newest beyond it.
 uint oldest_within(uint limit) {
-  uint oldest = 0u;
-  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) oldest = ages[k] <= limit ? max(oldest, ages[k]) : oldest;
-  return oldest;
+  uvec4 oldest = uvec4(0u);
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) oldest[k % 4] = max(oldest[k % 4], ages[k] <= limit ? ages[k] : 0u);
+  return max(max(oldest.x, oldest.y), max(oldest.z, oldest.w));
 }
 
 uint newest_beyond(uint limit) {
-  uint newest = NEVER;
-  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) newest = ages[k] > limit ? min(newest, ages[k]) : newest;
-  return newest;
+  uvec4 newest = uvec4(NEVER);
+  [[unroll]] for (int k = 0; k < SIDE * SIDE; ++k) newest[k % 4] = min(newest[k % 4], ages[k] > limit ? ages[k] : NEVER);
+  return min(min(newest.x, newest.y), min(newest.z, newest.w));
 }
 
 void main() {
