@@ -39,7 +39,8 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
 }  // namespace
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
-                                           const HarrisParameters& parameters, std::size_t batch_size, std::size_t step_size)
+                                           const HarrisParameters& parameters, std::size_t batch_size, std::size_t step_size,
+                                           std::uint32_t age_limit)
     : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
       batch_size_(batch_size), step_size_(step_size == 0 ? default_step_size(context, batch_size) : std::min(step_size, batch_size)),
       steps_((batch_size + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
@@ -47,6 +48,7 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   if (batch_size == 0 || batch_size > std::size_t{65535} * kWorkgroup)
     throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
+  if (age_limit < 1 || age_limit > kDefaultAgeLimit) throw std::invalid_argument("age limit must be within 1..2^32 - 2");
   if (steps_ > kMaxSteps)
     throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size) +
                                 " would take more than " + std::to_string(kMaxSteps) + " steps");
@@ -92,9 +94,11 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   pipeline_layout_info.pPushConstantRanges = &push;
   check(vkCreatePipelineLayout(device, &pipeline_layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
   for (std::int32_t pass = 0; pass < 2; ++pass) {
-    // PASS, RADIUS, SOBEL, Q: the shader's loops get constant trip counts.
-    const std::array<std::int32_t, 4> constants{pass, parameters.radius, parameters.sobel_size, parameters.window_events};
-    std::array<VkSpecializationMapEntry, 4> entries{};
+    // PASS, RADIUS, SOBEL, Q (the shader's loops get constant trip counts), AGE_LIMIT.
+    const std::array<std::uint32_t, 5> constants{static_cast<std::uint32_t>(pass), static_cast<std::uint32_t>(parameters.radius),
+                                                 static_cast<std::uint32_t>(parameters.sobel_size),
+                                                 static_cast<std::uint32_t>(parameters.window_events), age_limit};
+    std::array<VkSpecializationMapEntry, 5> entries{};
     for (std::uint32_t k = 0; k < entries.size(); ++k) entries[k] = {k, k * 4, 4};
     VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof constants, constants.data()};
     VkComputePipelineCreateInfo info{};

@@ -24,7 +24,11 @@ namespace imd::vk {
 class VulkanCornerDetector : public CornerDetector {
  public:
   VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
-                       std::size_t batch_size = 65536, std::size_t step_size = 0);
+                       std::size_t batch_size = 65536, std::size_t step_size = 0, std::uint32_t age_limit = kDefaultAgeLimit);
+  // The device keeps ages (events since a pixel fired) in 32 bits, saturated at `age_limit`, and
+  // decides the rare window whose patch reaches into saturated ages on 64-bit sequence numbers.
+  // Only tests lower the limit, to exercise that path.
+  static constexpr std::uint32_t kDefaultAgeLimit = 0xFFFFFFFEu;
   // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
   static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
   std::size_t step_size() const { return step_size_; }

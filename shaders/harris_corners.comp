@@ -19,6 +19,10 @@ layout(constant_id = 0) const int PASS = 0;
 layout(constant_id = 1) const int RADIUS = 5;
 layout(constant_id = 2) const int SOBEL = 5;
 layout(constant_id = 3) const uint Q = 36u;
+// Ages saturate here (events since a pixel fired, in 32 bits). A window whose q newest reach
+// into saturated ages is decided on the 64-bit sequence numbers instead; tests lower the limit
+// to exercise that path, which otherwise takes a window left alone for 2^32 events.
+layout(constant_id = 4) const uint AGE_LIMIT = 0xFFFFFFFEu;
 const int SIDE = 2 * RADIUS + 1;
 const int RESPONSE = SIDE + 1 - SOBEL;
 
@@ -97,81 +101,111 @@ void main() {
     if ((e.y & 2u) != 0u) surface[plane + y * params.width + x] = sequence;
     return;
   }
-  // Ages (events since the pixel fired, as of this event), saturated below NEVER: only their
-  // order matters, and a window whose q-th newest is 2^32 events old has none newer anyway.
-  uint fired = 0u;
+  // Ages (events since the pixel fired, as of this event), saturated at AGE_LIMIT.
+  uint fired = 0u, unsaturated = 0u;
   for (int r = 0; r < SIDE; ++r)
     for (int c = 0; c < SIDE; ++c) {
       const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
       uint age = NEVER;
       if (px >= 0 && py >= 0 && px < int(params.width) && py < int(params.height)) {
         const uint64_t s = as_of(plane + uint(py) * params.width + uint(px), sequence);
-        if (s != 0ul) age = uint(min(sequence - s, uint64_t(NEVER - 1u)));
+        if (s != 0ul) age = uint(min(sequence - s, uint64_t(AGE_LIMIT)));
       }
       ages[r * SIDE + c] = age;
       fired += age != NEVER ? 1u : 0u;
+      unsaturated += age < AGE_LIMIT ? 1u : 0u;
     }
-  // The patch: the q newest (smallest ages); every fired pixel when at most q have fired. The
-  // limit is any age within which exactly q pixels lie (ages are unique), found as on the CPU:
-  // bisection on the bit length brackets it within a power of two, then interpolation on the
-  // counts narrows the bracket until one end is a few pixels off, and steps finish from there.
-  uint limit = NEVER - 1u;
-  if (fired > Q) {
-    // count(age <= below) < q <= count(age <= enough); the own pixel has age 0.
-    uint below = 0u, enough = NEVER - 1u;
-    uint below_count = count_within(0u), enough_count = fired;
-    if (below_count >= Q) {
-      enough = 0u;
-      enough_count = below_count;
-    } else {
-      uint low = 0u, high = 32u;  // as bit lengths: below = 2^low - 1, enough = 2^high - 1
-      while (high - low > 1u) {
-        const uint middle = (low + high) / 2u;
-        const uint bound = (1u << middle) - 1u;
-        const uint n = count_within(bound);
+  // The patch as one bit mask per row.
+  uint rows[SIDE];
+  if (fired > Q && unsaturated < Q) {
+    // The q newest reach into saturated ages: the patch is the pixels at or after the q-th
+    // newest sequence number, found by bisection on the 64-bit numbers themselves.
+    uint64_t window[SIDE * SIDE];
+    for (int r = 0; r < SIDE; ++r)
+      for (int c = 0; c < SIDE; ++c) {
+        const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
+        const bool inside = px >= 0 && py >= 0 && px < int(params.width) && py < int(params.height);
+        window[r * SIDE + c] = inside ? as_of(plane + uint(py) * params.width + uint(px), sequence) : 0ul;
+      }
+    uint64_t oldest = 1ul, beyond = sequence + 1ul;  // q <= count(>= oldest), count(>= beyond) = 0 < q
+    while (beyond - oldest > 1ul) {
+      const uint64_t middle = oldest + (beyond - oldest) / 2ul;
+      uint n = 0u;
+      for (int k = 0; k < SIDE * SIDE; ++k) n += window[k] >= middle ? 1u : 0u;
+      if (n >= Q) oldest = middle;
+      else beyond = middle;
+    }
+    for (int r = 0; r < SIDE; ++r) {
+      uint bits = 0u;
+      for (int c = 0; c < SIDE; ++c) bits |= window[r * SIDE + c] >= oldest ? (1u << c) : 0u;
+      rows[r] = bits;
+    }
+  } else {
+    // The patch: the q newest (smallest ages); every fired pixel when at most q have fired. The
+    // limit is any age within which exactly q pixels lie (ages are unique), found as on the CPU:
+    // bisection on the bit length brackets it within a power of two, then interpolation on the
+    // counts narrows the bracket until one end is a few pixels off, and steps finish from there.
+    uint limit = NEVER - 1u;
+    if (fired > Q) {
+      // count(age <= below) < q <= count(age <= enough); the own pixel has age 0. Up to the
+      // bracket's end ages are unique (saturated ones all equal AGE_LIMIT).
+      uint below = 0u, enough = AGE_LIMIT - 1u;
+      uint below_count = count_within(0u), enough_count = unsaturated;
+      if (below_count >= Q) {
+        enough = 0u;
+        enough_count = below_count;
+      } else {
+        uint low = 0u, high = 32u;  // as bit lengths: below = 2^low - 1, enough = 2^high - 1
+        while (high - low > 1u) {
+          const uint middle = (low + high) / 2u;
+          const uint bound = (1u << middle) - 1u;
+          if (bound >= enough) {  // beyond the bracket already
+            high = middle;
+            continue;
+          }
+          const uint n = count_within(bound);
+          if (n >= Q) {
+            high = middle;
+            enough = bound;
+            enough_count = n;
+          } else {
+            low = middle;
+            below = bound;
+            below_count = n;
+          }
+        }
+      }
+      for (uint round = 0u;; ++round) {
+        if (enough_count - Q <= STEP_LIMIT) {  // drop the oldest, one at a time
+          limit = enough;
+          for (uint k = Q; k < enough_count; ++k) limit = oldest_within(limit) - 1u;
+          break;
+        }
+        if (Q - below_count <= STEP_LIMIT) {  // take the next newest, one at a time
+          limit = below;
+          for (uint k = below_count; k < Q; ++k) limit = newest_beyond(limit);
+          break;
+        }
+        const uint span = enough - below;
+        const uint step = round < INTERPOLATION_ROUNDS
+                              ? uint(uint64_t(span) * uint64_t(Q - below_count) / uint64_t(enough_count - below_count))
+                              : span / 2u;
+        const uint middle = below + clamp(step, 1u, span - 1u);
+        const uint n = count_within(middle);
         if (n >= Q) {
-          high = middle;
-          enough = bound;
+          enough = middle;
           enough_count = n;
         } else {
-          low = middle;
-          below = bound;
+          below = middle;
           below_count = n;
         }
       }
     }
-    for (uint round = 0u;; ++round) {
-      if (enough_count - Q <= STEP_LIMIT || enough - below <= 1u) {  // drop the oldest, one at a time
-        limit = enough;
-        for (uint k = Q; k < enough_count; ++k) limit = oldest_within(limit) - 1u;
-        break;
-      }
-      if (Q - below_count <= STEP_LIMIT) {  // take the next newest, one at a time
-        limit = below;
-        for (uint k = below_count; k < Q; ++k) limit = newest_beyond(limit);
-        break;
-      }
-      const uint span = enough - below;
-      const uint step = round < INTERPOLATION_ROUNDS
-                            ? uint(uint64_t(span) * uint64_t(Q - below_count) / uint64_t(enough_count - below_count))
-                            : span / 2u;
-      const uint middle = below + clamp(step, 1u, span - 1u);
-      const uint n = count_within(middle);
-      if (n >= Q) {
-        enough = middle;
-        enough_count = n;
-      } else {
-        below = middle;
-        below_count = n;
-      }
+    for (int r = 0; r < SIDE; ++r) {
+      uint bits = 0u;
+      for (int c = 0; c < SIDE; ++c) bits |= ages[r * SIDE + c] <= limit ? (1u << c) : 0u;
+      rows[r] = bits;
     }
-  }
-  // The patch as one bit mask per row.
-  uint rows[SIDE];
-  for (int r = 0; r < SIDE; ++r) {
-    uint bits = 0u;
-    for (int c = 0; c < SIDE; ++c) bits |= ages[r * SIDE + c] <= limit ? (1u << c) : 0u;
-    rows[r] = bits;
   }
   // Separable Sobel: per column c of the response, the rows' horizontal smoothing and derivative
   // sums, then vertical sums; weighted squares accumulate exactly in 32 bits (|g| <= 96, and

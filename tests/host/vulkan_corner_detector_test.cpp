@@ -95,6 +95,24 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
   EXPECT_EQ(VulkanCornerDetector(context, g, p, 100, 5000).step_size(), 100u) << "a step never exceeds its batch";
 }
 
+TEST(VulkanCornerDetector, DecidesWindowsOfSaturatedAgesExactly) {
+  IMD_REQUIRE_VULKAN();
+  // Ages saturate after 2^32 - 2 events; with the limit at a few hundred, many windows need the
+  // order among saturated pixels, as a window left alone for hours of events would.
+  const EventBuffer events = simulated_events();
+  const SensorGeometry g{304, 240};
+  VulkanContext context;
+  for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
+    const auto want = reference(g, p, events);
+    for (const std::uint32_t limit : {300u, 5000u}) {
+      VulkanCornerDetector d(context, g, p, 4096, 0, limit);
+      std::vector<CornerEvent> got;
+      d.process(events, got);
+      expect_identical(got, want, "q " + std::to_string(p.window_events) + " age limit " + std::to_string(limit));
+    }
+  }
+}
+
 TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
   IMD_REQUIRE_VULKAN();
   IMD_REQUIRE_DATA();
@@ -138,6 +156,7 @@ TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, std::size_t{65535} * 64 + 1), std::invalid_argument);
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.window_events = 200}), std::invalid_argument);  // q > (2l+1)²
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 65536, 1), std::invalid_argument);  // 65536 steps
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 4096, 0, 0), std::invalid_argument);
 }
 
 }  // namespace
