@@ -36,6 +36,7 @@ add_executable(imd_tests
   host/vulkan_context_test.cpp
   host/vulkan_corner_detector_test.cpp
   cli/corner_quality_cli_test.cpp
+  cli/corners_cli_test.cpp
   cli/imd_cli_test.cpp
   cli/track_cli_test.cpp
   cli/train_run_cli_test.cpp)

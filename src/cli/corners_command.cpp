@@ -21,6 +21,7 @@ namespace {
 struct CornersArgs {
   std::string in, out, scores, backend = "cpu";  // cpu: the fast path; reference: the specification
   std::size_t batch = 65536;
+  std::size_t step = 0;  // the device's default
   HarrisArgs harris_args;
   ReadArgs read;
   bool json = false;
@@ -34,9 +35,11 @@ void run_corners(const CornersArgs& a) {
   std::unique_ptr<vk::VulkanContext> context;
   std::unique_ptr<CornerDetector> detector;
   std::string device = "cpu";
+  std::size_t step = 0;
   if (a.backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
-    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, a.batch);
+    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, a.batch, a.step);
+    step = static_cast<vk::VulkanCornerDetector&>(*detector).step_size();
   } else if (a.backend == "reference") {
     detector = std::make_unique<CpuReferenceDetector>(g, harris);
   } else {
@@ -79,6 +82,7 @@ void run_corners(const CornersArgs& a) {
                             {"backend", a.backend},
                             {"device", context ? context->description().name : device},
                             {"batch", a.backend == "vulkan" ? a.batch : 0},
+                            {"step", step},
                             {"radius", harris.radius},
                             {"window_events", harris.window_events},
                             {"threshold", harris.threshold},
@@ -104,6 +108,10 @@ void add_corners_command(CLI::App& app) {
   sub->add_option("--backend", args->backend, "cpu (the fastest exact CPU path: AVX-512 where the CPU has it), reference (the specification, slow) or vulkan; all give the same scores")
       ->check(CLI::IsMember({"cpu", "reference", "vulkan"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
+  sub->add_option("--step", args->step,
+                  "events per surface update on the Vulkan device (results do not depend on it); default: 2048 on a CPU "
+                  "device such as lavapipe, the whole batch on a GPU")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   add_harris_options(*sub, args->harris_args);
   add_read_options(*sub, args->read);
