@@ -1,16 +1,17 @@
 #version 450
 // The corner stage on the GPU, exact: event i of a batch sees the surface as it is after events
 // 0..i (DESIGN §2.2), whatever the batch size. Two entry points share this file, selected by
-// the PASS specialisation constant:
-// Both run once per step of the batch (see vulkan_corner_detector.hpp):
+// the PASS specialisation constant, and both run once per step of the batch (see
+// vulkan_corner_detector.hpp):
 //   pass 0: the surface takes the step's last event at each pixel (the host marks them);
 //   pass 1: each event rebuilds its window as of itself, walking back from the surface through
 //           `previous` (the sequence number of the previous event at the same pixel, which the
-//           host computes in its pass over the batch), finds the q-th newest pixel by bisection
-//           on counts, and computes the exact integer Harris score with the separable Sobel
-//           kernels, as corners/harris_score.cpp specifies.
+//           host computes in its pass over the batch), finds the q-th newest pixel by counts
+//           (bisection, interpolation, steps), and computes the exact integer Harris score with
+//           the separable Sobel kernels, as corners/harris_score.cpp specifies.
 // The window size, Sobel size and q are specialisation constants, so every loop has a constant
-// trip count and the window lives in registers once the compiler unrolls it.
+// trip count; loops over the whole window are marked [[unroll]] (lavapipe unrolls at most 32
+// iterations unless asked), so the counts index the window's ages with constants.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_control_flow_attributes : require
 
