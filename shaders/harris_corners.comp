@@ -64,6 +64,13 @@ uint64_t as_of(uint pixel, uint64_t sequence) {
   return s;
 }
 
+// as_of for the pixel at row r, column c of the window around (x, y); 0 off the sensor.
+uint64_t window_as_of(uint x, uint y, int r, int c, uint plane, uint64_t sequence) {
+  const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
+  if (px < 0 || py < 0 || px >= int(params.width) || py >= int(params.height)) return 0ul;
+  return as_of(plane + uint(py) * params.width + uint(px), sequence);
+}
+
 // Ages (events since the pixel fired, as of this invocation's event) of the window's pixels.
 uint ages[SIDE * SIDE];
 
@@ -106,12 +113,8 @@ void main() {
   uint fired = 0u, unsaturated = 0u;
   for (int r = 0; r < SIDE; ++r)
     for (int c = 0; c < SIDE; ++c) {
-      const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
-      uint age = NEVER;
-      if (px >= 0 && py >= 0 && px < int(params.width) && py < int(params.height)) {
-        const uint64_t s = as_of(plane + uint(py) * params.width + uint(px), sequence);
-        if (s != 0ul) age = uint(min(sequence - s, uint64_t(AGE_LIMIT)));
-      }
+      const uint64_t s = window_as_of(x, y, r, c, plane, sequence);
+      const uint age = s != 0ul ? uint(min(sequence - s, uint64_t(AGE_LIMIT))) : NEVER;
       ages[r * SIDE + c] = age;
       fired += age != NEVER ? 1u : 0u;
       unsaturated += age < AGE_LIMIT ? 1u : 0u;
@@ -123,11 +126,7 @@ void main() {
     // newest sequence number, found by bisection on the 64-bit numbers themselves.
     uint64_t window[SIDE * SIDE];
     for (int r = 0; r < SIDE; ++r)
-      for (int c = 0; c < SIDE; ++c) {
-        const int px = int(x) + c - RADIUS, py = int(y) + r - RADIUS;
-        const bool inside = px >= 0 && py >= 0 && px < int(params.width) && py < int(params.height);
-        window[r * SIDE + c] = inside ? as_of(plane + uint(py) * params.width + uint(px), sequence) : 0ul;
-      }
+      for (int c = 0; c < SIDE; ++c) window[r * SIDE + c] = window_as_of(x, y, r, c, plane, sequence);
     uint64_t oldest = 1ul, beyond = sequence + 1ul;  // q <= count(>= oldest), count(>= beyond) = 0 < q
     while (beyond - oldest > 1ul) {
       const uint64_t middle = oldest + (beyond - oldest) / 2ul;
