@@ -147,10 +147,10 @@ void main() {
     // counts narrows the bracket until one end is a few pixels off, and steps finish from there.
     uint limit = NEVER - 1u;
     if (fired > Q) {
-      // count(age <= below) < q <= count(age <= enough); the own pixel has age 0. Up to the
-      // bracket's end ages are unique (saturated ones all equal AGE_LIMIT).
+      // count(age <= below) < q <= count(age <= enough). Up to the bracket's end ages are unique
+      // (saturated ones all equal AGE_LIMIT), so only the own pixel has age 0.
       uint below = 0u, enough = AGE_LIMIT - 1u;
-      uint below_count = count_within(0u), enough_count = unsaturated;
+      uint below_count = 1u, enough_count = unsaturated;
       if (below_count >= Q) {
         enough = 0u;
         enough_count = below_count;
