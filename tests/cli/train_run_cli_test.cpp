@@ -15,14 +15,12 @@
 namespace imd {
 namespace {
 
-std::string imd() { return test::imd_binary(); }
-
 TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   test::TempDir dir;
   const std::string train = dir.file("train"), test_rec = dir.file("test"), model = dir.file("model");
-  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
-  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + test_rec).exit_code, 0);
-  const auto t = test::run_command(imd() + " train --json --cv 2 --c-grid 1,10 --gamma-grid 1 --nu-grid 0.5 " + train + " --out " + model);
+  ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
+  ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + test_rec).exit_code, 0);
+  const auto t = test::run_command(test::imd_binary() + " train --json --cv 2 --c-grid 1,10 --gamma-grid 1 --nu-grid 0.5 " + train + " --out " + model);
   ASSERT_EQ(t.exit_code, 0) << t.output;
   const auto report = nlohmann::json::parse(t.output);
   EXPECT_EQ(report["velocity_source"], "encoders");
@@ -31,7 +29,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   for (const char* f : {"mu_vx.svm", "mu_vy.svm", "chol_a.svm", "chol_b.svm", "chol_c.svm", "inputs.range", "model.json"})
     EXPECT_TRUE(std::filesystem::exists(model + "/" + f)) << f;
   IMD_REQUIRE_VULKAN();
-  const auto d = test::run_command(imd() + " run --json --backend vulkan " + test_rec + " --model " + model + " --out " + dir.file("run"));
+  const auto d = test::run_command(test::imd_binary() + " run --json --backend vulkan " + test_rec + " --model " + model + " --out " + dir.file("run"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
   const auto j = nlohmann::json::parse(d.output);
   EXPECT_EQ(j["backend"], "vulkan");
@@ -51,7 +49,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   EXPECT_EQ(independent, j["independent_events"].get<std::uint64_t>());
   EXPECT_GT(j["truth"]["object_flow_events"].get<std::uint64_t>(), 0u);
   // The CPU corner backend gives the same file; labels at another threshold follow the distances.
-  const auto d8 = nlohmann::json::parse(test::run_command(imd() + " run --json --backend cpu --threshold 8 " + test_rec + " --model " +
+  const auto d8 = nlohmann::json::parse(test::run_command(test::imd_binary() + " run --json --backend cpu --threshold 8 " + test_rec + " --model " +
                                                           model + " --out " + dir.file("run8")).output);
   EXPECT_NE(d8["backend"], "vulkan");
   EXPECT_EQ(d8["flow_events"], j["flow_events"]);
@@ -65,7 +63,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
     ASSERT_EQ(all8[i].distance, all[i].distance) << i;
   }
   // imd eval: the same positives as run counted, a curve, its figure.
-  const auto e = test::run_command(imd() + " eval --json " + dir.file("run/labelled.imdlab") + " --truth " + test_rec + " --out " + dir.file("eval"));
+  const auto e = test::run_command(test::imd_binary() + " eval --json " + dir.file("run/labelled.imdlab") + " --truth " + test_rec + " --out " + dir.file("eval"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const auto pr = nlohmann::json::parse(e.output);
   EXPECT_EQ(pr["positives"], j["truth"]["object_flow_events"]);
@@ -87,7 +85,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   EXPECT_GE(windows["mean_iou"].get<double>(), 0.0);
   EXPECT_LE(windows["mean_iou"].get<double>(), 1.0);
   // imd render --labelled: every labelled event drawn in the frame of its time.
-  ASSERT_EQ(test::run_command(imd() + " render --quiet " + test_rec + " --labelled " + dir.file("run/labelled.imdlab") +
+  ASSERT_EQ(test::run_command(test::imd_binary() + " render --quiet " + test_rec + " --labelled " + dir.file("run/labelled.imdlab") +
                               " --window 100ms --out " + dir.file("frames")).exit_code, 0);
   const auto frames = nlohmann::json::parse(std::ifstream(dir.file("frames/frames.json")));
   std::uint64_t drawn = 0, drawn_independent = 0;
@@ -99,7 +97,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   EXPECT_EQ(drawn, j["flow_events"].get<std::uint64_t>());
   EXPECT_EQ(drawn_independent, j["independent_events"].get<std::uint64_t>());
   // Labels from one recording do not evaluate against another.
-  const auto wrong = test::run_command(imd() + " eval " + dir.file("run/labelled.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
+  const auto wrong = test::run_command(test::imd_binary() + " eval " + dir.file("run/labelled.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
   EXPECT_NE(wrong.exit_code, 0);
   EXPECT_NE(wrong.output.find("not labelled from this recording"), std::string::npos) << wrong.output;
 }
@@ -107,13 +105,13 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
 TEST(TrainRunCli, RefusesWhatItCannotUse) {
   test::TempDir dir;
   const std::string rec = dir.file("rec");
-  ASSERT_EQ(test::run_command(imd() + " simulate --quiet --preset train --duration 0.2 --out " + rec).exit_code, 0);
+  ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset train --duration 0.2 --out " + rec).exit_code, 0);
   std::filesystem::remove(rec + "/joints.txt");
-  const auto no_velocity = test::run_command(imd() + " train " + rec + " --out " + dir.file("m"));
+  const auto no_velocity = test::run_command(test::imd_binary() + " train " + rec + " --out " + dir.file("m"));
   EXPECT_NE(no_velocity.exit_code, 0);
   EXPECT_NE(no_velocity.output.find("joints.txt"), std::string::npos) << no_velocity.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("m")));
-  const auto no_model = test::run_command(imd() + " run --backend cpu " + rec + " --model " + dir.file("none") + " --out " + dir.file("run"));
+  const auto no_model = test::run_command(test::imd_binary() + " run --backend cpu " + rec + " --model " + dir.file("none") + " --out " + dir.file("run"));
   EXPECT_NE(no_model.exit_code, 0);
   EXPECT_NE(no_model.output.find("not a model folder"), std::string::npos) << no_model.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("run/labelled.imdlab")));

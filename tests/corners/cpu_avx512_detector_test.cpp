@@ -15,7 +15,7 @@ namespace {
 #define IMD_REQUIRE_AVX512(p) \
   if (!CpuAvx512Detector::supported(p)) GTEST_SKIP() << "this CPU has no AVX-512 (F, BW, VL)"
 
-CpuAvx512Detector::Statistics expect_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events,
+CpuAvx512Detector::Statistics expect_avx512_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events,
                                                        const std::string& what, std::uint32_t refresh_period = 1u << 30) {
   CpuAvx512Detector fast(g, p, refresh_period);
   test::expect_same_as_reference(fast, g, p, events, what);
@@ -30,7 +30,7 @@ TEST(CpuAvx512Detector, MatchesTheReferenceOnDenseSyntheticEventsForManyParamete
         HarrisParameters{.radius = 4, .window_events = 40, .sobel_size = 3, .sigma = 1.5},
         HarrisParameters{.window_events = 121}, HarrisParameters{.window_events = 1}, HarrisParameters{.split_polarity = true}}) {
     IMD_REQUIRE_AVX512(p);
-    const auto s = expect_same_as_reference(g, p, events, "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events));
+    const auto s = expect_avx512_same_as_reference(g, p, events, "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events));
     EXPECT_EQ(s.exact_fallback, 0u);
   }
 }
@@ -40,7 +40,7 @@ TEST(CpuAvx512Detector, TakesEveryPathToAPatch) {
   IMD_REQUIRE_AVX512(p);
   // Dense random events make far-off guesses (bisection); a small sensor fills windows quickly.
   const SensorGeometry g{40, 30};
-  const auto s = expect_same_as_reference(g, p, test::synthetic_events(30000, g, 5), "dense");
+  const auto s = expect_avx512_same_as_reference(g, p, test::synthetic_events(30000, g, 5), "dense");
   EXPECT_GT(s.guess_exact, 0u);
   EXPECT_GT(s.guess_stepped, 0u);
   EXPECT_GT(s.searched, 0u);
@@ -55,7 +55,7 @@ TEST(CpuAvx512Detector, ClampedAgesFallBackToExactSequenceNumbers) {
   for (const std::uint32_t period : {1u, 7u, 50u, 1000u}) {
     const HarrisParameters p;
     IMD_REQUIRE_AVX512(p);
-    const auto s = expect_same_as_reference(g, p, events, "period " + std::to_string(period), period);
+    const auto s = expect_avx512_same_as_reference(g, p, events, "period " + std::to_string(period), period);
     EXPECT_GT(s.exact_fallback, 0u) << period;
   }
 }
@@ -67,7 +67,7 @@ TEST(CpuAvx512Detector, MatchesTheReferenceOnRealUzhSlices) {
     auto reader = open_event_reader(test::data_file(std::string("uzh_event_camera_dataset/") + slice + "/events.txt"));
     const EventBuffer events = test::read_all(*reader);
     for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters::paper()})
-      expect_same_as_reference(reader->info().geometry, p, events, slice);
+      expect_avx512_same_as_reference(reader->info().geometry, p, events, slice);
   }
 }
 

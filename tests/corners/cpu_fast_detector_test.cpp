@@ -11,7 +11,7 @@
 namespace imd {
 namespace {
 
-void expect_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events, const std::string& what) {
+void expect_fast_same_as_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events, const std::string& what) {
   CpuFastDetector fast(g, p);
   test::expect_same_as_reference(fast, g, p, events, what);
 }
@@ -23,7 +23,7 @@ TEST(CpuFastDetector, MatchesTheReferenceOnDenseSyntheticEventsForManyParameters
        {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3},
         HarrisParameters{.radius = 4, .window_events = 40, .sobel_size = 3, .sigma = 1.5},
         HarrisParameters{.window_events = 121}, HarrisParameters{.split_polarity = true}})
-    expect_same_as_reference(g, p, events, "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events) + " n " +
+    expect_fast_same_as_reference(g, p, events, "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events) + " n " +
                                                std::to_string(p.sobel_size));
 }
 
@@ -31,7 +31,7 @@ TEST(CpuFastDetector, MatchesTheReferenceOnRealUzhSlices) {
   IMD_REQUIRE_DATA();
   for (const char* slice : {"boxes_rotation", "dynamic_translation", "poster_rotation", "shapes_translation"}) {
     auto reader = open_event_reader(test::data_file(std::string("uzh_event_camera_dataset/") + slice + "/events.txt"));
-    expect_same_as_reference(reader->info().geometry, HarrisParameters{}, test::read_all(*reader), slice);
+    expect_fast_same_as_reference(reader->info().geometry, HarrisParameters{}, test::read_all(*reader), slice);
   }
 }
 
