@@ -12,6 +12,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(IMD_WERROR "Treat warnings as errors" OFF)
 option(IMD_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(IMD_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# The CLI's and the tests' files each spend most of their compile time on the same headers
+# (CLI11, nlohmann/json, GoogleTest); compiled a few files at a time, those are parsed and
+# generated once per batch: a clean Release build took 608 -> 320 CPU-seconds (309 -> 165 s on
+# 2 cores), the sanitizer build 891 -> 395. Off checks that every file still compiles alone.
+option(IMD_UNITY_BUILD "Compile the CLI and the tests in batches of files" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(IMD_WERROR)

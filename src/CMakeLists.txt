@@ -103,4 +103,5 @@ add_executable(imd
   cli/train_command.cpp
   cli/tracker_options.cpp
   cli/velocity_options.cpp)
+set_target_properties(imd PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
 target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -40,6 +40,7 @@ add_executable(imd_tests
   cli/imd_cli_test.cpp
   cli/track_cli_test.cpp
   cli/train_run_cli_test.cpp)
+set_target_properties(imd_tests PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")
