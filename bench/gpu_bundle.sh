@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Packs the corner and latency benchmarks for a machine with a real GPU whose image lacks this
 # project's Debian packages (the device tool lends such machines; see bench/gpu_run.sh): the
-# Release build's programs, the shared libraries they need beyond glibc (so that machine needs
-# glibc 2.36 or newer, Debian 12's), and the UZH slice bench_corners reads. Everything lands in
-# .gpu/ (git-ignored, about 35 MB), which travels as a carried path.
+# Release build's programs, the shared libraries they need, and the UZH slice bench_corners
+# reads. glibc and its loader travel apart, in glibc/, for a machine whose own glibc is older
+# than Debian 12's 2.36. Everything lands in .gpu/ (git-ignored, about 40 MB), which travels as a
+# carried path.
 #
 #   bash bench/gpu_bundle.sh [DATA_DIR]     # DATA_DIR: ../shared/data by default
 set -euo pipefail
@@ -15,12 +16,18 @@ bundle=.gpu
 make build > /dev/null
 
 rm -rf "$bundle.partial"
-mkdir -p "$bundle.partial/bin" "$bundle.partial/lib" "$bundle.partial/data/uzh_event_camera_dataset"
+mkdir -p "$bundle.partial/bin" "$bundle.partial/lib" "$bundle.partial/glibc" "$bundle.partial/data/uzh_event_camera_dataset"
 cp "$build/bin/bench_corners" "$build/bin/bench_latency" "$build/bin/imd" "$bundle.partial/bin/"
-# glibc's own libraries come from the machine that runs them; everything else travels.
+# glibc's libraries go to glibc/, never on the library path with the rest: the machine's own
+# loader must not pick up another glibc's libc.
+glibc='/(libc|libm|libpthread|libdl|librt|libresolv|libutil|libanl|ld-linux-x86-64)\.so'
 for program in "$bundle.partial"/bin/*; do ldd "$program"; done | awk '$3 ~ /^\// {print $3}' | sort -u |
-  grep -v -E '/(libc|libm|libpthread|libdl|librt|libresolv|ld-linux-x86-64)\.so' |
-  while read -r library; do cp -L "$library" "$bundle.partial/lib/"; done
+  while read -r library; do [[ "$library" =~ $glibc ]] || cp -L "$library" "$bundle.partial/lib/"; done
+# All of glibc, not only what ldd names: a driver the Vulkan loader opens may link libdl or
+# librt, and those must come from the same glibc as the libc they run with.
+for library in ld-linux-x86-64.so.2 libc.so.6 libm.so.6 libdl.so.2 libpthread.so.0 librt.so.1 libresolv.so.2 libutil.so.1 libanl.so.1; do
+  cp -L "/lib/x86_64-linux-gnu/$library" "$bundle.partial/glibc/"
+done
 cp -r "$data/uzh_event_camera_dataset/shapes_rotation" "$bundle.partial/data/uzh_event_camera_dataset/"
 rm -rf "$bundle"
 mv "$bundle.partial" "$bundle"
