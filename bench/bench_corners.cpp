@@ -84,6 +84,12 @@ int main(int argc, char** argv) {
     for (const std::size_t step : {std::size_t{512}, std::size_t{1024}, std::size_t{4096}, std::size_t{65536}})
       add(in, "vulkan batch 65536 step " + std::to_string(step),
           std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, 65536, step), false);
+    // Floors at batch 65536 with the default step (their outputs are not scores): the host's
+    // work, transfers and dispatches alone; and that plus reading each event's window.
+    for (const auto& [work, name] : {std::pair{vk::ShaderWork::none, "no per-event work"}, std::pair{vk::ShaderWork::window, "window ages only"}})
+      add(in, std::string("vulkan floor, ") + name,
+          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, 65536, 0, vk::VulkanCornerDetector::kDefaultAgeLimit, work),
+          false);
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes transfers)\n",

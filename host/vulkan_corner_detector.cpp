@@ -40,7 +40,7 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
                                            const HarrisParameters& parameters, std::size_t batch_size, std::size_t step_size,
-                                           std::uint32_t age_limit)
+                                           std::uint32_t age_limit, ShaderWork work)
     : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
       batch_size_(batch_size), step_size_(step_size == 0 ? default_step_size(context, batch_size) : std::min(step_size, batch_size)),
       steps_((batch_size + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
@@ -94,11 +94,12 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   pipeline_layout_info.pPushConstantRanges = &push;
   check(vkCreatePipelineLayout(device, &pipeline_layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
   for (std::int32_t pass = 0; pass < 2; ++pass) {
-    // PASS, RADIUS, SOBEL, Q (the shader's loops get constant trip counts), AGE_LIMIT.
-    const std::array<std::uint32_t, 5> constants{static_cast<std::uint32_t>(pass), static_cast<std::uint32_t>(parameters.radius),
+    // PASS, RADIUS, SOBEL, Q (the shader's loops get constant trip counts), AGE_LIMIT, WORK.
+    const std::array<std::uint32_t, 6> constants{static_cast<std::uint32_t>(pass), static_cast<std::uint32_t>(parameters.radius),
                                                  static_cast<std::uint32_t>(parameters.sobel_size),
-                                                 static_cast<std::uint32_t>(parameters.window_events), age_limit};
-    std::array<VkSpecializationMapEntry, 5> entries{};
+                                                 static_cast<std::uint32_t>(parameters.window_events), age_limit,
+                                                 static_cast<std::uint32_t>(work)};
+    std::array<VkSpecializationMapEntry, 6> entries{};
     for (std::uint32_t k = 0; k < entries.size(); ++k) entries[k] = {k, k * 4, 4};
     VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof constants, constants.data()};
     VkComputePipelineCreateInfo info{};

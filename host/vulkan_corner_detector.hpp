@@ -21,10 +21,16 @@
 
 namespace imd::vk {
 
+// What the device computes per event: the score, or, for bench_corners' floors only, nothing past
+// reading the event (the host's work, transfers and dispatches alone) or the window's ages. The
+// floors' outputs are not scores.
+enum class ShaderWork : std::uint32_t { score = 0, none = 1, window = 2 };
+
 class VulkanCornerDetector : public CornerDetector {
  public:
   VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
-                       std::size_t batch_size = 65536, std::size_t step_size = 0, std::uint32_t age_limit = kDefaultAgeLimit);
+                       std::size_t batch_size = 65536, std::size_t step_size = 0, std::uint32_t age_limit = kDefaultAgeLimit,
+                       ShaderWork work = ShaderWork::score);
   // The device keeps ages (events since a pixel fired) in 32 bits, saturated at `age_limit`, and
   // decides the rare window whose patch reaches into saturated ages on 64-bit sequence numbers.
   // Only tests lower the limit, to exercise that path.

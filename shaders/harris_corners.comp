@@ -24,6 +24,11 @@ layout(constant_id = 3) const uint Q = 36u;
 // into saturated ages is decided on the 64-bit sequence numbers instead; tests lower the limit
 // to exercise that path, which otherwise takes a window left alone for 2^32 events.
 layout(constant_id = 4) const uint AGE_LIMIT = 0xFFFFFFFEu;
+// What pass 1 computes: the score (0), or for bench_corners' floors, which are not scores, nothing
+// past reading the event (1: the host's work, transfers and dispatches alone) or the window's
+// ages only (2).
+layout(constant_id = 5) const uint WORK = 0u;
+const uint WORK_NONE = 1u, WORK_WINDOW = 2u;
 const int SIDE = 2 * RADIUS + 1;
 const int RESPONSE = SIDE + 1 - SOBEL;
 
@@ -109,6 +114,10 @@ void main() {
     if ((e.y & 2u) != 0u) surface[plane + y * params.width + x] = sequence;
     return;
   }
+  if (WORK == WORK_NONE) {
+    scores[i] = int64_t(x + y);
+    return;
+  }
   // Ages (events since the pixel fired, as of this event), saturated at AGE_LIMIT.
   uint fired = 0u, unsaturated = 0u;
   for (int r = 0; r < SIDE; ++r)
@@ -119,6 +128,10 @@ void main() {
       fired += age != NEVER ? 1u : 0u;
       unsaturated += age < AGE_LIMIT ? 1u : 0u;
     }
+  if (WORK == WORK_WINDOW) {
+    scores[i] = int64_t(fired + unsaturated);
+    return;
+  }
   // The patch as one bit mask per row.
   uint rows[SIDE];
   if (fired > Q && unsaturated < Q) {
