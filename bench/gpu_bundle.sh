@@ -18,16 +18,13 @@ make build > /dev/null
 rm -rf "$bundle.partial"
 mkdir -p "$bundle.partial/bin" "$bundle.partial/lib" "$bundle.partial/glibc" "$bundle.partial/data/uzh_event_camera_dataset"
 cp "$build/bin/bench_corners" "$build/bin/bench_latency" "$build/bin/imd" "$bundle.partial/bin/"
-# glibc's libraries go to glibc/, never on the library path with the rest: the machine's own
-# loader must not pick up another glibc's libc.
-glibc='/(libc|libm|libpthread|libdl|librt|libresolv|libutil|libanl|ld-linux-x86-64)\.so'
+# All of glibc goes to glibc/, not only what ldd names (a driver the Vulkan loader opens may link
+# libdl or librt, which must come from the same glibc as the libc they run with), and never to
+# lib/, on the library path: the machine's own loader must not pick up another glibc's libc.
+glibc=(ld-linux-x86-64.so.2 libc.so.6 libm.so.6 libdl.so.2 libpthread.so.0 librt.so.1 libresolv.so.2 libutil.so.1 libanl.so.1)
+for library in "${glibc[@]}"; do cp -L "/lib/x86_64-linux-gnu/$library" "$bundle.partial/glibc/"; done
 for program in "$bundle.partial"/bin/*; do ldd "$program"; done | awk '$3 ~ /^\// {print $3}' | sort -u |
-  while read -r library; do [[ "$library" =~ $glibc ]] || cp -L "$library" "$bundle.partial/lib/"; done
-# All of glibc, not only what ldd names: a driver the Vulkan loader opens may link libdl or
-# librt, and those must come from the same glibc as the libc they run with.
-for library in ld-linux-x86-64.so.2 libc.so.6 libm.so.6 libdl.so.2 libpthread.so.0 librt.so.1 libresolv.so.2 libutil.so.1 libanl.so.1; do
-  cp -L "/lib/x86_64-linux-gnu/$library" "$bundle.partial/glibc/"
-done
+  while read -r library; do [ -e "$bundle.partial/glibc/$(basename "$library")" ] || cp -L "$library" "$bundle.partial/lib/"; done
 cp -r "$data/uzh_event_camera_dataset/shapes_rotation" "$bundle.partial/data/uzh_event_camera_dataset/"
 rm -rf "$bundle"
 mv "$bundle.partial" "$bundle"
