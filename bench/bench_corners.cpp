@@ -79,17 +79,16 @@ int main(int argc, char** argv) {
     add(in, "cpu portable", std::make_unique<CpuFastDetector>(in.geometry, p), false);
     if (CpuAvx512Detector::supported(p)) add(in, "cpu avx-512", std::make_unique<CpuAvx512Detector>(in.geometry, p), false);
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
-      add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, batch), false);
+      add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, vk::VulkanCornerOptions{.batch_size = batch}), false);
     // The step (events per surface update on the device) at one batch size.
     for (const std::size_t step : {std::size_t{512}, std::size_t{1024}, std::size_t{4096}, std::size_t{65536}})
       add(in, "vulkan batch 65536 step " + std::to_string(step),
-          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, 65536, step), false);
+          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, vk::VulkanCornerOptions{.step_size = step}), false);
     // Floors at batch 65536 with the default step (their outputs are not scores): the host's
     // work, transfers and dispatches alone; and that plus reading each event's window.
     for (const auto& [work, name] : {std::pair{vk::ShaderWork::none, "no per-event work"}, std::pair{vk::ShaderWork::window, "window ages only"}})
       add(in, std::string("vulkan floor, ") + name,
-          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, 65536, 0, vk::VulkanCornerDetector::kDefaultAgeLimit, work),
-          false);
+          std::make_unique<vk::VulkanCornerDetector>(context, in.geometry, p, vk::VulkanCornerOptions{.work = work}), false);
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("corner stage, M events/s (median of %d rounds; device %s; Vulkan includes transfers)\n",

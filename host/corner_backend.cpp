@@ -14,7 +14,7 @@ namespace {
 class VulkanBackendDetector : public CornerDetector {
  public:
   VulkanBackendDetector(SensorGeometry geometry, const HarrisParameters& parameters, std::size_t batch_size)
-      : context_(std::make_unique<VulkanContext>()), detector_(*context_, geometry, parameters, batch_size) {}
+      : context_(std::make_unique<VulkanContext>()), detector_(*context_, geometry, parameters, {.batch_size = batch_size}) {}
   void process(EventSpan events, std::vector<CornerEvent>& out) override { detector_.process(events, out); }
   const VulkanContext& context() const { return *context_; }
 

@@ -39,18 +39,18 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
 }  // namespace
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
-                                           const HarrisParameters& parameters, std::size_t batch_size, std::size_t step_size,
-                                           std::uint32_t age_limit, ShaderWork work)
+                                           const HarrisParameters& parameters, const VulkanCornerOptions& options)
     : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
-      batch_size_(batch_size), step_size_(step_size == 0 ? default_step_size(context, batch_size) : std::min(step_size, batch_size)),
-      steps_((batch_size + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
+      batch_size_(options.batch_size),
+      step_size_(options.step_size == 0 ? default_step_size(context, batch_size_) : std::min(options.step_size, batch_size_)),
+      steps_((batch_size_ + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
   if (!geometry.valid() || geometry.width > 65535 || geometry.height > 65535)
     throw std::invalid_argument("impossible sensor size " + geometry.to_string());
-  if (batch_size == 0 || batch_size > std::size_t{65535} * kWorkgroup)
+  if (batch_size_ == 0 || batch_size_ > std::size_t{65535} * kWorkgroup)
     throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
-  if (age_limit < 1 || age_limit > kDefaultAgeLimit) throw std::invalid_argument("age limit must be within 1..2^32 - 2");
+  if (options.age_limit < 1 || options.age_limit > kLargestAgeLimit) throw std::invalid_argument("age limit must be within 1..2^32 - 2");
   if (steps_ > kMaxSteps)
-    throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size) +
+    throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size_) +
                                 " would take more than " + std::to_string(kMaxSteps) + " steps");
   const VkDevice device = context.device();
   const std::size_t planes = parameters.split_polarity ? 2 : 1;
@@ -97,8 +97,8 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     // PASS, RADIUS, SOBEL, Q (the shader's loops get constant trip counts), AGE_LIMIT, WORK.
     const std::array<std::uint32_t, 6> constants{static_cast<std::uint32_t>(pass), static_cast<std::uint32_t>(parameters.radius),
                                                  static_cast<std::uint32_t>(parameters.sobel_size),
-                                                 static_cast<std::uint32_t>(parameters.window_events), age_limit,
-                                                 static_cast<std::uint32_t>(work)};
+                                                 static_cast<std::uint32_t>(parameters.window_events), options.age_limit,
+                                                 static_cast<std::uint32_t>(options.work)};
     std::array<VkSpecializationMapEntry, 6> entries{};
     for (std::uint32_t k = 0; k < entries.size(); ++k) entries[k] = {k, k * 4, 4};
     VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof constants, constants.data()};
@@ -128,9 +128,9 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
 
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   for (Slot& slot : slots_) {
-    slot.events = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
-    slot.previous = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
-    slot.scores = std::make_unique<Buffer>(context, batch_size * 8, storage, Buffer::Where::host_visible);
+    slot.events = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::host_visible);
+    slot.previous = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::host_visible);
+    slot.scores = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::host_visible);
     slot.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::host_visible);
     slot.indirect = std::make_unique<Buffer>(context, steps_ * sizeof(VkDispatchIndirectCommand), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                                              Buffer::Where::host_visible);
@@ -163,7 +163,7 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     VkFenceCreateInfo fence{};
     fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
     check(vkCreateFence(device, &fence, nullptr, &slot.fence), "vkCreateFence");
-    slot.input.reserve(batch_size);
+    slot.input.reserve(batch_size_);
   }
   // The surface starts empty (sequence 0 everywhere): one fill, then the slots' own recordings.
   VkCommandBuffer init = slots_[0].commands;

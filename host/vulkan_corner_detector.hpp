@@ -26,15 +26,22 @@ namespace imd::vk {
 // floors' outputs are not scores.
 enum class ShaderWork : std::uint32_t { score = 0, none = 1, window = 2 };
 
+// The device keeps ages (events since a pixel fired) in 32 bits, saturated at the age limit, and
+// decides the rare window whose patch reaches into saturated ages on 64-bit sequence numbers.
+// The largest limit lies below the never-fired mark; only tests lower it, to exercise that path.
+inline constexpr std::uint32_t kLargestAgeLimit = 0xFFFFFFFEu;
+
+struct VulkanCornerOptions {
+  std::size_t batch_size = 65536;  // events per upload: a transport unit, results do not depend on it
+  std::size_t step_size = 0;       // events per surface update; 0: default_step_size
+  std::uint32_t age_limit = kLargestAgeLimit;
+  ShaderWork work = ShaderWork::score;
+};
+
 class VulkanCornerDetector : public CornerDetector {
  public:
   VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
-                       std::size_t batch_size = 65536, std::size_t step_size = 0, std::uint32_t age_limit = kDefaultAgeLimit,
-                       ShaderWork work = ShaderWork::score);
-  // The device keeps ages (events since a pixel fired) in 32 bits, saturated at `age_limit`, and
-  // decides the rare window whose patch reaches into saturated ages on 64-bit sequence numbers.
-  // Only tests lower the limit, to exercise that path.
-  static constexpr std::uint32_t kDefaultAgeLimit = 0xFFFFFFFEu;
+                       const VulkanCornerOptions& options = {});
   // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
   static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
   std::size_t step_size() const { return step_size_; }

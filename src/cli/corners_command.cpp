@@ -38,7 +38,7 @@ void run_corners(const CornersArgs& a) {
   std::size_t step = 0;
   if (a.backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
-    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, a.batch, a.step);
+    detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, vk::VulkanCornerOptions{.batch_size = a.batch, .step_size = a.step});
     step = static_cast<vk::VulkanCornerDetector&>(*detector).step_size();
   } else if (a.backend == "reference") {
     detector = std::make_unique<CpuReferenceDetector>(g, harris);

@@ -59,13 +59,13 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnSimulatedEventsForEveryBatchS
   const EventBuffer head(events.begin(), events.begin() + 3000);
   const auto want_head = reference(g, p, head);
   for (const std::size_t batch : {std::size_t{1}, std::size_t{7}}) {
-    VulkanCornerDetector d(context, g, p, batch);
+    VulkanCornerDetector d(context, g, p, {.batch_size = batch});
     std::vector<CornerEvent> got;
     d.process(head, got);
     expect_identical(got, want_head, "batch " + std::to_string(batch));
   }
   for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}, events.size()}) {
-    VulkanCornerDetector d(context, g, p, batch);
+    VulkanCornerDetector d(context, g, p, {.batch_size = batch});
     std::vector<CornerEvent> got;
     // Fed in uneven spans: the batches, not the calls, are the transport unit.
     d.process(EventSpan(events).first(12345), got);
@@ -86,13 +86,13 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
                                    {events.size(), 2048}}) {
     const EventBuffer& input = step == 1 ? EventBuffer(events.begin(), events.begin() + 3000) : events;
     const auto expected = step == 1 ? reference(g, p, input) : want;
-    VulkanCornerDetector d(context, g, p, batch, step);
+    VulkanCornerDetector d(context, g, p, {.batch_size = batch, .step_size = step});
     EXPECT_EQ(d.step_size(), step);
     std::vector<CornerEvent> got;
     d.process(input, got);
     expect_identical(got, expected, "batch " + std::to_string(batch) + " step " + std::to_string(step));
   }
-  EXPECT_EQ(VulkanCornerDetector(context, g, p, 100, 5000).step_size(), 100u) << "a step never exceeds its batch";
+  EXPECT_EQ(VulkanCornerDetector(context, g, p, {.batch_size = 100, .step_size = 5000}).step_size(), 100u) << "a step never exceeds its batch";
 }
 
 TEST(VulkanCornerDetector, DecidesWindowsOfSaturatedAgesExactly) {
@@ -105,7 +105,7 @@ TEST(VulkanCornerDetector, DecidesWindowsOfSaturatedAgesExactly) {
   for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
     const auto want = reference(g, p, events);
     for (const std::uint32_t limit : {300u, 5000u}) {
-      VulkanCornerDetector d(context, g, p, 4096, 0, limit);
+      VulkanCornerDetector d(context, g, p, {.batch_size = 4096, .age_limit = limit});
       std::vector<CornerEvent> got;
       d.process(events, got);
       expect_identical(got, want, "q " + std::to_string(p.window_events) + " age limit " + std::to_string(limit));
@@ -125,7 +125,7 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
                                       HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
       const auto want = reference(g, p, events);
       for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}}) {
-        VulkanCornerDetector d(context, g, p, batch);
+        VulkanCornerDetector d(context, g, p, {.batch_size = batch});
         std::vector<CornerEvent> got;
         d.process(events, got);
         expect_identical(got, want, std::string(slice) + " q " + std::to_string(p.window_events) + " batch " + std::to_string(batch));
@@ -140,7 +140,7 @@ TEST(VulkanCornerDetector, RunsCleanUnderTheValidationLayer) {
   options.validation = true;
   VulkanContext context(options);
   {
-    VulkanCornerDetector d(context, {304, 240}, HarrisParameters{}, 4096);
+    VulkanCornerDetector d(context, {304, 240}, HarrisParameters{}, {.batch_size = 4096});
     std::vector<CornerEvent> out;
     const EventBuffer events = simulated_events();
     d.process(EventSpan(events).first(20000), out);
@@ -152,11 +152,11 @@ TEST(VulkanCornerDetector, RunsCleanUnderTheValidationLayer) {
 TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
   IMD_REQUIRE_VULKAN();
   VulkanContext context;
-  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 0), std::invalid_argument);
-  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, std::size_t{65535} * 64 + 1), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, {.batch_size = 0}), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, {.batch_size = std::size_t{65535} * 64 + 1}), std::invalid_argument);
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{.window_events = 200}), std::invalid_argument);  // q > (2l+1)²
-  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 65536, 1), std::invalid_argument);  // 65536 steps
-  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, 4096, 0, 0), std::invalid_argument);
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, {.step_size = 1}), std::invalid_argument);  // 65536 steps
+  EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, {.batch_size = 4096, .age_limit = 0}), std::invalid_argument);
 }
 
 }  // namespace
