@@ -2,8 +2,6 @@
 // Vulkan batch and step included, and the JSON summary says what ran.
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,12 +11,8 @@
 namespace imd {
 namespace {
 
+using test::read_bytes;
 using test::run_command;
-
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 TEST(CornersCli, EveryBackendBatchAndStepWritesTheSameCorners) {
   IMD_REQUIRE_VULKAN();
@@ -46,8 +40,8 @@ TEST(CornersCli, EveryBackendBatchAndStepWritesTheSameCorners) {
       EXPECT_EQ(j["step"], 333);
     }
     if (r.name != "reference") {
-      EXPECT_EQ(bytes(dir.file(r.name + ".imdev")), bytes(dir.file("reference.imdev"))) << r.name;
-      EXPECT_EQ(bytes(dir.file(r.name + ".scores")), bytes(dir.file("reference.scores"))) << r.name;
+      EXPECT_EQ(read_bytes(dir.file(r.name + ".imdev")), read_bytes(dir.file("reference.imdev"))) << r.name;
+      EXPECT_EQ(read_bytes(dir.file(r.name + ".scores")), read_bytes(dir.file("reference.scores"))) << r.name;
     }
   }
   // A step so short that a batch would need thousands of dispatches is refused, naming it.
