@@ -1,6 +1,7 @@
 #pragma once
 // The tracking stage's output record: a corner event of an informative cluster, with the
-// velocity of the line fitted to that cluster's events.
+// velocity of the line fitted to that cluster's events, the time that fit spans and how
+// uncertain its velocity is.
 
 #include <cstdint>
 
@@ -14,9 +15,14 @@ struct FlowEvent {
   float vy = 0;
   std::uint32_t cluster = 0;        // the cluster's id (ids are never reused)
   std::uint32_t cluster_events = 0; // events in the cluster's FIFO, this one included
+  float span_s = 0;                 // the fit's events lie within [t - span_s, t]
+  // The fitted velocity's covariance, (px/s)², from the fit's residuals and event count
+  // (least-squares slope variance); 0 where fewer than three events make it unknown.
+  float var_vx = 0, cov_vxvy = 0, var_vy = 0;
+  std::uint32_t reserved = 0;       // zero; keeps the record a multiple of 8 bytes
 
   friend bool operator==(const FlowEvent&, const FlowEvent&) = default;
 };
-static_assert(sizeof(FlowEvent) == 32);
+static_assert(sizeof(FlowEvent) == 56);
 
 }  // namespace imd

@@ -15,6 +15,6 @@ struct LabelledEvent {
 
   friend bool operator==(const LabelledEvent&, const LabelledEvent&) = default;
 };
-static_assert(sizeof(LabelledEvent) == 40);
+static_assert(sizeof(LabelledEvent) == 64);
 
 }  // namespace imd

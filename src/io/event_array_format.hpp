@@ -7,10 +7,13 @@
 //   8       4     version (1)
 //   12      4     element kind: 1 label (uint8), 2 image velocity (2 x float32, px/s),
 //                 3 corner score (int64, the exact Harris score),
-//                 4 flow event (32 bytes: the 16-byte event, vx, vy float32 px/s, cluster id,
-//                   cluster size uint32): a flow file carries its events itself,
-//                 5 labelled event (40 bytes: the flow event, Mahalanobis distance float32,
+//                 6 flow event (56 bytes: the 16-byte event, vx, vy float32 px/s, cluster id,
+//                   cluster size uint32, fit span float32 s, fit covariance var_vx, cov_vxvy,
+//                   var_vy float32 (px/s)², 4 zero bytes): a flow file carries its events itself,
+//                 7 labelled event (64 bytes: the flow event, Mahalanobis distance float32,
 //                   independent uint32 0/1)
+//               (kinds 4 and 5 were the 32- and 40-byte records of imd before the fit's span
+//               and covariance; they are refused by name.)
 //   16      8     element count
 //   24      ...   elements
 
@@ -53,13 +56,15 @@ struct ArrayKind<std::int64_t> {
 
 template <>
 struct ArrayKind<FlowEvent> {
-  static constexpr std::uint32_t code = 4;
+  static constexpr std::uint32_t code = 6;
+  static constexpr std::uint32_t old_code = 4;
   static constexpr const char* name = "flow events";
 };
 
 template <>
 struct ArrayKind<LabelledEvent> {
-  static constexpr std::uint32_t code = 5;
+  static constexpr std::uint32_t code = 7;
+  static constexpr std::uint32_t old_code = 5;
   static constexpr const char* name = "labelled events";
 };
 
@@ -100,7 +105,13 @@ class EventArrayReader {
     if (std::memcmp(h.data(), kArrayMagic.data(), 8) != 0)
       throw FormatError::at_byte(path, 0, "not an imd per-event array (wrong magic)");
     if (load_le<std::uint32_t>(h.data() + 8) != 1) throw FormatError::at_byte(path, 8, "unsupported array version (expected 1)");
-    if (const auto kind = load_le<std::uint32_t>(h.data() + 12); kind != ArrayKind<T>::code)
+    const auto kind = load_le<std::uint32_t>(h.data() + 12);
+    if constexpr (requires { ArrayKind<T>::old_code; })
+      if (kind == ArrayKind<T>::old_code)
+        throw FormatError::at_byte(path, 12, std::string(ArrayKind<T>::name) +
+                                                 " in the layout before the fit's span and covariance (kind " + std::to_string(kind) +
+                                                 "): write it again with this imd");
+    if (kind != ArrayKind<T>::code)
       throw FormatError::at_byte(path, 12, "element kind " + std::to_string(kind) + ", expected " +
                                                std::to_string(ArrayKind<T>::code) + " (" + ArrayKind<T>::name + ")");
     count_ = load_le<std::uint64_t>(h.data() + 16);

@@ -19,11 +19,17 @@ void TrackerParameters::validate() const {
   require(max_span_s >= 0 && std::isfinite(max_span_s), "the FIFO time span must be 0 (none) or positive seconds");
   require(border_px >= 0 && border_px <= 1000, "the border must be within 0..1000 px");
   require(join_window_s >= 0 && std::isfinite(join_window_s), "the join window must be 0 (none) or positive seconds");
+  require(fit_span_s >= 0 && std::isfinite(fit_span_s), "the fit's time span must be 0 (the whole FIFO) or positive seconds");
+  require(fit_min_events >= 3 && fit_min_events <= fifo_events, "the fit keeps 3..S events");
+  require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
+  require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
     : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px),
-      join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)) {
+      join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)),
+      search_cells_(parameters.predict_position ? 3 : 1), fit_span_us_(std::llround(parameters.fit_span_s * 1e6)),
+      tracks_flow_(parameters.fit_span_s > 0 || parameters.outlier_px > 0) {
   parameters.validate();
   if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   columns_ = static_cast<int>(std::ceil(geometry.width / cell_size_)) + 1;
@@ -38,17 +44,26 @@ std::size_t CornerTracker::cell_of(double x, double y) const {
 }
 
 std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
-  // Cells are D wide, so every cluster nearer than D sits in the 3 x 3 cells around (x, y).
-  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_);
-  const double limit = parameters_.max_distance_px * parameters_.max_distance_px;
+  // Cells are D wide, so every cluster nearer than D sits in the 3 x 3 cells around (x, y); a
+  // predicted position may lie up to 2D from where the grid holds the cluster (a corner moving
+  // up to 2D between its events), hence 7 x 7.
+  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_), r = search_cells_;
+  const double D = parameters_.max_distance_px, limit = D * D;
   std::uint32_t best = kNone;
   double best_d2 = limit;
-  for (int gy = std::max(0, cy - 1); gy <= std::min(rows_ - 1, cy + 1); ++gy)
-    for (int gx = std::max(0, cx - 1); gx <= std::min(columns_ - 1, cx + 1); ++gx)
+  for (int gy = std::max(0, cy - r); gy <= std::min(rows_ - 1, cy + r); ++gy)
+    for (int gx = std::max(0, cx - r); gx <= std::min(columns_ - 1, cx + r); ++gx)
       for (const std::uint32_t s : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
         const Cluster& c = slots_[s].state;
         if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
-        const double d2 = (c.x - x) * (c.x - x) + (c.y - y) * (c.y - y);
+        double px = c.x, py = c.y;
+        if (parameters_.predict_position && c.velocity) {
+          const double dt = (static_cast<double>(t) - c.anchor.t_us) * 1e-6;
+          px = c.anchor.x + c.velocity->vx * dt;
+          py = c.anchor.y + c.velocity->vy * dt;
+          if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) continue;  // beyond the cells searched
+        }
+        const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
         // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
         if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < slots_[best].state.id)) {
           best = s;
@@ -56,6 +71,14 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
         }
       }
   return best;
+}
+
+bool CornerTracker::off_line(const Slot& slot, const Event& e) const {
+  const Cluster& c = slot.state;
+  if (parameters_.outlier_px <= 0 || !c.velocity) return false;
+  const double dt = (static_cast<double>(e.t) - c.anchor.t_us) * 1e-6;
+  const double dx = e.x - (c.anchor.x + c.velocity->vx * dt), dy = e.y - (c.anchor.y + c.velocity->vy * dt);
+  return dx * dx + dy * dy > parameters_.outlier_px * parameters_.outlier_px;
 }
 
 void CornerTracker::place(std::uint32_t s) {
@@ -99,13 +122,14 @@ std::uint32_t CornerTracker::create(std::int64_t t) {
     s = static_cast<std::uint32_t>(slots_.size());
     slots_.emplace_back(parameters_.time_scale_px_per_s);
     fifo_.resize(fifo_.size() + static_cast<std::size_t>(parameters_.fifo_events));
+    in_fit_.resize(fifo_.size());
   }
   Slot& slot = slots_[s];
   slot.state = Cluster{};
   slot.state.id = next_id_++;
   slot.state.last_t = t;
   slot.fit.clear();
-  slot.head = slot.since_rebase = 0;
+  slot.head = slot.since_rebase = slot.fit_skip = slot.outlier_run = 0;
   slot.sum_x = slot.sum_y = 0;
   slot.older = slot.newer = kNone;
   ++active_;
@@ -131,41 +155,86 @@ void CornerTracker::advance_to(std::int64_t t) {
   while (oldest_ != kNone && t - slots_[oldest_].state.last_t > idle) expire(oldest_);
 }
 
-void CornerTracker::append(std::uint32_t s, const Event& e) {
+void CornerTracker::drop_oldest(std::uint32_t s) {
+  Slot& slot = slots_[s];
+  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(parameters_.fifo_events);
+  const Event& old = fifo_[base + static_cast<std::size_t>(slot.head)];
+  if (slot.fit_skip > 0) --slot.fit_skip;
+  else if (in_fit_[base + static_cast<std::size_t>(slot.head)]) slot.fit.remove(old.x, old.y, old.t);
+  slot.sum_x -= old.x;
+  slot.sum_y -= old.y;
+  slot.head = (slot.head + 1) % parameters_.fifo_events;
+  --slot.state.events;
+}
+
+void CornerTracker::refit(std::uint32_t s) {
+  // With its oldest event as origin, so rounding in the running sums cannot build up and the
+  // sums stay small as the corner travels.
+  Slot& slot = slots_[s];
+  const int capacity = parameters_.fifo_events;
+  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity);
+  slot.fit.clear();
+  for (int i = slot.fit_skip; i < slot.state.events; ++i) {
+    const std::size_t k = base + static_cast<std::size_t>((slot.head + i) % capacity);
+    if (in_fit_[k]) slot.fit.add(fifo_[k].x, fifo_[k].y, fifo_[k].t);
+  }
+  slot.since_rebase = 0;
+}
+
+bool CornerTracker::append(std::uint32_t s, const Event& e) {
   Slot& slot = slots_[s];
   Cluster& c = slot.state;
   const int capacity = parameters_.fifo_events;
-  Event* ring = fifo_.data() + static_cast<std::size_t>(s) * capacity;
-  const double x = e.x, y = e.y;
+  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity);
+  const auto at = [&](int i) { return base + static_cast<std::size_t>((slot.head + i) % capacity); };
   // The oldest leave: one when the FIFO is full, and all older than the time span allows.
-  while (c.events > 0 && (c.events == capacity || (max_span_us_ > 0 && e.t - ring[slot.head].t > max_span_us_))) {
-    const Event& old = ring[slot.head];
-    slot.fit.remove(old.x, old.y, old.t);
-    slot.sum_x -= old.x;
-    slot.sum_y -= old.y;
-    slot.head = (slot.head + 1) % capacity;
-    --c.events;
-  }
-  ring[(slot.head + c.events) % capacity] = e;
+  while (c.events > 0 && (c.events == capacity || (max_span_us_ > 0 && e.t - fifo_[at(0)].t > max_span_us_))) drop_oldest(s);
+  const bool outlier = off_line(slot, e);
+  fifo_[at(c.events)] = e;
+  in_fit_[at(c.events)] = !outlier;
   ++c.events;
-  slot.sum_x += x;
-  slot.sum_y += y;
-  if (++slot.since_rebase >= capacity) {
-    // Refit from the FIFO with its oldest event as origin, so rounding in the running sums
-    // cannot build up and the sums stay small as the corner travels.
-    slot.fit.clear();
-    for (int i = 0; i < c.events; ++i) {
-      const Event& f = ring[(slot.head + i) % capacity];
-      slot.fit.add(f.x, f.y, f.t);
-    }
-    slot.since_rebase = 0;
-  } else {
-    slot.fit.add(x, y, e.t);
+  slot.sum_x += e.x;
+  slot.sum_y += e.y;
+  bool joined = !outlier;
+  if (outlier && ++slot.outlier_run >= parameters_.break_events) {
+    // A run of events off the line: the velocity changed. The fit restarts from the run.
+    slot.fit_skip = std::max(0, c.events - slot.outlier_run);
+    for (int i = slot.fit_skip; i < c.events; ++i) in_fit_[at(i)] = 1;
+    refit(s);
+    slot.outlier_run = 0;
+    joined = true;
+  } else if (!outlier) {
+    slot.outlier_run = 0;
+    if (++slot.since_rebase >= capacity) refit(s);
+    else slot.fit.add(e.x, e.y, e.t);
   }
+  // The fit's window keeps the events of the last fit span, and at least the fit's minimum.
+  if (fit_span_us_ > 0)
+    while (slot.fit.count() > parameters_.fit_min_events && slot.fit_skip < c.events - 1) {
+      const std::size_t k = at(slot.fit_skip);
+      if (in_fit_[k]) {
+        if (e.t - fifo_[k].t <= fit_span_us_) break;
+        slot.fit.remove(fifo_[k].x, fifo_[k].y, fifo_[k].t);
+      }
+      ++slot.fit_skip;
+    }
   c.last_t = e.t;
+  c.fit_start_t = fifo_[at(slot.fit_skip)].t;
   c.informative = c.events >= parameters_.informative_events;
-  c.velocity = c.informative ? slot.fit.velocity() : std::nullopt;
-  const double px = parameters_.to_centroid ? slot.sum_x / c.events : x, py = parameters_.to_centroid ? slot.sum_y / c.events : y;
+  const bool fit_large_enough = !tracks_flow_ || slot.fit.count() >= parameters_.fit_min_events;
+  c.velocity = c.informative && fit_large_enough ? slot.fit.velocity() : std::nullopt;
+  if (c.velocity) {
+    c.anchor = slot.fit.centroid();
+    c.covariance = slot.fit.velocity_covariance().value_or(LineFit::VelocityCovariance{});
+  }
+  double px = parameters_.to_centroid ? slot.sum_x / c.events : e.x, py = parameters_.to_centroid ? slot.sum_y / c.events : e.y;
+  if (parameters_.predict_position && c.velocity) {
+    // Where the line puts it now: positions jitter, the line does not, and a prediction from here
+    // moves only by the velocity since this event.
+    const double dt = (static_cast<double>(e.t) - c.anchor.t_us) * 1e-6;
+    px = c.anchor.x + c.velocity->vx * dt;
+    py = c.anchor.y + c.velocity->vy * dt;
+  }
   // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.
   if (!slot.placed || cell_of(px, py) != slot.cell) {
     if (slot.placed) unplace(s);
@@ -175,6 +244,7 @@ void CornerTracker::append(std::uint32_t s, const Event& e) {
     c.x = px, c.y = py;
   }
   touch(s);
+  return joined;
 }
 
 void CornerTracker::process(std::span<const CornerEvent> events, std::vector<FlowEvent>& out) {
@@ -191,11 +261,13 @@ void CornerTracker::process(std::span<const CornerEvent> events, std::vector<Flo
     ++statistics_.corner_events;
     std::uint32_t s = nearest(e.x, e.y, e.t);
     if (s == kNone) s = create(e.t);
-    append(s, e);
+    const bool joined = append(s, e);
     statistics_.active_sum += static_cast<double>(active_);
     const Cluster& c = slots_[s].state;
-    if (c.velocity) {
-      out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events)});
+    if (c.velocity && joined) {
+      out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events),
+                     static_cast<float>(static_cast<double>(e.t - c.fit_start_t) * 1e-6), static_cast<float>(c.covariance.var_vx),
+                     static_cast<float>(c.covariance.cov_vxvy), static_cast<float>(c.covariance.var_vy)});
       ++statistics_.flow_events;
     }
   }

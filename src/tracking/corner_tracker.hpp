@@ -1,7 +1,10 @@
 #pragma once
 // Corner clustering and tracking (paper, Algorithm 1; DESIGN §2.3): each corner event joins the
 // nearest cluster within D pixels or starts one; a cluster keeps its last S events and fits a
-// line to them in (x, y, t) for its velocity; clusters idle for t_refresh are deleted.
+// line to them in (x, y, t) for its velocity; clusters idle for t_refresh are deleted. imd's
+// defaults add flow that tracks (TrackerParameters): informative clusters are matched where
+// their line puts them at the event's time, the fit covers a recent span of the FIFO, and
+// events off the line stay out of it, a run of them restarting the fit (a change of velocity).
 //
 // Clusters sit in a grid of D-pixel cells by their position, so finding the nearest looks at
 // nine cells whatever the number of clusters; an idle-ordered list makes expiry O(1) per
@@ -28,8 +31,12 @@ class CornerTracker {
     int events = 0;                         // in its FIFO
     bool informative = false;               // events >= m
     std::optional<ImageVelocity> velocity;  // of the line through its events, if not degenerate
-    double x = 0, y = 0;                    // its position: the most recent event, or the centroid
+    double x = 0, y = 0;                    // its position: the most recent event, the centroid, or (predicted
+                                            // positions) where its line was at its most recent event
     std::int64_t last_t = 0;                // when it was last updated, µs
+    std::int64_t fit_start_t = 0;           // the oldest event in its fit, µs
+    LineFit::Centroid anchor;               // where its line passes (with a velocity)
+    LineFit::VelocityCovariance covariance; // of the velocity (with a velocity; zero if unknown)
   };
   struct Statistics {
     std::uint64_t corner_events = 0, flow_events = 0, clusters_created = 0, clusters_expired = 0;
@@ -57,6 +64,8 @@ class CornerTracker {
     Cluster state;
     LineFit fit;
     int head = 0;                 // FIFO index of the oldest event
+    int fit_skip = 0;             // FIFO events before the fit's window (older than its span)
+    int outlier_run = 0;          // events off the line in a row
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid
     std::size_t cell = 0, cell_index = 0;
@@ -65,9 +74,14 @@ class CornerTracker {
   };
 
   std::uint32_t nearest(double x, double y, std::int64_t t) const;
+  // Whether event e lies off the cluster's line (robust fit); false without a line to test.
+  bool off_line(const Slot& slot, const Event& e) const;
+  void drop_oldest(std::uint32_t slot);
+  void refit(std::uint32_t slot);  // the fit again from its window's events that are in it
   std::uint32_t create(std::int64_t t);
   void expire(std::uint32_t slot);
-  void append(std::uint32_t slot, const Event& e);
+  // Adds e to the cluster; returns whether it joined the fit.
+  bool append(std::uint32_t slot, const Event& e);
   void place(std::uint32_t slot);  // into the grid cell of its position
   void unplace(std::uint32_t slot);
   void touch(std::uint32_t slot);  // to the newest end of the idle list
@@ -81,6 +95,10 @@ class CornerTracker {
   std::vector<std::vector<std::uint32_t>> grid_;
   std::vector<Slot> slots_;
   std::vector<Event> fifo_;  // slots_.size() x S ring buffers
+  std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit
+  int search_cells_;  // cells searched each way from the event's: 1, or 2 with predicted positions
+  std::int64_t fit_span_us_;
+  bool tracks_flow_;  // a fit span or a robust fit: the fit's own minimum of events applies
   std::vector<std::uint32_t> free_;
   std::uint32_t oldest_ = kNone, newest_ = kNone;  // the idle list, least recently updated first
   std::uint32_t next_id_ = 0;

@@ -1,5 +1,6 @@
 #include "tracking/line_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -46,6 +47,32 @@ std::optional<ImageVelocity> LineFit::velocity() const {
   const double vx = d.x() / d.z() * scale_, vy = d.y() / d.z() * scale_;
   if (!std::isfinite(vx) || !std::isfinite(vy)) return std::nullopt;
   return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
+}
+
+}  // namespace imd
+
+namespace imd {
+
+std::optional<LineFit::VelocityCovariance> LineFit::velocity_covariance() const {
+  if (n_ < 3) return std::nullopt;
+  const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
+  const double ctt = stt_ / n - mt * mt;
+  if (!(ctt > 1e-12)) return std::nullopt;
+  const double cxt = sxt_ / n - mx * mt, cyt = syt_ / n - my * mt;
+  constexpr double quantisation = 1.0 / 12;
+  const double rxx = std::max(sxx_ / n - mx * mx - cxt * cxt / ctt, quantisation);
+  const double ryy = std::max(syy_ / n - my * my - cyt * cyt / ctt, quantisation);
+  double rxy = sxy_ / n - mx * my - cxt * cyt / ctt;
+  rxy = std::clamp(rxy, -std::sqrt(rxx * ryy), std::sqrt(rxx * ryy));
+  // Time is in scaled units (px): slopes per second are scale_ times slopes per unit.
+  const double denominator = (n - 2) * ctt / (scale_ * scale_);
+  return VelocityCovariance{rxx / denominator, rxy / denominator, ryy / denominator};
+}
+
+LineFit::Centroid LineFit::centroid() const {
+  if (n_ == 0) return {};
+  const double n = n_;
+  return {x0_ + sx_ / n, y0_ + sy_ / n, static_cast<double>(t0_) + st_ / n / scale_ * 1e6};
 }
 
 }  // namespace imd

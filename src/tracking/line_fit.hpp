@@ -21,6 +21,18 @@ class LineFit {
   // dx/dt, dy/dt in px/s; none for degenerate clusters: fewer than two events, no time span,
   // one pixel only, or all at one time.
   std::optional<ImageVelocity> velocity() const;
+  // The covariance of the velocity as least-squares slopes of x(t) and y(t): the residual
+  // (co)variance over (n − 2)·n·var(t), positions jittering at least by a pixel's quantisation
+  // (1/12 px²). None for fewer than three events or no time span.
+  struct VelocityCovariance {
+    double var_vx = 0, cov_vxvy = 0, var_vy = 0;
+  };
+  std::optional<VelocityCovariance> velocity_covariance() const;
+  // The events' centroid: where the fitted line passes at the mean time (µs, absolute).
+  struct Centroid {
+    double x = 0, y = 0, t_us = 0;
+  };
+  Centroid centroid() const;
 
  private:
   double scale_;

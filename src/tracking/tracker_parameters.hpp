@@ -26,6 +26,30 @@ struct TrackerParameters {
   // time should dominate the fit: at 1e4 px/s, 10 ms of events spread as far as 100 px do.
   double time_scale_px_per_s = 1e4;
 
+  // Flow that tracks (imd's defaults, chosen on the accuracy benchmark; all off in the paper's
+  // rule, TrackerParameters::paper()). Informative clusters are matched at their
+  // position predicted at the event's time (the fitted line's centroid moved by its velocity),
+  // not at their last event, so that a corner is found where it has moved to.
+  bool predict_position = true;
+  // The line is fitted to the cluster's events of the last fit_span_s only, keeping at least
+  // fit_min_events (0: the whole FIFO); the cluster still becomes informative by its FIFO (m).
+  double fit_span_s = 0.2;
+  int fit_min_events = 8;
+  // An event farther than outlier_px from the line's position at its time stays out of the fit
+  // and gives no flow event (0: every event joins the fit); break_events such events in a row
+  // mean the velocity changed, and the fit restarts from them.
+  double outlier_px = 2.0;
+  int break_events = 4;
+
+  // The paper's rule (Algorithm 1; D = 5, S = 50, m = 15, t_refresh = 1 s), nothing added.
+  static TrackerParameters paper() {
+    TrackerParameters p;
+    p.predict_position = false;
+    p.fit_span_s = 0;
+    p.outlier_px = 0;
+    return p;
+  }
+
   // Throws std::invalid_argument naming the first impossible parameter.
   void validate() const;
 };

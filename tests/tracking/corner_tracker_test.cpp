@@ -62,7 +62,7 @@ TEST(CornerTracker, VelocitiesOfJitteredTracksAmongNoiseAreWithinThreePercent) {
   const std::vector<Track> tracks = {{20, 30, 120, -45, 0, 1.5, 150}, {250, 200, -60, -25, 0, 1.5, 100},
                                      {150, 40, 0, 35, 0.2, 1.5, 80}, {60, 180, 200, 10, 0.3, 1.0, 300}};
   const auto labelled = synthesise(tracks, g, 200, 1);
-  CornerTracker tracker(g, TrackerParameters{});
+  CornerTracker tracker(g, TrackerParameters::paper());
   std::vector<FlowEvent> flow;
   tracker.process(events_of(labelled), flow);
   // Flow events are a subsequence of the input's corner events: walk both to label them.
@@ -194,6 +194,124 @@ TEST(CornerTracker, LeavesCornerEventsNearTheSensorsEdgeUntracked) {
   EXPECT_EQ(tracker.statistics().corner_events, 3u);
   EXPECT_EQ(tracker.statistics().border_events, 5u);
   EXPECT_EQ(tracker.statistics().clusters_created, 3u);
+}
+
+}  // namespace
+}  // namespace imd
+
+namespace imd {
+namespace {
+
+// One corner that moves at (120, −40) px/s for 0.6 s, then at (−80, 60) px/s: events every
+// 4 ms jittered by ±0.5 px, and every 10th event an outlier 4 px off the track.
+struct TurningTrack {
+  std::vector<CornerEvent> events;
+  std::vector<bool> outlier;
+  static constexpr double kTurn = 0.6, kEnd = 1.2;
+  static ImageVelocity velocity_at(double t) { return t < kTurn ? ImageVelocity{120, -40} : ImageVelocity{-80, 60}; }
+};
+
+TurningTrack turning_track() {
+  TurningTrack tr;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  double x = 60, y = 150;
+  int i = 0;
+  for (double t = 0; t < TurningTrack::kEnd; t += 0.004, ++i) {
+    const ImageVelocity v = TurningTrack::velocity_at(t);
+    x += v.vx * 0.004;
+    y += v.vy * 0.004;
+    const bool off = i % 10 == 5;
+    const double ox = off ? 4.0 : 0.0;
+    tr.events.push_back({make_event(static_cast<std::int64_t>(std::llround(t * 1e6)), static_cast<std::uint16_t>(std::lround(x + ox + jitter(rng))),
+                                    static_cast<std::uint16_t>(std::lround(y + jitter(rng))), 1),
+                         0, true});
+    tr.outlier.push_back(off);
+  }
+  return tr;
+}
+
+// The velocity error of flow events of inliers in [from, to) s, relative to the true speed.
+std::vector<double> relative_errors(const std::vector<FlowEvent>& flow, double from, double to) {
+  std::vector<double> e;
+  for (const FlowEvent& f : flow) {
+    const double t = static_cast<double>(f.event.t) * 1e-6;
+    if (t < from || t >= to) continue;
+    const ImageVelocity v = TurningTrack::velocity_at(t);
+    e.push_back(std::hypot(f.vx - v.vx, f.vy - v.vy) / std::hypot(v.vx, v.vy));
+  }
+  return e;
+}
+
+TEST(CornerTracker, FlowThatTracksFollowsAChangeOfVelocityAndLeavesOutliersOut) {
+  const SensorGeometry g{304, 240};
+  const TurningTrack tr = turning_track();
+  CornerTracker tracking(g, TrackerParameters{});
+  std::vector<FlowEvent> flow;
+  tracking.process(tr.events, flow);
+  // Outliers give no flow event: every flow event is an inlier's.
+  std::size_t k = 0;
+  for (const FlowEvent& f : flow) {
+    while (k < tr.events.size() && !(tr.events[k].event == f.event)) ++k;
+    ASSERT_LT(k, tr.events.size());
+    EXPECT_FALSE(tr.outlier[k]) << "t " << f.event.t;
+  }
+  // The abrupt turn (200 px/s of change) leaves the prediction more than D behind within 24 ms,
+  // before the run of outliers restarts the fit: at most one new cluster takes over.
+  EXPECT_LE(tracking.statistics().clusters_created, 2u);
+  // Steady motion before the turn and 0.1 s after it: within 5 % (the median) and 15 % (all).
+  for (const auto& [from, to] : {std::pair{0.2, TurningTrack::kTurn}, std::pair{TurningTrack::kTurn + 0.1, TurningTrack::kEnd}}) {
+    const std::vector<double> e = relative_errors(flow, from, to);
+    ASSERT_GT(e.size(), 50u);
+    EXPECT_LT(median(e), 0.05) << from;
+    EXPECT_LT(*std::max_element(e.begin(), e.end()), 0.15) << from;
+  }
+  // The paper's rule fits its 50 events (0.2 s) across the turn: far off for a while after it.
+  CornerTracker paper(g, TrackerParameters::paper());
+  std::vector<FlowEvent> paper_flow;
+  paper.process(tr.events, paper_flow);
+  const std::vector<double> e = relative_errors(paper_flow, TurningTrack::kTurn + 0.02, TurningTrack::kTurn + 0.1);
+  ASSERT_FALSE(e.empty());
+  EXPECT_GT(median(e), 0.3);
+}
+
+TEST(CornerTracker, FlowEventsCarryTheirFitSpanAndCovariance) {
+  const SensorGeometry g{304, 240};
+  const TurningTrack tr = turning_track();
+  TrackerParameters p;
+  p.fit_span_s = 0.1;
+  CornerTracker tracker(g, p);
+  std::vector<FlowEvent> flow;
+  tracker.process(tr.events, flow);
+  ASSERT_FALSE(flow.empty());
+  for (const FlowEvent& f : flow) {
+    // The fit keeps the last 0.1 s, or at least fit_min_events events 4 ms apart (plus outliers left out).
+    EXPECT_LE(f.span_s, 0.1 + 1e-6 + 0.004 * p.fit_min_events * 1.2) << f.event.t;
+    EXPECT_GT(f.span_s, 0) << f.event.t;
+    EXPECT_GT(f.var_vx, 0);
+    EXPECT_GT(f.var_vy, 0);
+    EXPECT_LE(f.cov_vxvy * f.cov_vxvy, f.var_vx * f.var_vy * (1 + 1e-5));
+  }
+}
+
+TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneCluster) {
+  // An event every 16 ms of a corner accelerating from 200 to 400 px/s: from 3.2 to 6.4 px between
+  // events, beyond D = 5 px once faster than 312 px/s.
+  const SensorGeometry g{400, 240};
+  std::vector<CornerEvent> events;
+  double x = 10;
+  for (double t = 0; t < 1.0 && x < 390; t += 0.016) {
+    x += (200 + 200 * t) * 0.016;
+    events.push_back({make_event(static_cast<std::int64_t>(std::llround(t * 1e6)), static_cast<std::uint16_t>(std::lround(x)), 120, 1), 0, true});
+  }
+  const auto clusters_after = [&](const TrackerParameters& p) {
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(events, flow);
+    return tracker.statistics().clusters_created;
+  };
+  EXPECT_EQ(clusters_after(TrackerParameters{}), 1u);
+  EXPECT_GT(clusters_after(TrackerParameters::paper()), 10u);  // by the last event: one cluster per event once too fast
 }
 
 }  // namespace

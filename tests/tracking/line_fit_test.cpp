@@ -2,6 +2,9 @@
 
 #include "tracking/line_fit.hpp"
 
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace imd {
@@ -47,6 +50,60 @@ TEST(LineFit, DegenerateClustersHaveNoVelocity) {
   EXPECT_FALSE(pixel.velocity());  // one pixel: a line along t alone
   LineFit empty(1e4);
   EXPECT_FALSE(empty.velocity());
+}
+
+}  // namespace
+}  // namespace imd
+
+namespace imd {
+namespace {
+
+TEST(LineFit, VelocityCovarianceIsTheLeastSquaresSlopeCovariance) {
+  // Points off a line by known residuals: the slope covariance of ordinary least squares,
+  // σ²/Σ(t − t̄)² with σ² the residual (co)variance over n − 2, computed directly here.
+  LineFit fit(1e4);
+  const int n = 30;
+  std::vector<double> t(n), x(n), y(n);
+  for (int i = 0; i < n; ++i) {
+    t[i] = i * 0.005;
+    x[i] = 40 + 100 * t[i] + ((i * 7) % 5 - 2) * 0.8;
+    y[i] = 80 - 50 * t[i] + ((i * 3) % 4 - 1.5) * 0.6;
+    fit.add(x[i], y[i], static_cast<std::int64_t>(std::llround(t[i] * 1e6)));
+  }
+  double mt = 0, mx = 0, my = 0;
+  for (int i = 0; i < n; ++i) mt += t[i] / n, mx += x[i] / n, my += y[i] / n;
+  double stt = 0, sxt = 0, syt = 0;
+  for (int i = 0; i < n; ++i) stt += (t[i] - mt) * (t[i] - mt), sxt += (x[i] - mx) * (t[i] - mt), syt += (y[i] - my) * (t[i] - mt);
+  const double bx = sxt / stt, by = syt / stt;
+  double rxx = 0, rxy = 0, ryy = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ex = x[i] - mx - bx * (t[i] - mt), ey = y[i] - my - by * (t[i] - mt);
+    rxx += ex * ex, rxy += ex * ey, ryy += ey * ey;
+  }
+  const auto c = fit.velocity_covariance();
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->var_vx, rxx / (n - 2) / stt, 1e-6 * c->var_vx);
+  EXPECT_NEAR(c->var_vy, ryy / (n - 2) / stt, 1e-6 * c->var_vy);
+  EXPECT_NEAR(c->cov_vxvy, rxy / (n - 2) / stt, 1e-6 * std::sqrt(c->var_vx * c->var_vy));
+  const auto centroid = fit.centroid();
+  EXPECT_NEAR(centroid.x, mx, 1e-9);
+  EXPECT_NEAR(centroid.y, my, 1e-9);
+  EXPECT_NEAR(centroid.t_us, mt * 1e6, 1e-3);
+}
+
+TEST(LineFit, VelocityCovarianceOfExactPointsIsThePixelQuantisationFloor) {
+  LineFit fit(1e4);
+  for (int i = 0; i < 10; ++i) fit.add(i, 2 * i, i * 10000);  // 100, 200 px/s, exactly
+  const auto c = fit.velocity_covariance();
+  ASSERT_TRUE(c);
+  double stt = 0;
+  for (int i = 0; i < 10; ++i) stt += (i * 0.01 - 0.045) * (i * 0.01 - 0.045);
+  EXPECT_NEAR(c->var_vx, (10.0 / 12) / 8 / stt, 1e-6 * c->var_vx);  // n·(1/12) over (n − 2)·Σ(t − t̄)²
+  EXPECT_NEAR(c->cov_vxvy, 0, 1e-9);
+  LineFit two(1e4);
+  two.add(0, 0, 0);
+  two.add(1, 1, 1000);
+  EXPECT_FALSE(two.velocity_covariance());
 }
 
 }  // namespace
