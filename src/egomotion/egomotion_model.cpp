@@ -1,6 +1,5 @@
 #include "egomotion/egomotion_model.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +10,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include "egomotion/model_folder.hpp"
 #include "version.hpp"
 
 namespace imd {
 
-namespace fs = std::filesystem;
 
 void TrainingOptions::validate() const {
   const auto require = [](bool ok, const std::string& what) {
@@ -155,6 +154,7 @@ EgoMotionModel EgoMotionModel::train(const std::vector<TrainingSample>& all, con
   }
   m.report_ = {{"format", "imd ego-motion model"},
                {"version", 1},
+               {"kind", "svr"},
                {"program", std::string("imd ") + kImdVersion},
                {"input_dimensions", dims},
                {"variance_floor", o.variance_floor},
@@ -175,11 +175,7 @@ FlowPrediction EgoMotionModel::predict(const std::vector<double>& velocity) cons
 }
 
 void EgoMotionModel::save(const std::string& folder) const {
-  const fs::path final_path(folder);
-  if (final_path.has_parent_path()) fs::create_directories(final_path.parent_path());
-  std::string temporary = folder + ".partial-XXXXXX";
-  if (!mkdtemp(temporary.data())) throw std::runtime_error(folder + ": cannot make a temporary folder beside it");
-  try {
+  write_model_folder(folder, [&](const std::string& temporary) {
     for (int k = 0; k < 5; ++k)
       regressors_[static_cast<std::size_t>(k)].save(temporary + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm");
     std::ofstream range(temporary + "/inputs.range");
@@ -188,33 +184,18 @@ void EgoMotionModel::save(const std::string& folder) const {
     for (std::size_t d = 0; d < input_min_.size(); ++d) range << d + 1 << ' ' << input_min_[d] << ' ' << input_max_[d] << '\n';
     std::ofstream json(temporary + "/model.json");
     json << report_.dump(2) << '\n';
-    if (!range || !json) throw std::runtime_error(folder + ": cannot write the model's files");
     range.close();
     json.close();
-    fs::permissions(temporary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
-                                   fs::perms::others_exec);
-    if (fs::exists(final_path)) fs::remove_all(final_path);
-    fs::rename(temporary, final_path);
-  } catch (...) {
-    fs::remove_all(temporary);
-    throw;
-  }
+    if (!range || !json) throw std::runtime_error(folder + ": cannot write the model's files");
+  });
 }
 
 EgoMotionModel EgoMotionModel::load(const std::string& folder) {
-  if (!fs::is_directory(folder)) throw std::runtime_error(folder + ": not a model folder (imd train writes one)");
-  const std::string json_path = folder + "/model.json";
-  std::ifstream json_in(json_path);
-  if (!json_in) throw std::runtime_error(json_path + ": missing");
   EgoMotionModel m;
-  try {
-    m.report_ = nlohmann::json::parse(json_in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(json_path + ": not JSON: " + e.what());
-  }
+  const std::string json_path = folder + "/model.json";
+  m.report_ = read_model_json(folder);
   const auto& r = m.report_;
-  if (!r.is_object() || r.value("format", "") != "imd ego-motion model")
-    throw std::runtime_error(json_path + ": not an imd ego-motion model (\"format\" should be \"imd ego-motion model\")");
+  if (r.value("kind", "svr") != "svr") throw std::runtime_error(json_path + ": a model of kind " + r.value("kind", "") + ", not svr");
   if (r.value("version", 0) != 1) throw std::runtime_error(json_path + ": unsupported model version (expected 1)");
   std::size_t dims = 0;
   try {

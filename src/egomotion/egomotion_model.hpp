@@ -18,15 +18,25 @@
 
 #include <nlohmann/json.hpp>
 
+#include "egomotion/flow_predictor.hpp"
 #include "egomotion/flow_statistics.hpp"
 #include "egomotion/svr_regressor.hpp"
 
 namespace imd {
 
+// One informative cluster at a training sample: where it is, its fitted velocity, and the
+// robot's velocity paired with it (averaged over its fit's span when time-aligned).
+struct ClusterObservation {
+  double x = 0, y = 0;  // px
+  double vx = 0, vy = 0;  // px/s
+  std::vector<double> velocity;
+};
+
 struct TrainingSample {
   std::int64_t t = 0;
   std::vector<double> velocity;  // the input: joint or gyro velocities
   FlowStatistics statistics;     // the targets
+  std::vector<ClusterObservation> clusters;  // what the statistics came from
 };
 
 struct TrainingOptions {
@@ -39,25 +49,21 @@ struct TrainingOptions {
   void validate() const;
 };
 
-struct FlowPrediction {
-  double mu_vx = 0, mu_vy = 0;
-  double s_vx = 0, s_vxvy = 0, s_vy = 0;  // symmetric positive definite
-};
-
-class EgoMotionModel {
+class EgoMotionModel final : public FlowPredictor {
  public:
   static constexpr std::array<const char*, 5> kTargets = {"mu_vx", "mu_vy", "chol_a", "chol_b", "chol_c"};
 
   static EgoMotionModel train(const std::vector<TrainingSample>& samples, const TrainingOptions& options);
   // Throws std::runtime_error naming the folder's file that is missing or wrong.
   static EgoMotionModel load(const std::string& folder);
-  // Writes the folder (under a temporary name, then renamed over any old one).
-  void save(const std::string& folder) const;
+  void save(const std::string& folder) const override;
 
   FlowPrediction predict(const std::vector<double>& velocity) const;
-  int input_dimensions() const { return static_cast<int>(input_min_.size()); }
+  FlowField field(const std::vector<double>& velocity) const override { return FlowField::uniform(predict(velocity)); }
+  int input_dimensions() const override { return static_cast<int>(input_min_.size()); }
+  std::string kind() const override { return "svr"; }
   // Chosen hyper-parameters, cross-validation errors and the training summary.
-  const nlohmann::json& report() const { return report_; }
+  const nlohmann::json& report() const override { return report_; }
   // The inputs as the regressors see them (libsvm's scaling of inputs.range).
   std::vector<double> scale_input(const std::vector<double>& velocity) const;
   // A target as its regressor sees it, and back.

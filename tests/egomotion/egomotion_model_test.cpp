@@ -34,7 +34,7 @@ std::vector<TrainingSample> samples(int n, std::uint64_t seed, double range = 10
   std::vector<TrainingSample> out;
   for (int i = 0; i < n; ++i) {
     std::vector<double> v = {u(rng), u(rng)};
-    out.push_back({i * 10000, v, truth(v)});
+    out.push_back({i * 10000, v, truth(v), {}});
   }
   return out;
 }

@@ -1,0 +1,34 @@
+#pragma once
+// An ego-motion model as the classifier uses it: from the robot's velocity, the flow field it
+// expects. Two kinds exist, each a model folder with a model.json naming its kind:
+//   "svr"        the paper's five nu-SVR regressors (EgoMotionModel): one mean and covariance
+//                for the whole image; folders written before kinds existed are of this kind;
+//   "flow-field" a position-aware linear model (FlowFieldModel): the mean a quadratic field in
+//                the position whose coefficients are linear in the velocity.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "egomotion/flow_field.hpp"
+
+namespace imd {
+
+class FlowPredictor {
+ public:
+  virtual ~FlowPredictor() = default;
+  virtual FlowField field(const std::vector<double>& velocity) const = 0;
+  virtual int input_dimensions() const = 0;
+  virtual std::string kind() const = 0;
+  // What training chose and measured (model.json).
+  virtual const nlohmann::json& report() const = 0;
+  // Writes the folder (under a temporary name, then renamed over any old one).
+  virtual void save(const std::string& folder) const = 0;
+};
+
+// Loads a model folder of either kind; throws std::runtime_error naming the file that is wrong.
+std::unique_ptr<FlowPredictor> load_flow_predictor(const std::string& folder);
+
+}  // namespace imd
