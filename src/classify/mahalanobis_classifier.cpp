@@ -14,19 +14,57 @@ double mahalanobis_distance(double vx, double vy, const FlowPrediction& p) {
   return std::sqrt(std::max(q, 0.0));
 }
 
-MahalanobisClassifier::MahalanobisClassifier(const EgoMotionModel& model, double threshold) : model_(model), threshold_(threshold) {
+void ClassifierOptions::validate() const {
   if (!(threshold >= 0) || !std::isfinite(threshold)) throw std::invalid_argument("classification: the threshold T must be a number >= 0");
+  if (!(step_s > 0) || !(step_s <= 1)) throw std::invalid_argument("classification: the prediction step must be within (0, 1] s");
 }
 
-void MahalanobisClassifier::set_velocity(const std::vector<double>& velocity) {
-  prediction_ = model_.predict(velocity);
-  has_prediction_ = true;
+namespace {
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
+
+}  // namespace
+
+MahalanobisClassifier::MahalanobisClassifier(const FlowPredictor& model, const ClassifierOptions& options)
+    : model_(model), options_(options), step_us_(std::llround(options.step_s * 1e6)) {
+  options.validate();
 }
 
-void MahalanobisClassifier::process(std::span<const FlowEvent> flow, std::vector<LabelledEvent>& out) const {
+void MahalanobisClassifier::push_velocity(const VelocitySample& v) {
+  history_.push(v);
+  latest_ = model_.field(v.v);
+  cached_step_ = INT64_MIN;  // the span averages around now changed
+}
+
+const FlowField& MahalanobisClassifier::field_for(const FlowEvent& f) {
+  if (!options_.time_aligned) return latest_;
+  const std::int64_t end = floor_div(f.event.t, step_us_);
+  const std::int64_t begin = floor_div(f.event.t - std::llround(static_cast<double>(f.span_s) * 1e6), step_us_);
+  if (end != cached_step_) {
+    cache_.clear();
+    cached_step_ = end;
+  }
+  auto it = cache_.find(end - begin);
+  if (it == cache_.end()) it = cache_.emplace(end - begin, model_.field(history_.average(begin * step_us_, end * step_us_))).first;
+  return it->second;
+}
+
+std::optional<FlowPrediction> MahalanobisClassifier::prediction(const FlowEvent& f) {
+  if (history_.empty()) return std::nullopt;
+  FlowPrediction p = field_for(f).at(f.event.x, f.event.y);
+  if (options_.fit_covariance) {
+    p.s_vx += f.var_vx;
+    p.s_vxvy += f.cov_vxvy;
+    p.s_vy += f.var_vy;
+  }
+  return p;
+}
+
+void MahalanobisClassifier::process(std::span<const FlowEvent> flow, std::vector<LabelledEvent>& out) {
   for (const FlowEvent& f : flow) {
-    const double d = has_prediction_ ? mahalanobis_distance(f.vx, f.vy, prediction_) : std::numeric_limits<double>::infinity();
-    out.push_back({f, static_cast<float>(d), has_prediction_ && d > threshold_ ? 1u : 0u});
+    const std::optional<FlowPrediction> p = prediction(f);
+    const double d = p ? mahalanobis_distance(f.vx, f.vy, *p) : std::numeric_limits<double>::infinity();
+    out.push_back({f, static_cast<float>(d), p && d > options_.threshold ? 1u : 0u});
   }
 }
 
