@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_latency: no Vulkan device (%s); skipped\n", backend.fallback_reason.c_str());
       continue;
     }
-    IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, EgoMotionModel::load(dir + "/model"), 4.0);
+    IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, load_flow_predictor(dir + "/model"), {});
     std::vector<double> from_arrival, from_handover;
     std::vector<LabelledEvent> labelled;
     std::size_t next_sample = 0;

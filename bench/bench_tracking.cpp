@@ -94,8 +94,8 @@ int main(int argc, char** argv) {
                               return static_cast<std::uint64_t>(input->corners.size());
                             }, in.name, false});
     };
-    add("tracker, paper parameters", TrackerParameters{});
-    add("tracker, max span 0.3 s, join window 0.1 s", TrackerParameters{.join_window_s = 0.1, .max_span_s = 0.3});
+    add("tracker, paper parameters", TrackerParameters::paper());
+    add("tracker, imd defaults (predicted positions, 0.2 s fit span, outliers out)", TrackerParameters{});
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("tracking stage, M corner events/s (median of %d rounds, one core)\n", rounds);

@@ -59,8 +59,12 @@ target_link_libraries(imd_tracking PUBLIC imd_events Eigen3::Eigen)
 add_library(imd_egomotion STATIC
   egomotion/adaptive_window_estimator.cpp
   egomotion/egomotion_model.cpp
+  egomotion/flow_field_model.cpp
+  egomotion/flow_predictor.cpp
   egomotion/flow_statistics.cpp
+  egomotion/model_folder.cpp
   egomotion/svr_regressor.cpp
+  egomotion/velocity_history.cpp
   egomotion/velocity_source.cpp)
 target_include_directories(imd_egomotion PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE svm Threads::Threads)
@@ -69,6 +73,7 @@ add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
 target_link_libraries(imd_classify PUBLIC imd_egomotion)
 
 add_library(imd_pipeline STATIC
+  pipeline/flow_oracle.cpp
   pipeline/independent_motion_pipeline.cpp
   pipeline/recording_velocities.cpp
   pipeline/training_samples.cpp
@@ -87,6 +92,7 @@ target_link_libraries(imd_eval PUBLIC imd_events)
 
 add_executable(imd
   cli/main.cpp
+  cli/classifier_options.cpp
   cli/convert_command.cpp
   cli/corner_quality_command.cpp
   cli/corners_command.cpp

@@ -8,6 +8,8 @@ add_executable(imd_tests
   corners/cpu_reference_detector_test.cpp
   egomotion/adaptive_window_estimator_test.cpp
   egomotion/egomotion_model_test.cpp
+  egomotion/flow_field_model_test.cpp
+  egomotion/velocity_history_test.cpp
   eval/corner_quality_test.cpp
   eval/distance_timeline_test.cpp
   eval/even_sample_test.cpp

@@ -108,6 +108,14 @@ std::string plot_header(const std::string& title, const std::string& xlabel, con
          "set title '" + title + "'\nset xlabel '" + xlabel + "'\nset ylabel '" + ylabel + "'\n";
 }
 
+// The best precision at recall 0, 0.05, ..., 1 (a curve on a common grid, so that curves of
+// several runs can be averaged).
+nlohmann::json interpolated_precision(const PrCurve& c) {
+  nlohmann::json grid = nlohmann::json::array();
+  for (int i = 0; i <= 20; ++i) grid.push_back({{"recall", i / 20.0}, {"precision", c.precision_at_recall(i / 20.0)}});
+  return grid;
+}
+
 void run_eval(const EvalArgs& a) {
   const std::int64_t window_us = parse_duration_us(a.window), bin_us = parse_duration_us(a.bin);
   EventArrayReader<LabelledEvent> labelled(a.labelled);
@@ -205,6 +213,7 @@ void run_eval(const EvalArgs& a) {
       {"positives", c.positives},
       {"average_precision", c.average_precision},
       {"precision_at_recall", {{"0.2", c.precision_at_recall(0.2)}, {"0.4", c.precision_at_recall(0.4)}, {"0.6", c.precision_at_recall(0.6)}}},
+      {"interpolated_precision", interpolated_precision(c)},
       {"windows",
        {{"window_us", window_us},
         {"windows", w.windows},

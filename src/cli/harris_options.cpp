@@ -1,20 +1,26 @@
 #include "cli/harris_options.hpp"
 
+#include "cli/given_option.hpp"
+
 namespace imd::cli {
 
 HarrisParameters HarrisArgs::resolved() const {
   HarrisParameters p = parameters;
-  if (preset == "paper") {
+  if (paper()) {
     const HarrisParameters paper = HarrisParameters::paper();
-    p.radius = paper.radius;
-    p.window_events = paper.window_events;
+    if (!given(app, "--radius")) p.radius = paper.radius;
+    if (!given(app, "--window-events")) p.window_events = paper.window_events;
   }
   p.validate();
   return p;
 }
 
 void add_harris_options(CLI::App& sub, HarrisArgs& a) {
-  sub.add_option("--preset", a.preset, "paper: l = 5, q = 2l")->check(CLI::IsMember({"paper"}));
+  a.app = &sub;
+  sub.add_option("--preset", a.preset,
+                 "paper: the paper's method and parameters in every stage (corners l = 5, q = 2l; tracking, training and "
+                 "classification as Algorithms 1-2); imd (default): imd's defaults")
+      ->check(CLI::IsMember({"paper", "imd"}));
   sub.add_option("--radius", a.parameters.radius, "l: window (2l+1)^2")->check(CLI::Range(1, 15));
   sub.add_option("--window-events", a.parameters.window_events, "q: newest pixels of the window forming the patch");
   sub.add_option("--sobel", a.parameters.sobel_size, "Sobel size n: 3 or 5");

@@ -11,7 +11,11 @@ namespace imd::cli {
 
 struct HarrisArgs {
   HarrisParameters parameters;
-  std::string preset;  // "paper": l = 5, q = 2l, applied over the individual options
+  // "paper": the paper's method in every stage (here l = 5, q = 2l; the tracking, training and
+  // classification options read it too); options given explicitly win over it. "imd": imd's defaults.
+  std::string preset = "imd";
+  const CLI::App* app = nullptr;
+  bool paper() const { return preset == "paper"; }
   HarrisParameters resolved() const;
 };
 

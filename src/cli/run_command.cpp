@@ -8,16 +8,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/classifier_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "corner_backend.hpp"
+#include "eval/flow_quality.hpp"
 #include "eval/quantile.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
+#include "pipeline/flow_oracle.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
 #include "pipeline/recording_velocities.hpp"
 #include "pipeline/source_events.hpp"
@@ -27,26 +30,36 @@ namespace imd::cli {
 namespace {
 
 struct RunArgs {
-  std::string recording, model, out, velocity = "auto", backend = "vulkan";
+  std::string recording, model, out, velocity = "auto", backend = "vulkan", oracle = "none";
   std::size_t batch = 65536;
-  double threshold = 4;
   HarrisArgs harris;
-  TrackerParameters tracker;
+  TrackerArgs tracker;
+  ClassifierArgs classifier;
   AdaptiveWindowParameters estimator;
   bool json = false, quiet = false;
 };
 
-// Per-event labels of a simulated recording, against the flow events' labels at T.
+// Per-event labels and true velocities of a simulated recording: the flow's error and the
+// labels at T scored against them (and the truth an oracle needs, a packet ahead).
 class TruthScore {
  public:
-  explicit TruthScore(const std::string& path) : path_(path), labels_(path) {}
+  explicit TruthScore(const RecordingPaths& paths)
+      : labels_path_(paths.labels()), velocity_path_(paths.velocity()), labels_(labels_path_), velocities_(velocity_path_) {}
+  // Reads the truth of the next n events.
+  void read(std::size_t n) {
+    labels_block_.resize(n);
+    velocity_block_.resize(n);
+    if (labels_.read(labels_block_) != n) throw std::runtime_error(labels_path_ + ": ends before the events");
+    if (velocities_.read(velocity_block_) != n) throw std::runtime_error(velocity_path_ + ": ends before the events");
+  }
+  std::span<const EventLabel> labels() const { return labels_block_; }
+  std::span<const ImageVelocity> velocities() const { return velocity_block_; }
   void add(std::span<const CornerEvent> corner_events, std::span<const LabelledEvent> labelled) {
-    labels_block_.resize(corner_events.size());
-    if (labels_.read(labels_block_) != corner_events.size()) throw std::runtime_error(path_ + ": ends before the events");
     for_each_source(corner_events, labelled, [](const LabelledEvent& l) { return l.flow.event; },
                     [&](std::size_t i, const LabelledEvent& l) {
                       const bool object = labels_block_[i] == EventLabel::object;
                       if (std::isfinite(l.distance)) (object ? object_d_ : background_d_).push_back(l.distance);
+                      flow_quality_.add({l.flow.vx, l.flow.vy}, velocity_block_[i], labels_block_[i]);
                       object_flow_ += object;
                       flow_ += 1;
                       true_positive_ += object && l.independent;
@@ -55,19 +68,28 @@ class TruthScore {
   }
   nlohmann::json summary() const {
     const std::uint64_t positive = true_positive_ + false_positive_;
+    const FlowQuality q = flow_quality_.result();
     return {{"object_flow_events", object_flow_},
             {"background_flow_events", flow_ - object_flow_},
             {"median_distance_background", quantile(background_d_, 0.5)},
             {"median_distance_object", quantile(object_d_, 0.5)},
+            {"flow_error",
+             {{"background_median", q.background_median_error},
+              {"background_p90", q.background_p90_error},
+              {"object_median", q.object_median_error},
+              {"object_p90", q.object_p90_error}}},
             {"precision", positive ? static_cast<double>(true_positive_) / static_cast<double>(positive) : 0.0},
             {"recall", object_flow_ ? static_cast<double>(true_positive_) / static_cast<double>(object_flow_) : 0.0}};
   }
 
  private:
-  std::string path_;
+  std::string labels_path_, velocity_path_;
   EventArrayReader<EventLabel> labels_;
+  EventArrayReader<ImageVelocity> velocities_;
   std::vector<EventLabel> labels_block_;
+  std::vector<ImageVelocity> velocity_block_;
   std::vector<float> background_d_, object_d_;
+  FlowQualityMeter flow_quality_;
   std::uint64_t flow_ = 0, object_flow_ = 0, true_positive_ = 0, false_positive_ = 0;
 };
 
@@ -76,7 +98,10 @@ nlohmann::json stage(double seconds, std::uint64_t items) {
 }
 
 void run_pipeline(const RunArgs& a) {
-  EgoMotionModel model = EgoMotionModel::load(a.model);
+  std::unique_ptr<FlowPredictor> model = load_flow_predictor(a.model);
+  const std::string model_kind = model->kind();
+  const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
+  const OracleKind oracle_kind = parse_oracle(a.oracle);
   const RecordingPaths paths{a.recording};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
   auto events = open_event_reader(paths.events());
@@ -85,14 +110,19 @@ void run_pipeline(const RunArgs& a) {
   if (!backend.fallback_reason.empty())
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
-  IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker, std::move(model), a.threshold);
+  IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
   // The readers give every sample of a log the same width, so the first tells.
   if (!velocities.samples.empty() && static_cast<int>(velocities.samples.front().v.size()) != pipeline.input_dimensions())
     throw std::runtime_error(a.recording + ": " + std::to_string(velocities.samples.front().v.size()) + " velocity values (" +
                              velocities.source + "), the model in " + a.model + " takes " + std::to_string(pipeline.input_dimensions()));
   for (const VelocitySample& v : velocities.samples) pipeline.push_velocity(v);
   std::unique_ptr<TruthScore> truth;
-  if (std::filesystem::exists(paths.labels())) truth = std::make_unique<TruthScore>(paths.labels());
+  if (std::filesystem::exists(paths.labels()) && std::filesystem::exists(paths.velocity())) truth = std::make_unique<TruthScore>(paths);
+  if (oracle_kind != OracleKind::none && !truth)
+    throw std::runtime_error(a.recording + ": an oracle needs a simulated recording's labels.imdarr and velocity.imdarr");
+  FlowOracle oracle(oracle_kind, g);
+  if (oracle_kind != OracleKind::none)
+    pipeline.set_flow_hook([&](std::span<FlowEvent> flow) { oracle.apply(pipeline.corner_events(), flow, pipeline.classifier()); });
   std::filesystem::create_directories(a.out);
   EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
   Progress progress("run", a.quiet || a.json);
@@ -106,6 +136,10 @@ void run_pipeline(const RunArgs& a) {
     reading_seconds += reading.seconds();
     if (n == 0) break;
     labelled.clear();
+    if (truth) {
+      truth->read(n);
+      oracle.begin_packet(truth->labels(), truth->velocities());
+    }
     pipeline.process(EventSpan(block.data(), n), labelled);
     if (truth) truth->add(pipeline.corner_events(), labelled);
     writer.write(labelled);
@@ -118,7 +152,12 @@ void run_pipeline(const RunArgs& a) {
   nlohmann::json j = {{"recording", a.recording},
                       {"model", a.model},
                       {"labelled", a.out + "/labelled.imdlab"},
-                      {"threshold", a.threshold},
+                      {"preset", a.harris.preset},
+                      {"model_kind", model_kind},
+                      {"oracle", a.oracle},
+                      {"threshold", classifier.threshold},
+                      {"time_aligned", classifier.time_aligned},
+                      {"fit_covariance", classifier.fit_covariance},
                       {"velocity_source", velocities.source},
                       {"backend", backend.name},
                       {"device", backend.device},
@@ -142,7 +181,7 @@ void run_pipeline(const RunArgs& a) {
   } else if (!a.quiet) {
     std::fprintf(stderr, "imd run: %llu events, %llu corner events (%s), %llu flow events, %llu labelled independent (T = %g); %.2f M ev/s\n",
                  static_cast<unsigned long long>(s.events), static_cast<unsigned long long>(s.corner_events), backend.name.c_str(),
-                 static_cast<unsigned long long>(s.flow_events), static_cast<unsigned long long>(s.independent_events), a.threshold,
+                 static_cast<unsigned long long>(s.flow_events), static_cast<unsigned long long>(s.independent_events), classifier.threshold,
                  j["mev_per_s"].get<double>());
     if (truth)
       std::fprintf(stderr, "  median distance: background %.2f, object %.2f; precision %.1f %%, recall %.1f %%\n",
@@ -164,7 +203,11 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"vulkan", "cpu"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
-  sub->add_option("--threshold", args->threshold, "T: Mahalanobis distance above which a flow event is independent motion");
+  sub->add_option("--oracle", args->oracle,
+                  "for attribution on a simulated recording: flow (true velocities in place of the tracked ones) or mean (the "
+                  "true ego-motion flow in place of the predicted mean); none (default)")
+      ->check(CLI::IsMember({"none", "flow", "mean"}));
+  add_classifier_options(*sub, args->classifier);
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);

@@ -28,7 +28,7 @@ namespace {
 struct TrackArgs {
   std::string in, out;
   HarrisArgs harris;
-  TrackerParameters tracker;
+  TrackerArgs tracker;
   ReadArgs read;
   bool json = false, quiet = false;
 };
@@ -47,7 +47,7 @@ void run_track(const TrackArgs& a) {
     labels = std::make_unique<EventArrayReader<EventLabel>>(paths.labels());
     velocities = std::make_unique<EventArrayReader<ImageVelocity>>(paths.velocity());
   }
-  CornerTracker tracker(g, a.tracker);
+  CornerTracker tracker(g, a.tracker.resolved(a.harris.paper()));
   FlowQualityMeter quality;
   EventArrayWriter<FlowEvent> writer(a.out);
   Progress progress("track", a.quiet || a.json);

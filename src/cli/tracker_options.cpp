@@ -1,8 +1,24 @@
 #include "cli/tracker_options.hpp"
 
+#include "cli/given_option.hpp"
+
 namespace imd::cli {
 
-void add_tracker_options(CLI::App& sub, TrackerParameters& p) {
+TrackerParameters TrackerArgs::resolved(bool paper) const {
+  TrackerParameters p = parameters;
+  if (paper) {
+    const TrackerParameters rule = TrackerParameters::paper();
+    if (!given(app, "--predict-position")) p.predict_position = rule.predict_position;
+    if (!given(app, "--fit-span")) p.fit_span_s = rule.fit_span_s;
+    if (!given(app, "--outlier")) p.outlier_px = rule.outlier_px;
+  }
+  p.validate();
+  return p;
+}
+
+void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
+  a.app = &sub;
+  TrackerParameters& p = a.parameters;
   sub.add_option("--distance", p.max_distance_px, "D: a corner event joins the nearest cluster nearer than this, px");
   sub.add_option("--fifo", p.fifo_events, "S: events a cluster keeps");
   sub.add_option("--refresh", p.refresh_s, "t_refresh: clusters idle this long are deleted, s");
@@ -12,6 +28,13 @@ void add_tracker_options(CLI::App& sub, TrackerParameters& p) {
   sub.add_option("--max-span", p.max_span_s, "events older than this behind a cluster's newest leave its FIFO, s (0: no limit)");
   sub.add_option("--border", p.border_px, "corner events this near the sensor's edge are not tracked, px (0: all are)");
   sub.add_option("--time-scale", p.time_scale_px_per_s, "px per second of the time axis in the line fit");
+  sub.add_flag("--predict-position,!--no-predict-position", p.predict_position,
+               "match informative clusters where their line puts them at the event's time (default; paper: off)");
+  sub.add_option("--fit-span", p.fit_span_s, "fit the line to the cluster's events of the last S seconds (0: the whole FIFO, paper)");
+  sub.add_option("--fit-min", p.fit_min_events, "events the fit keeps at least, whatever its span");
+  sub.add_option("--outlier", p.outlier_px,
+                 "events farther than this from the line stay out of the fit and give no flow, px (0: none, paper)");
+  sub.add_option("--break-events", p.break_events, "that many outliers in a row restart the fit (a change of velocity)");
 }
 
 }  // namespace imd::cli

@@ -1,5 +1,7 @@
 #pragma once
 // The tracking-stage parameters on a command line, shared by every subcommand that runs it.
+// `--preset paper` (see harris_options.hpp) turns imd's tracking additions off, except those
+// given explicitly.
 
 #include <CLI/CLI.hpp>
 
@@ -7,6 +9,12 @@
 
 namespace imd::cli {
 
-void add_tracker_options(CLI::App& sub, TrackerParameters& p);
+struct TrackerArgs {
+  TrackerParameters parameters;
+  const CLI::App* app = nullptr;
+  TrackerParameters resolved(bool paper) const;
+};
+
+void add_tracker_options(CLI::App& sub, TrackerArgs& args);
 
 }  // namespace imd::cli

@@ -1,16 +1,19 @@
 // imd train REC... --out MODEL: the ego-motion model from recordings of a static scene.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/given_option.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "egomotion/egomotion_model.hpp"
+#include "egomotion/flow_field_model.hpp"
 #include "io/event_files.hpp"
 #include "pipeline/recording_velocities.hpp"
 #include "pipeline/training_samples.hpp"
@@ -23,16 +26,30 @@ struct TrainArgs {
   std::vector<std::string> recordings;
   std::string out, velocity = "auto";
   HarrisArgs harris;
-  TrackerParameters tracker;
+  TrackerArgs tracker;
   AdaptiveWindowParameters estimator;
   TrainingOptions training;
-  int min_clusters = 5;
+  FlowFieldOptions field;
+  TrainingRunOptions run;
+  std::string model = "svr";
   bool json = false, quiet = false;
+  const CLI::App* app = nullptr;
 };
 
 void run_train(const TrainArgs& a) {
   a.training.validate();
-  TrainingRunOptions run{a.harris.resolved(), a.tracker, a.min_clusters};
+  const bool paper = a.harris.paper();
+  TrainingRunOptions run = a.run;
+  run.harris = a.harris.resolved();
+  run.tracker = a.tracker.resolved(paper);
+  if (paper) {
+    const TrainingRunOptions rule = TrainingRunOptions::paper(run.harris, run.tracker);
+    if (!given(a.app, "--recent")) run.recent_s = rule.recent_s;
+    if (!given(a.app, "--time-aligned")) run.time_aligned = rule.time_aligned;
+  }
+  const std::string kind = paper && !given(a.app, "--model") ? "svr" : a.model;
+  if (!(run.recent_s >= 0) || !std::isfinite(run.recent_s)) throw std::invalid_argument("--recent must be 0 (every active cluster) or positive seconds");
+  SensorGeometry geometry;
   std::vector<TrainingSample> samples;
   nlohmann::json per_recording = nlohmann::json::array();
   std::string source;
@@ -43,6 +60,9 @@ void run_train(const TrainArgs& a) {
       throw std::runtime_error(rec + ": velocities from " + v.source + ", the other recordings' from " + source);
     source = v.source;
     auto events = open_event_reader(paths.events());
+    if (geometry.valid() && !(events->info().geometry == geometry))
+      throw std::runtime_error(rec + ": sensor " + events->info().geometry.to_string() + ", the other recordings' " + geometry.to_string());
+    geometry = events->info().geometry;
     Progress progress("train: " + rec, a.quiet || a.json);
     TrainingRunSummary summary;
     std::vector<TrainingSample> s = collect_training_samples(*events, v.samples, run, summary,
@@ -59,10 +79,12 @@ void run_train(const TrainArgs& a) {
                              {"training_samples", summary.training_samples}});
   }
   const Stopwatch fit;
-  EgoMotionModel model = EgoMotionModel::train(samples, a.training);
+  std::unique_ptr<FlowPredictor> model;
+  if (kind == "svr") model = std::make_unique<EgoMotionModel>(EgoMotionModel::train(samples, a.training));
+  else model = std::make_unique<FlowFieldModel>(FlowFieldModel::train(samples, geometry, a.field));
   const double fit_s = fit.seconds();
-  model.save(a.out);
-  nlohmann::json j = model.report();
+  model->save(a.out);
+  nlohmann::json j = model->report();
   j["velocity_source"] = source;
   j["recordings"] = per_recording;
   j["out"] = a.out;
@@ -70,8 +92,10 @@ void run_train(const TrainArgs& a) {
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {
-    std::fprintf(stderr, "imd train: %zu samples (%s) → %s in %.1f s\n", samples.size(), source.c_str(), a.out.c_str(), fit_s);
-    for (const auto& t : j["targets"])
+    std::fprintf(stderr, "imd train: %zu samples (%s) → %s (%s model) in %.1f s\n", samples.size(), source.c_str(), a.out.c_str(),
+                 kind.c_str(), fit_s);
+    if (j.contains("targets"))
+      for (const auto& t : j["targets"])
       std::fprintf(stderr, "  %-7s C %-6g gamma %-6g nu %-5g cross-validation RMSE %.3g\n", t["name"].get<std::string>().c_str(),
                    t["c"].get<double>(), t["gamma"].get<double>(), t["nu"].get<double>(), t["cv_rmse"].get<double>());
   }
@@ -92,12 +116,21 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--gamma-grid", args->training.gamma_grid, "values of gamma to try (inputs scaled to [-1, 1])")->delimiter(',')->allow_extra_args(false);
   sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try")->delimiter(',')->allow_extra_args(false);
   sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
-  sub->add_option("--min-clusters", args->min_clusters, "n: informative clusters a sample needs");
+  sub->add_option("--min-clusters", args->run.min_clusters, "n: informative clusters a sample needs");
+  sub->add_option("--model", args->model,
+                  "svr: the paper's five nu-SVR regressors (default); flow-field: the mean flow as a quadratic field in the "
+                  "position, linear in the velocity (robust least squares)")
+      ->check(CLI::IsMember({"svr", "flow-field"}));
+  sub->add_option("--recent", args->run.recent_s,
+                  "a sample takes the clusters updated within this many seconds (0: every active cluster, paper)");
+  sub->add_flag("--time-aligned,!--no-time-aligned", args->run.time_aligned,
+                "pair each cluster with the velocity averaged over its fit's span (default; paper: the sample's velocity)");
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   sub->add_flag("--json", args->json, "print the model's report as JSON");
   sub->add_flag("--quiet", args->quiet, "no progress display");
+  args->app = sub;
   sub->callback([args] { run_train(*args); });
 }
 

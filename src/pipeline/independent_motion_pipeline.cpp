@@ -15,15 +15,17 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 IndependentMotionPipeline::IndependentMotionPipeline(std::unique_ptr<CornerDetector> corners, SensorGeometry geometry,
-                                                     const TrackerParameters& tracker, EgoMotionModel model, double threshold)
-    : corners_(std::move(corners)), tracker_(geometry, tracker), model_(std::move(model)), classifier_(model_, threshold) {
+                                                     const TrackerParameters& tracker, std::unique_ptr<FlowPredictor> model,
+                                                     const ClassifierOptions& classifier)
+    : corners_(std::move(corners)), tracker_(geometry, tracker), model_(std::move(model)),
+      classifier_(model_ ? *model_ : throw std::invalid_argument("pipeline: no ego-motion model"), classifier) {
   if (!corners_) throw std::invalid_argument("pipeline: no corner detector");
 }
 
 void IndependentMotionPipeline::push_velocity(VelocitySample s) {
-  if (static_cast<int>(s.v.size()) != model_.input_dimensions())
+  if (static_cast<int>(s.v.size()) != model_->input_dimensions())
     throw std::invalid_argument("pipeline: a velocity sample of " + std::to_string(s.v.size()) + " values, the model takes " +
-                                std::to_string(model_.input_dimensions()));
+                                std::to_string(model_->input_dimensions()));
   schedule_.push(std::move(s));
 }
 
@@ -40,6 +42,7 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
         start = std::chrono::steady_clock::now();
         tracker_.process(run, flow_);
         statistics_.tracking_seconds += seconds_since(start);
+        if (flow_hook_) flow_hook_(flow_);
         start = std::chrono::steady_clock::now();
         classifier_.process(flow_, out);
         statistics_.classification_seconds += seconds_since(start);
@@ -59,7 +62,7 @@ void IndependentMotionPipeline::apply(const VelocitySample& v) {
   ++statistics_.velocity_samples;
   tracker_.advance_to(v.t);
   const auto start = std::chrono::steady_clock::now();
-  classifier_.set_velocity(v.v);
+  classifier_.push_velocity(v);
   statistics_.classification_seconds += seconds_since(start);
 }
 

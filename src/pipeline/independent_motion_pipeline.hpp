@@ -6,13 +6,14 @@
 // corner surface, the live clusters and the velocity samples not yet reached.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
 
 #include "classify/mahalanobis_classifier.hpp"
 #include "corners/corner_detector.hpp"
-#include "egomotion/egomotion_model.hpp"
+#include "egomotion/flow_predictor.hpp"
 #include "events/labelled_event.hpp"
 #include "events/sensor_geometry.hpp"
 #include "pipeline/velocity_schedule.hpp"
@@ -29,7 +30,7 @@ struct PipelineStatistics {
 class IndependentMotionPipeline {
  public:
   IndependentMotionPipeline(std::unique_ptr<CornerDetector> corners, SensorGeometry geometry, const TrackerParameters& tracker,
-                            EgoMotionModel model, double threshold);
+                            std::unique_ptr<FlowPredictor> model, const ClassifierOptions& classifier);
   IndependentMotionPipeline(const IndependentMotionPipeline&) = delete;
   IndependentMotionPipeline& operator=(const IndependentMotionPipeline&) = delete;
 
@@ -44,15 +45,21 @@ class IndependentMotionPipeline {
   // The last packet's corner events, one per input event (to pair the labels with per-event truth).
   std::span<const CornerEvent> corner_events() const { return corner_events_; }
   const PipelineStatistics& statistics() const { return statistics_; }
-  int input_dimensions() const { return model_.input_dimensions(); }
+  int input_dimensions() const { return model_->input_dimensions(); }
+  // The flow events of a packet pass through this, if set, between tracking and classification
+  // (an evaluation's oracle replaces their velocities with the truth).
+  void set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) { flow_hook_ = std::move(hook); }
+  // The classification stage (an oracle asks it for its predictions).
+  MahalanobisClassifier& classifier() { return classifier_; }
 
  private:
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.
   void apply(const VelocitySample& v);
   std::unique_ptr<CornerDetector> corners_;
   CornerTracker tracker_;
-  EgoMotionModel model_;
-  MahalanobisClassifier classifier_;  // refers to model_
+  std::unique_ptr<FlowPredictor> model_;
+  MahalanobisClassifier classifier_;  // refers to *model_
+  std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
   std::vector<CornerEvent> corner_events_;
   std::vector<FlowEvent> flow_;

@@ -1,6 +1,9 @@
 #include "pipeline/training_samples.hpp"
 
+#include <cmath>
+
 #include "corners/cpu_detector.hpp"
+#include "egomotion/velocity_history.hpp"
 #include "pipeline/velocity_schedule.hpp"
 #include "tracking/corner_tracker.hpp"
 
@@ -18,11 +21,27 @@ std::vector<TrainingSample> collect_training_samples(EventStream& events, const 
   std::vector<CornerEvent> corner_events;
   std::vector<FlowEvent> flow;
   const auto feed = [&](std::span<const CornerEvent> run) { tracker.process(run, flow); };
+  VelocityHistory history;
+  const auto recent_us = static_cast<std::int64_t>(std::llround(o.recent_s * 1e6));
+  std::vector<CornerTracker::Cluster> used;
   const auto on_sample = [&](const VelocitySample& v) {
     ++summary.velocity_samples;
     tracker.advance_to(v.t);
-    const std::vector<CornerTracker::Cluster> active = tracker.active_clusters();
-    if (const auto s = scene_statistics(active, o.min_clusters)) samples.push_back({v.t, v.v, *s});
+    history.push(v);
+    used.clear();
+    for (const CornerTracker::Cluster& c : tracker.active_clusters())
+      if (recent_us == 0 || v.t - c.last_t <= recent_us) used.push_back(c);
+    const auto s = scene_statistics(used, o.min_clusters);
+    if (!s) return;
+    TrainingSample sample{v.t, o.time_aligned ? std::vector<double>(v.v.size(), 0.0) : v.v, *s, {}};
+    for (const CornerTracker::Cluster& c : used) {
+      if (!c.velocity) continue;
+      ClusterObservation obs{c.x, c.y, c.velocity->vx, c.velocity->vy, o.time_aligned ? history.average(c.fit_start_t, c.last_t) : v.v};
+      if (o.time_aligned)
+        for (std::size_t i = 0; i < obs.velocity.size(); ++i) sample.velocity[i] += obs.velocity[i] / s->clusters;
+      sample.clusters.push_back(std::move(obs));
+    }
+    samples.push_back(std::move(sample));
   };
   while (const std::size_t n = events.read(block)) {
     corner_events.clear();

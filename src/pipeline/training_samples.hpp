@@ -19,6 +19,15 @@ struct TrainingRunOptions {
   HarrisParameters harris;
   TrackerParameters tracker;
   int min_clusters = 5;  // n
+  // imd's defaults (both off in the paper's rule): a sample takes only the clusters updated
+  // within the last recent_s (0: every active cluster), so that stale velocities do not drag
+  // the learned flow down; and pairs each cluster with the robot's velocity averaged over its
+  // fit's span, the sample's input being their mean, as classification predicts.
+  double recent_s = 0.02;
+  bool time_aligned = true;
+  static TrainingRunOptions paper(const HarrisParameters& harris, const TrackerParameters& tracker) {
+    return {harris, tracker, 5, 0, false};
+  }
 };
 
 struct TrainingRunSummary {

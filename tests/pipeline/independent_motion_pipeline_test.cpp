@@ -61,7 +61,7 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
   const std::vector<VelocitySample> velocities = velocities_of(rec);
 
   // From a file: every velocity sample known in advance, events in large blocks, CPU corners.
-  IndependentMotionPipeline batch(make_cpu_detector(g, {}).detector, g, {}, EgoMotionModel::load(model_dir), 4.0);
+  IndependentMotionPipeline batch(make_cpu_detector(g, {}).detector, g, {}, load_flow_predictor(model_dir), {});
   for (const VelocitySample& v : velocities) batch.push_velocity(v);
   std::vector<LabelledEvent> from_file;
   std::vector<CornerEvent> corner_events;
@@ -76,7 +76,7 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
   IMD_REQUIRE_VULKAN();
   vk::CornerBackend vulkan = vk::open_corner_backend(vk::CornerBackendKind::vulkan, g, {}, 777);
   ASSERT_EQ(vulkan.name, "vulkan") << vulkan.fallback_reason;
-  IndependentMotionPipeline live(std::move(vulkan.detector), g, {}, EgoMotionModel::load(model_dir), 4.0);
+  IndependentMotionPipeline live(std::move(vulkan.detector), g, {}, load_flow_predictor(model_dir), {});
   std::vector<LabelledEvent> from_live;
   std::mt19937 random(5);
   std::size_t next_sample = 0;
