@@ -32,7 +32,7 @@ for p in "${presets[@]}"; do
 done
 step "train the ego-motion model"
 "$imd" train "$work/recordings/train" --out "$work/model" --json > "$work/model-report.json"
-jq -r '.targets[] | "  \(.name): C \(.c), gamma \(.gamma), nu \(.nu), cross-validation RMSE \(.cv_rmse)"' "$work/model-report.json"
+jq -r '"  \(.kind) model from \(.training.samples) samples" + (if .targets then ([.targets[] | "\n  \(.name): C \(.c), gamma \(.gamma), nu \(.nu), cross-validation RMSE \(.cv_rmse)"] | add) else "" end)' "$work/model-report.json"
 for p in "${presets[@]}"; do
   step "run and evaluate $p"
   "$imd" run "$work/recordings/$p" --model "$work/model" --out "$work/runs/$p"
@@ -52,7 +52,7 @@ for p in "${presets[@]}"; do
       backend: $d[0].backend, device: $d[0].device, mev_per_s: $d[0].mev_per_s, stages: $d[0].stages}')")
 done
 printf '%s\n' "${summary_rows[@]}" | jq -s --slurpfile m "$work/model-report.json" \
-  '{presets: ., model: {targets: $m[0].targets, training: $m[0].training}}' > "$work/summary.json"
+  '{presets: ., model: {kind: $m[0].kind, targets: $m[0].targets, training: $m[0].training}}' > "$work/summary.json"
 {
   echo "# imd demo: independent motion on simulated recordings"
   echo

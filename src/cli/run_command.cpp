@@ -52,7 +52,6 @@ class TruthScore {
     if (labels_.read(labels_block_) != n) throw std::runtime_error(labels_path_ + ": ends before the events");
     if (velocities_.read(velocity_block_) != n) throw std::runtime_error(velocity_path_ + ": ends before the events");
   }
-  std::span<const EventLabel> labels() const { return labels_block_; }
   std::span<const ImageVelocity> velocities() const { return velocity_block_; }
   void add(std::span<const CornerEvent> corner_events, std::span<const LabelledEvent> labelled) {
     for_each_source(corner_events, labelled, [](const LabelledEvent& l) { return l.flow.event; },
@@ -101,7 +100,7 @@ void run_pipeline(const RunArgs& a) {
   std::unique_ptr<FlowPredictor> model = load_flow_predictor(a.model);
   const std::string model_kind = model->kind();
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
-  const OracleKind oracle_kind = parse_oracle(a.oracle);
+  const bool use_oracle = a.oracle == "flow";
   const RecordingPaths paths{a.recording};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
   auto events = open_event_reader(paths.events());
@@ -118,11 +117,10 @@ void run_pipeline(const RunArgs& a) {
   for (const VelocitySample& v : velocities.samples) pipeline.push_velocity(v);
   std::unique_ptr<TruthScore> truth;
   if (std::filesystem::exists(paths.labels()) && std::filesystem::exists(paths.velocity())) truth = std::make_unique<TruthScore>(paths);
-  if (oracle_kind != OracleKind::none && !truth)
-    throw std::runtime_error(a.recording + ": an oracle needs a simulated recording's labels.imdarr and velocity.imdarr");
-  FlowOracle oracle(oracle_kind, g);
-  if (oracle_kind != OracleKind::none)
-    pipeline.set_flow_hook([&](std::span<FlowEvent> flow) { oracle.apply(pipeline.corner_events(), flow, pipeline.classifier()); });
+  if (use_oracle && !truth)
+    throw std::runtime_error(a.recording + ": the flow oracle needs a simulated recording's labels.imdarr and velocity.imdarr");
+  FlowOracle oracle;
+  if (use_oracle) pipeline.set_flow_hook([&](std::span<FlowEvent> flow) { oracle.apply(pipeline.corner_events(), flow); });
   std::filesystem::create_directories(a.out);
   EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
   Progress progress("run", a.quiet || a.json);
@@ -138,7 +136,7 @@ void run_pipeline(const RunArgs& a) {
     labelled.clear();
     if (truth) {
       truth->read(n);
-      oracle.begin_packet(truth->labels(), truth->velocities());
+      oracle.begin_packet(truth->velocities());
     }
     pipeline.process(EventSpan(block.data(), n), labelled);
     if (truth) truth->add(pipeline.corner_events(), labelled);
@@ -204,9 +202,8 @@ void add_run_command(CLI::App& app) {
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--oracle", args->oracle,
-                  "for attribution on a simulated recording: flow (true velocities in place of the tracked ones) or mean (the "
-                  "true ego-motion flow in place of the predicted mean); none (default)")
-      ->check(CLI::IsMember({"none", "flow", "mean"}));
+                  "for attribution on a simulated recording: flow (its true velocities in place of the tracked ones); none (default)")
+      ->check(CLI::IsMember({"none", "flow"}));
   add_classifier_options(*sub, args->classifier);
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);

@@ -11,6 +11,7 @@ TrackerParameters TrackerArgs::resolved(bool paper) const {
     if (!given(app, "--predict-position")) p.predict_position = rule.predict_position;
     if (!given(app, "--fit-span")) p.fit_span_s = rule.fit_span_s;
     if (!given(app, "--outlier")) p.outlier_px = rule.outlier_px;
+    if (!given(app, "--border")) p.border_px = rule.border_px;
   }
   p.validate();
   return p;
@@ -26,7 +27,7 @@ void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
   sub.add_flag("--centroid", p.to_centroid, "measure distance to the cluster's centroid, not its most recent event");
   sub.add_option("--join-window", p.join_window_s, "clusters idle longer take no new events, s (0: no limit)");
   sub.add_option("--max-span", p.max_span_s, "events older than this behind a cluster's newest leave its FIFO, s (0: no limit)");
-  sub.add_option("--border", p.border_px, "corner events this near the sensor's edge are not tracked, px (0: all are)");
+  sub.add_option("--border", p.border_px, "corner events this near the sensor's edge are not tracked, px (default 6; 0: all are, paper)");
   sub.add_option("--time-scale", p.time_scale_px_per_s, "px per second of the time axis in the line fit");
   sub.add_flag("--predict-position,!--no-predict-position", p.predict_position,
                "match informative clusters where their line puts them at the event's time (default; paper: off)");

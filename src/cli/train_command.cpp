@@ -31,7 +31,7 @@ struct TrainArgs {
   TrainingOptions training;
   FlowFieldOptions field;
   TrainingRunOptions run;
-  std::string model = "svr";
+  std::string model = "flow-field";
   bool json = false, quiet = false;
   const CLI::App* app = nullptr;
 };
@@ -118,8 +118,8 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
   sub->add_option("--min-clusters", args->run.min_clusters, "n: informative clusters a sample needs");
   sub->add_option("--model", args->model,
-                  "svr: the paper's five nu-SVR regressors (default); flow-field: the mean flow as a quadratic field in the "
-                  "position, linear in the velocity (robust least squares)")
+                  "flow-field (default): the mean flow as a quadratic field in the position, linear in the velocity (robust "
+                  "least squares); svr: the paper's five nu-SVR regressors (--preset paper)")
       ->check(CLI::IsMember({"svr", "flow-field"}));
   sub->add_option("--recent", args->run.recent_s,
                   "a sample takes the clusters updated within this many seconds (0: every active cluster, paper)");

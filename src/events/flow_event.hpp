@@ -19,7 +19,7 @@ struct FlowEvent {
   // The fitted velocity's covariance, (px/s)², from the fit's residuals and event count
   // (least-squares slope variance); 0 where fewer than three events make it unknown.
   float var_vx = 0, cov_vxvy = 0, var_vy = 0;
-  std::uint32_t reserved = 0;       // zero; keeps the record a multiple of 8 bytes
+  std::uint32_t reserved[2] = {0, 0};  // zero: the record is 56 bytes with no padding, so files are deterministic
 
   friend bool operator==(const FlowEvent&, const FlowEvent&) = default;
 };

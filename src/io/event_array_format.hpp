@@ -9,7 +9,7 @@
 //                 3 corner score (int64, the exact Harris score),
 //                 6 flow event (56 bytes: the 16-byte event, vx, vy float32 px/s, cluster id,
 //                   cluster size uint32, fit span float32 s, fit covariance var_vx, cov_vxvy,
-//                   var_vy float32 (px/s)², 4 zero bytes): a flow file carries its events itself,
+//                   var_vy float32 (px/s)², 8 zero bytes): a flow file carries its events itself,
 //                 7 labelled event (64 bytes: the flow event, Mahalanobis distance float32,
 //                   independent uint32 0/1)
 //               (kinds 4 and 5 were the 32- and 40-byte records of imd before the fit's span

@@ -49,8 +49,6 @@ class IndependentMotionPipeline {
   // The flow events of a packet pass through this, if set, between tracking and classification
   // (an evaluation's oracle replaces their velocities with the truth).
   void set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) { flow_hook_ = std::move(hook); }
-  // The classification stage (an oracle asks it for its predictions).
-  MahalanobisClassifier& classifier() { return classifier_; }
 
  private:
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.

@@ -18,10 +18,11 @@ struct TrackerParameters {
   // Events older than this relative to a cluster's newest leave its FIFO early (0: only the
   // count S limits it, the paper's rule), so that a fit never spans a change of velocity.
   double max_span_s = 0;
-  // Corner events this near the sensor's edge are not tracked (0: all are, the paper's rule).
-  // A window clipped by the edge sees the edge as an image edge, so an image edge crossing it
-  // makes a corner that sticks to the border and moves only along it.
-  int border_px = 0;
+  // Corner events this near the sensor's edge are not tracked (imd's default 6, chosen on the
+  // accuracy benchmark; 0: all are, the paper's rule). A window clipped by the edge sees the
+  // edge as an image edge, so an image edge crossing it makes a corner that sticks to the
+  // border and moves only along it.
+  int border_px = 6;
   // The line is fitted in (x, y, time_scale·t). Timestamps are exact and positions jitter, so
   // time should dominate the fit: at 1e4 px/s, 10 ms of events spread as far as 100 px do.
   double time_scale_px_per_s = 1e4;
@@ -47,6 +48,7 @@ struct TrackerParameters {
     p.predict_position = false;
     p.fit_span_s = 0;
     p.outlier_px = 0;
+    p.border_px = 0;
     return p;
   }
 

@@ -20,7 +20,7 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   const std::string train = dir.file("train"), test_rec = dir.file("test"), model = dir.file("model");
   ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
   ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + test_rec).exit_code, 0);
-  const auto t = test::run_command(test::imd_binary() + " train --json --cv 2 --c-grid 1,10 --gamma-grid 1 --nu-grid 0.5 " + train + " --out " + model);
+  const auto t = test::run_command(test::imd_binary() + " train --json --model svr --cv 2 --c-grid 1,10 --gamma-grid 1 --nu-grid 0.5 " + train + " --out " + model);
   ASSERT_EQ(t.exit_code, 0) << t.output;
   const auto report = nlohmann::json::parse(t.output);
   EXPECT_EQ(report["velocity_source"], "encoders");
@@ -100,6 +100,41 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   const auto wrong = test::run_command(test::imd_binary() + " eval " + dir.file("run/labelled.imdlab") + " --truth " + train + " --out " + dir.file("eval2"));
   EXPECT_NE(wrong.exit_code, 0);
   EXPECT_NE(wrong.output.find("not labelled from this recording"), std::string::npos) << wrong.output;
+}
+
+TEST(TrainRunCli, ModelKindsPresetsAndTheFlowOracle) {
+  test::TempDir dir;
+  const std::string train = dir.file("train"), test_rec = dir.file("test");
+  ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset train --duration 3 --out " + train).exit_code, 0);
+  ASSERT_EQ(test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + test_rec).exit_code, 0);
+  // The position-aware model: one model.json of its kind, which imd run loads by that kind.
+  const auto t = test::run_command(test::imd_binary() + " train --json --quiet --model flow-field " + train + " --out " + dir.file("field"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_EQ(nlohmann::json::parse(t.output)["kind"], "flow-field");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("field/mu_vx.svm")));
+  const auto run = [&](const std::string& options, const std::string& out) {
+    const auto r = test::run_command(test::imd_binary() + " run --json --quiet --backend cpu " + test_rec + " --model " + dir.file("field") +
+                                     " --out " + dir.file(out) + " " + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const auto j = run("", "run");
+  EXPECT_EQ(j["model_kind"], "flow-field");
+  EXPECT_EQ(j["preset"], "imd");
+  EXPECT_TRUE(j["time_aligned"].get<bool>());
+  EXPECT_GT(j["flow_events"].get<int>(), 100);
+  // --preset paper is the paper's rule in every stage: the same as naming each addition off.
+  const auto paper = run("--preset paper", "paper");
+  const auto spelled = run("--radius 5 --window-events 10 --no-predict-position --fit-span 0 --outlier 0 --border 0 --no-time-aligned --no-fit-covariance",
+                           "spelled");
+  EXPECT_FALSE(paper["time_aligned"].get<bool>());
+  EXPECT_TRUE(test::read_bytes(dir.file("paper/labelled.imdlab")) == test::read_bytes(dir.file("spelled/labelled.imdlab")));
+  // The flow oracle: the simulator's velocities in place of the tracked ones, so no flow error.
+  const auto oracle = run("--oracle flow", "oracle");
+  EXPECT_EQ(oracle["flow_events"], j["flow_events"]);
+  EXPECT_EQ(oracle["truth"]["flow_error"]["background_median"].get<double>(), 0.0);
+  EXPECT_EQ(oracle["truth"]["flow_error"]["object_p90"].get<double>(), 0.0);
+  EXPECT_GT(j["truth"]["flow_error"]["background_median"].get<double>(), 0.0);
 }
 
 TEST(TrainRunCli, RefusesWhatItCannotUse) {
