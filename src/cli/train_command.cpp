@@ -81,6 +81,7 @@ void run_train(const TrainArgs& a) {
   const Stopwatch fit;
   std::unique_ptr<FlowPredictor> model;
   if (kind == "svr") model = std::make_unique<EgoMotionModel>(EgoMotionModel::train(samples, a.training));
+  else if (kind == "svr-position") model = std::make_unique<EgoMotionModel>(EgoMotionModel::train_with_position(samples, geometry, a.training));
   else model = std::make_unique<FlowFieldModel>(FlowFieldModel::train(samples, geometry, a.field));
   const double fit_s = fit.seconds();
   model->save(a.out);
@@ -119,8 +120,9 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--min-clusters", args->run.min_clusters, "n: informative clusters a sample needs");
   sub->add_option("--model", args->model,
                   "flow-field (default): the mean flow as a quadratic field in the position, linear in the velocity (robust "
-                  "least squares); svr: the paper's five nu-SVR regressors (--preset paper)")
-      ->check(CLI::IsMember({"svr", "flow-field"}));
+                  "least squares); svr: the paper's five nu-SVR regressors (--preset paper); svr-position: those with the "
+                  "image position as two more inputs")
+      ->check(CLI::IsMember({"svr", "svr-position", "flow-field"}));
   sub->add_option("--recent", args->run.recent_s,
                   "a sample takes the clusters updated within this many seconds (0: every active cluster, paper)");
   sub->add_flag("--time-aligned,!--no-time-aligned", args->run.time_aligned,

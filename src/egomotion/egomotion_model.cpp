@@ -166,6 +166,77 @@ EgoMotionModel EgoMotionModel::train(const std::vector<TrainingSample>& all, con
   return m;
 }
 
+EgoMotionModel EgoMotionModel::train_with_position(const std::vector<TrainingSample>& samples, SensorGeometry g,
+                                                   const TrainingOptions& o) {
+  if (!g.valid()) throw std::invalid_argument("ego-motion model: impossible sensor size " + g.to_string());
+  const FlowField frame = FlowField::normalised_for(g.width, g.height);
+  std::vector<TrainingSample> rows;
+  for (const TrainingSample& s : samples)
+    for (const ClusterObservation& c : s.clusters) {
+      std::vector<double> inputs = c.velocity;
+      inputs.push_back((c.x - frame.cx) / frame.half_width);
+      inputs.push_back((c.y - frame.cy) / frame.half_height);
+      FlowStatistics target = s.statistics;
+      target.mu_vx = c.vx;
+      target.mu_vy = c.vy;
+      rows.push_back({s.t, std::move(inputs), target, {}});
+    }
+  EgoMotionModel m = train(rows, o);
+  m.position_sensor_ = g;
+  m.report_["kind"] = "svr-position";
+  m.report_["position_inputs"] = {{"width", g.width}, {"height", g.height}};
+  return m;
+}
+
+FlowField EgoMotionModel::field(const std::vector<double>& velocity) const {
+  if (!position_inputs()) return FlowField::uniform(predict(velocity));
+  // Least squares of the quadratic basis through the 3 x 3 grid: (BᵀB)⁻¹Bᵀ, computed once.
+  static const std::array<std::array<double, 9>, 6> fit = [] {
+    std::array<std::array<double, 6>, 9> b{};
+    for (int i = 0; i < 9; ++i) b[static_cast<std::size_t>(i)] = FlowField::basis(i % 3 - 1.0, i / 3 - 1.0);
+    std::array<std::array<double, 12>, 6> a{};  // [BᵀB | I], reduced to [I | (BᵀB)⁻¹]
+    for (std::size_t r = 0; r < 6; ++r) {
+      for (std::size_t c = 0; c < 6; ++c)
+        for (std::size_t i = 0; i < 9; ++i) a[r][c] += b[i][r] * b[i][c];
+      a[r][6 + r] = 1;
+    }
+    for (std::size_t c = 0; c < 6; ++c) {
+      std::size_t pivot = c;
+      for (std::size_t r = c + 1; r < 6; ++r)
+        if (std::abs(a[r][c]) > std::abs(a[pivot][c])) pivot = r;
+      std::swap(a[c], a[pivot]);
+      const double d = a[c][c];
+      for (double& x : a[c]) x /= d;
+      for (std::size_t r = 0; r < 6; ++r)
+        if (r != c) {
+          const double f = a[r][c];
+          for (std::size_t k = 0; k < 12; ++k) a[r][k] -= f * a[c][k];
+        }
+    }
+    std::array<std::array<double, 9>, 6> p{};
+    for (std::size_t r = 0; r < 6; ++r)
+      for (std::size_t i = 0; i < 9; ++i)
+        for (std::size_t c = 0; c < 6; ++c) p[r][i] += a[r][6 + c] * b[i][c];
+    return p;
+  }();
+  FlowField f = FlowField::normalised_for(position_sensor_.width, position_sensor_.height);
+  std::vector<double> inputs = velocity;
+  inputs.resize(velocity.size() + 2);
+  for (std::size_t i = 0; i < 9; ++i) {
+    inputs[velocity.size()] = static_cast<double>(i % 3) - 1.0;
+    inputs[velocity.size() + 1] = static_cast<double>(i / 3) - 1.0;
+    const FlowPrediction p = predict(inputs);
+    for (std::size_t k = 0; k < 6; ++k) {
+      f.mean_x[k] += fit[k][i] * p.mu_vx;
+      f.mean_y[k] += fit[k][i] * p.mu_vy;
+    }
+    f.constant[0] += p.s_vx / 9;
+    f.constant[1] += p.s_vxvy / 9;
+    f.constant[2] += p.s_vy / 9;
+  }
+  return f;
+}
+
 FlowPrediction EgoMotionModel::predict(const std::vector<double>& velocity) const {
   const std::vector<double> x = scale_input(velocity);
   std::array<double, 5> t;
@@ -195,7 +266,8 @@ EgoMotionModel EgoMotionModel::load(const std::string& folder) {
   const std::string json_path = folder + "/model.json";
   m.report_ = read_model_json(folder);
   const auto& r = m.report_;
-  if (r.value("kind", "svr") != "svr") throw std::runtime_error(json_path + ": a model of kind " + r.value("kind", "") + ", not svr");
+  const std::string kind = r.value("kind", "svr");
+  if (kind != "svr" && kind != "svr-position") throw std::runtime_error(json_path + ": a model of kind " + kind + ", not svr");
   if (r.value("version", 0) != 1) throw std::runtime_error(json_path + ": unsupported model version (expected 1)");
   std::size_t dims = 0;
   try {
@@ -233,6 +305,16 @@ EgoMotionModel EgoMotionModel::load(const std::string& folder) {
       throw std::runtime_error(folder + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm: support vectors have " +
                                std::to_string(m.regressors_.back().input_dimensions()) + " inputs, model.json says " +
                                std::to_string(dims));
+  }
+  if (kind == "svr-position") {
+    try {
+      const auto& p = r.at("position_inputs");
+      m.position_sensor_ = {p.at("width").get<std::uint32_t>(), p.at("height").get<std::uint32_t>()};
+    } catch (const std::exception& e) {
+      throw std::runtime_error(json_path + ": position_inputs: " + e.what());
+    }
+    if (!m.position_sensor_.valid() || dims < 3)
+      throw std::runtime_error(json_path + ": position_inputs needs a sensor size and the velocity before two position inputs");
   }
   return m;
 }

@@ -21,6 +21,7 @@
 #include "egomotion/flow_predictor.hpp"
 #include "egomotion/flow_statistics.hpp"
 #include "egomotion/svr_regressor.hpp"
+#include "events/sensor_geometry.hpp"
 
 namespace imd {
 
@@ -54,14 +55,24 @@ class EgoMotionModel final : public FlowPredictor {
   static constexpr std::array<const char*, 5> kTargets = {"mu_vx", "mu_vy", "chol_a", "chol_b", "chol_c"};
 
   static EgoMotionModel train(const std::vector<TrainingSample>& samples, const TrainingOptions& options);
+  // The same regressors with the image position as two more inputs (kind "svr-position"): the
+  // means learn each cluster's velocity from (velocity, u, w), the covariance parameters the
+  // sample's scene covariance. Positions are normalised to [−1, 1] by the sensor size.
+  static EgoMotionModel train_with_position(const std::vector<TrainingSample>& samples, SensorGeometry geometry,
+                                            const TrainingOptions& options);
   // Throws std::runtime_error naming the folder's file that is missing or wrong.
   static EgoMotionModel load(const std::string& folder);
   void save(const std::string& folder) const override;
 
-  FlowPrediction predict(const std::vector<double>& velocity) const;
-  FlowField field(const std::vector<double>& velocity) const override { return FlowField::uniform(predict(velocity)); }
-  int input_dimensions() const override { return static_cast<int>(input_min_.size()); }
-  std::string kind() const override { return "svr"; }
+  // The regressors' prediction for their inputs (with position inputs: the velocity, then u, w).
+  FlowPrediction predict(const std::vector<double>& inputs) const;
+  // Without position inputs, the prediction everywhere; with them, the quadratic field through
+  // the predictions at the 3 x 3 positions u, w ∈ {−1, 0, 1} (least squares) and their mean
+  // covariance.
+  FlowField field(const std::vector<double>& velocity) const override;
+  int input_dimensions() const override { return static_cast<int>(input_min_.size()) - (position_inputs() ? 2 : 0); }
+  std::string kind() const override { return position_inputs() ? "svr-position" : "svr"; }
+  bool position_inputs() const { return position_sensor_.valid(); }
   // Chosen hyper-parameters, cross-validation errors and the training summary.
   const nlohmann::json& report() const override { return report_; }
   // The inputs as the regressors see them (libsvm's scaling of inputs.range).
@@ -80,6 +91,7 @@ class EgoMotionModel final : public FlowPredictor {
   std::array<double, 5> target_mean_{}, target_scale_{};
   std::vector<SvrRegressor> regressors_;
   nlohmann::json report_;
+  SensorGeometry position_sensor_;  // valid: positions are inputs, normalised by this size
 };
 
 }  // namespace imd

@@ -23,6 +23,13 @@ struct FlowField {
   std::array<double, 3> constant{}, per_speed2{};
 
   static std::array<double, 6> basis(double u, double w) { return {1, u, w, u * u, u * w, w * w}; }
+  // A zero field whose positions are normalised to [−1, 1] over a sensor of this size.
+  static FlowField normalised_for(double width, double height) {
+    FlowField f;
+    f.cx = f.half_width = width / 2;
+    f.cy = f.half_height = height / 2;
+    return f;
+  }
   // A field with the same prediction everywhere.
   static FlowField uniform(const FlowPrediction& p) {
     FlowField f;

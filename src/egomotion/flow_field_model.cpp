@@ -54,7 +54,7 @@ FlowFieldModel FlowFieldModel::train(const std::vector<TrainingSample>& samples,
     for (std::size_t j = 0; j < dims; ++j) m.input_scale_[j] = std::max(m.input_scale_[j], std::abs(r->velocity[j]));
   }
   for (double& s : m.input_scale_) s = s > 0 ? s : 1;
-  const FlowField frame = m.field(std::vector<double>(dims, 0.0));  // the normalisation only
+  const FlowField frame = FlowField::normalised_for(geometry.width, geometry.height);
   Eigen::MatrixXd phi(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(features));
   Eigen::VectorXd yx(static_cast<Eigen::Index>(rows.size())), yy(static_cast<Eigen::Index>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -109,11 +109,7 @@ FlowField FlowFieldModel::field(const std::vector<double>& velocity) const {
   if (velocity.size() != input_scale_.size())
     throw std::invalid_argument("flow-field model: " + std::to_string(velocity.size()) + " velocity values, the model takes " +
                                 std::to_string(input_scale_.size()));
-  FlowField f;
-  f.cx = geometry_.width / 2.0;
-  f.cy = geometry_.height / 2.0;
-  f.half_width = geometry_.width / 2.0;
-  f.half_height = geometry_.height / 2.0;
+  FlowField f = FlowField::normalised_for(geometry_.width, geometry_.height);
   if (coef_x_.empty()) return f;
   const std::size_t dims = input_scale_.size();
   for (std::size_t j = 0; j <= dims; ++j) {

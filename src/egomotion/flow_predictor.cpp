@@ -11,9 +11,9 @@ namespace imd {
 std::unique_ptr<FlowPredictor> load_flow_predictor(const std::string& folder) {
   const nlohmann::json j = read_model_json(folder);
   const std::string kind = j.value("kind", "svr");  // folders written before kinds existed
-  if (kind == "svr") return std::make_unique<EgoMotionModel>(EgoMotionModel::load(folder));
+  if (kind == "svr" || kind == "svr-position") return std::make_unique<EgoMotionModel>(EgoMotionModel::load(folder));
   if (kind == "flow-field") return std::make_unique<FlowFieldModel>(FlowFieldModel::load(folder));
-  throw std::runtime_error(folder + "/model.json: unknown model kind \"" + kind + "\" (expected svr or flow-field)");
+  throw std::runtime_error(folder + "/model.json: unknown model kind \"" + kind + "\" (expected svr, svr-position or flow-field)");
 }
 
 }  // namespace imd

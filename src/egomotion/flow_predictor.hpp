@@ -3,6 +3,7 @@
 // expects. Two kinds exist, each a model folder with a model.json naming its kind:
 //   "svr"        the paper's five nu-SVR regressors (EgoMotionModel): one mean and covariance
 //                for the whole image; folders written before kinds existed are of this kind;
+//   "svr-position" the same regressors with the image position as two more inputs;
 //   "flow-field" a position-aware linear model (FlowFieldModel): the mean a quadratic field in
 //                the position whose coefficients are linear in the velocity.
 

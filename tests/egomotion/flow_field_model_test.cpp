@@ -93,6 +93,35 @@ TEST(FlowFieldModel, FolderRoundTripsAndLoadsByKind) {
   EXPECT_THROW(FlowFieldModel::train({}, kSensor, {}), std::invalid_argument);
 }
 
+TEST(EgoMotionModel, PositionInputsLearnARotationFieldAndRoundTrip) {
+  TrainingOptions o;
+  o.folds = 2;
+  o.c_grid = {100};
+  o.gamma_grid = {0.3};
+  o.nu_grid = {0.5};
+  o.max_samples = 400;  // evenly thinned from 4,000 rows: enough for a smooth field, fast to fit
+  const EgoMotionModel m = EgoMotionModel::train_with_position(rotation_samples(7, 0), kSensor, o);
+  EXPECT_EQ(m.kind(), "svr-position");
+  EXPECT_EQ(m.input_dimensions(), 3);
+  // Held out: the field through the SVRs' 3 x 3 predictions against the true rotation flow.
+  double se = 0, ss = 0;
+  for (const auto& s : rotation_samples(8, 0))
+    for (const auto& c : s.clusters) {
+      const FlowPrediction p = m.field(s.velocity).at(c.x, c.y);
+      se += (p.mu_vx - c.vx) * (p.mu_vx - c.vx) + (p.mu_vy - c.vy) * (p.mu_vy - c.vy);
+      ss += c.vx * c.vx + c.vy * c.vy;
+    }
+  EXPECT_LT(std::sqrt(se / ss), 0.1);  // relative RMS error
+  test::TempDir dir;
+  m.save(dir.file("m"));
+  const std::unique_ptr<FlowPredictor> loaded = load_flow_predictor(dir.file("m"));
+  EXPECT_EQ(loaded->kind(), "svr-position");
+  EXPECT_EQ(loaded->input_dimensions(), 3);
+  const std::vector<double> v = {0.2, -0.1, 0.3};
+  EXPECT_DOUBLE_EQ(loaded->field(v).at(30, 200).mu_vx, m.field(v).at(30, 200).mu_vx);
+  EXPECT_DOUBLE_EQ(loaded->field(v).at(30, 200).s_vy, m.field(v).at(30, 200).s_vy);
+}
+
 TEST(FlowPredictor, AnSvrFolderWithoutAKindLoadsAndPredictsAsBefore) {
   // Folders written before model kinds existed are the same files with no "kind" in model.json.
   std::vector<TrainingSample> samples;
