@@ -18,7 +18,7 @@
 # the authors' code's q = 36 corner patch, what imd ran before its tracking additions; the
 # paper's q = 2l = 10 yields no training sample in this scene) and imd (the defaults). A configuration's
 # train options pick its model (configurations with the same train options share it); run
-# options may add, e.g., "--oracle flow". Seeds: 201-203 were used for tuning; 301-303, fixed
+# options may add, e.g., "--oracle flow". Seeds: 201 was used for tuning; 301-303, fixed
 # before any result on them was seen, are the reported ones (the default); the demo uses 1
 # (train) and 101-107 (tests).
 set -euo pipefail
@@ -40,7 +40,7 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --presets) presets="$2"; shift 2 ;;
     --config) configs+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "accuracy: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -59,11 +59,15 @@ for c in "${configs[@]}"; do
   [ -n "$name" ] || { echo "accuracy: a configuration needs a name: '$c'" >&2; exit 2; }
   names+=("$name"); train_opts+=("$topt"); run_opts+=("$ropt")
 done
-model_key() { printf '%s' "$1" | md5sum | cut -c1-10; }
+# Recordings and models are reused within OUT only when the same imd binary made them (and, for
+# recordings, with the same durations), so a rebuilt imd or changed defaults never meet stale ones.
+binary=$(md5sum "$imd" | cut -c1-10)
+model_key() { printf '%s %s' "$binary" "$1" | md5sum | cut -c1-10; }
+recordings="$out/recordings/$binary-${train_s}s-${test_s}s"
 
 say "simulating seeds $seeds (train ${train_s} s, tests ${test_s} s)"
 for s in $seeds; do
-  d="$out/recordings/$s"
+  d="$recordings/$s"
   [ -f "$d/train/events.imdev" ] || echo "'$imd' simulate --preset train --seed $s --duration $train_s --out '$d/train' --quiet > '$out/logs/sim-train-$s.log' 2>&1"
   for p in $presets; do
     [ -f "$d/$p/events.imdev" ] || echo "'$imd' simulate --preset $p --seed $s --duration $test_s --out '$d/$p' --quiet > '$out/logs/sim-$p-$s.log' 2>&1"
@@ -77,7 +81,7 @@ for i in "${!names[@]}"; do
   for s in $seeds; do
     [ -z "${seen[$k-$s]:-}" ] && [ ! -s "$out/models/$k-$s.json" ] || continue
     seen[$k-$s]=1
-    echo "'$imd' train '$out/recordings/$s/train' --out '$out/models/$k-$s' ${train_opts[$i]} --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
+    echo "'$imd' train '$recordings/$s/train' --out '$out/models/$k-$s' ${train_opts[$i]} --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
   done
 done | parallel
 
@@ -87,7 +91,7 @@ for i in "${!names[@]}"; do
   for s in $seeds; do
     for p in $presets; do
       r="$out/runs/${names[$i]}/$s/$p"
-      echo "mkdir -p '$r' && '$imd' run '$out/recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$out/recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm '$r/labelled.imdlab'"
+      echo "mkdir -p '$r' && '$imd' run '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm '$r/labelled.imdlab'"
     done
   done
 done | parallel
