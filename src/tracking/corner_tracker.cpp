@@ -58,9 +58,8 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
         if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
         double px = c.x, py = c.y;
         if (parameters_.predict_position && c.velocity) {
-          const double dt = (static_cast<double>(t) - c.anchor.t_us) * 1e-6;
-          px = c.anchor.x + c.velocity->vx * dt;
-          py = c.anchor.y + c.velocity->vy * dt;
+          const auto [lx, ly] = c.line_at(static_cast<double>(t));
+          px = lx, py = ly;
           if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) continue;  // beyond the cells searched
         }
         const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
@@ -76,8 +75,8 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
 bool CornerTracker::off_line(const Slot& slot, const Event& e) const {
   const Cluster& c = slot.state;
   if (parameters_.outlier_px <= 0 || !c.velocity) return false;
-  const double dt = (static_cast<double>(e.t) - c.anchor.t_us) * 1e-6;
-  const double dx = e.x - (c.anchor.x + c.velocity->vx * dt), dy = e.y - (c.anchor.y + c.velocity->vy * dt);
+  const auto [lx, ly] = c.line_at(static_cast<double>(e.t));
+  const double dx = e.x - lx, dy = e.y - ly;
   return dx * dx + dy * dy > parameters_.outlier_px * parameters_.outlier_px;
 }
 
@@ -155,12 +154,17 @@ void CornerTracker::advance_to(std::int64_t t) {
   while (oldest_ != kNone && t - slots_[oldest_].state.last_t > idle) expire(oldest_);
 }
 
+std::size_t CornerTracker::fifo_index(std::uint32_t s, int i) const {
+  const int capacity = parameters_.fifo_events;
+  return static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>((slots_[s].head + i) % capacity);
+}
+
 void CornerTracker::drop_oldest(std::uint32_t s) {
   Slot& slot = slots_[s];
-  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(parameters_.fifo_events);
-  const Event& old = fifo_[base + static_cast<std::size_t>(slot.head)];
+  const std::size_t k = fifo_index(s, 0);
+  const Event& old = fifo_[k];
   if (slot.fit_skip > 0) --slot.fit_skip;
-  else if (in_fit_[base + static_cast<std::size_t>(slot.head)]) slot.fit.remove(old.x, old.y, old.t);
+  else if (in_fit_[k]) slot.fit.remove(old.x, old.y, old.t);
   slot.sum_x -= old.x;
   slot.sum_y -= old.y;
   slot.head = (slot.head + 1) % parameters_.fifo_events;
@@ -171,11 +175,9 @@ void CornerTracker::refit(std::uint32_t s) {
   // With its oldest event as origin, so rounding in the running sums cannot build up and the
   // sums stay small as the corner travels.
   Slot& slot = slots_[s];
-  const int capacity = parameters_.fifo_events;
-  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity);
   slot.fit.clear();
   for (int i = slot.fit_skip; i < slot.state.events; ++i) {
-    const std::size_t k = base + static_cast<std::size_t>((slot.head + i) % capacity);
+    const std::size_t k = fifo_index(s, i);
     if (in_fit_[k]) slot.fit.add(fifo_[k].x, fifo_[k].y, fifo_[k].t);
   }
   slot.since_rebase = 0;
@@ -185,8 +187,7 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
   Slot& slot = slots_[s];
   Cluster& c = slot.state;
   const int capacity = parameters_.fifo_events;
-  const std::size_t base = static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity);
-  const auto at = [&](int i) { return base + static_cast<std::size_t>((slot.head + i) % capacity); };
+  const auto at = [&](int i) { return fifo_index(s, i); };
   // The oldest leave: one when the FIFO is full, and all older than the time span allows.
   while (c.events > 0 && (c.events == capacity || (max_span_us_ > 0 && e.t - fifo_[at(0)].t > max_span_us_))) drop_oldest(s);
   const bool outlier = off_line(slot, e);
@@ -231,9 +232,8 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
   if (parameters_.predict_position && c.velocity) {
     // Where the line puts it now: positions jitter, the line does not, and a prediction from here
     // moves only by the velocity since this event.
-    const double dt = (static_cast<double>(e.t) - c.anchor.t_us) * 1e-6;
-    px = c.anchor.x + c.velocity->vx * dt;
-    py = c.anchor.y + c.velocity->vy * dt;
+    const auto [lx, ly] = c.line_at(static_cast<double>(e.t));
+    px = lx, py = ly;
   }
   // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.
   if (!slot.placed || cell_of(px, py) != slot.cell) {

@@ -7,9 +7,11 @@
 // events off the line stay out of it, a run of them restarting the fit (a change of velocity).
 //
 // Clusters sit in a grid of D-pixel cells by their position, so finding the nearest looks at
-// nine cells whatever the number of clusters; an idle-ordered list makes expiry O(1) per
-// cluster. Storage is pooled: nothing is allocated per event once the pool has grown.
+// nine cells (49 with predicted positions) whatever the number of clusters; an idle-ordered
+// list makes expiry O(1) per cluster. Storage is pooled: nothing is allocated per event once
+// the pool has grown.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,6 +39,11 @@ class CornerTracker {
     std::int64_t fit_start_t = 0;           // the oldest event in its fit, µs
     LineFit::Centroid anchor;               // where its line passes (with a velocity)
     LineFit::VelocityCovariance covariance; // of the velocity (with a velocity; zero if unknown)
+    // Where its line puts it at time t (with a velocity).
+    std::array<double, 2> line_at(double t_us) const {
+      const double dt = (t_us - anchor.t_us) * 1e-6;
+      return {anchor.x + velocity->vx * dt, anchor.y + velocity->vy * dt};
+    }
   };
   struct Statistics {
     std::uint64_t corner_events = 0, flow_events = 0, clusters_created = 0, clusters_expired = 0;
@@ -76,6 +83,8 @@ class CornerTracker {
   std::uint32_t nearest(double x, double y, std::int64_t t) const;
   // Whether event e lies off the cluster's line (robust fit); false without a line to test.
   bool off_line(const Slot& slot, const Event& e) const;
+  // Index into fifo_ and in_fit_ of the cluster's i-th FIFO event, the oldest being 0.
+  std::size_t fifo_index(std::uint32_t slot, int i) const;
   void drop_oldest(std::uint32_t slot);
   void refit(std::uint32_t slot);  // the fit again from its window's events that are in it
   std::uint32_t create(std::int64_t t);
@@ -96,7 +105,7 @@ class CornerTracker {
   std::vector<Slot> slots_;
   std::vector<Event> fifo_;  // slots_.size() x S ring buffers
   std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit
-  int search_cells_;  // cells searched each way from the event's: 1, or 2 with predicted positions
+  int search_cells_;  // cells searched each way from the event's: 1, or 3 with predicted positions
   std::int64_t fit_span_us_;
   bool tracks_flow_;  // a fit span or a robust fit: the fit's own minimum of events applies
   std::vector<std::uint32_t> free_;

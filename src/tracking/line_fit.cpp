@@ -49,10 +49,6 @@ std::optional<ImageVelocity> LineFit::velocity() const {
   return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
 }
 
-}  // namespace imd
-
-namespace imd {
-
 std::optional<LineFit::VelocityCovariance> LineFit::velocity_covariance() const {
   if (n_ < 3) return std::nullopt;
   const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
