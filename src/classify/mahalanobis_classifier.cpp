@@ -32,8 +32,8 @@ MahalanobisClassifier::MahalanobisClassifier(const FlowPredictor& model, const C
 
 void MahalanobisClassifier::push_velocity(const VelocitySample& v) {
   history_.push(v);
-  latest_ = model_.field(v.v);
-  cached_step_ = INT64_MIN;  // the span averages around now changed
+  if (options_.time_aligned) cached_step_ = INT64_MIN;  // the span averages around now changed
+  else latest_ = model_.field(v.v);
 }
 
 const FlowField& MahalanobisClassifier::field_for(const FlowEvent& f) {

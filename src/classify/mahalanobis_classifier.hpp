@@ -55,7 +55,7 @@ class MahalanobisClassifier {
   ClassifierOptions options_;
   std::int64_t step_us_;
   VelocityHistory history_;
-  FlowField latest_;  // the latest sample's field (the paper's rule)
+  FlowField latest_;  // the latest sample's field (the paper's rule, without time alignment)
   // Time-aligned fields of the current step, by the span's length in steps.
   std::int64_t cached_step_ = INT64_MIN;
   std::unordered_map<std::int64_t, FlowField> cache_;
