@@ -1,6 +1,5 @@
 // imd train REC... --out MODEL: the ego-motion model from recordings of a static scene.
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -48,7 +47,7 @@ void run_train(const TrainArgs& a) {
     if (!given(a.app, "--time-aligned")) run.time_aligned = rule.time_aligned;
   }
   const std::string kind = paper && !given(a.app, "--model") ? "svr" : a.model;
-  if (!(run.recent_s >= 0) || !std::isfinite(run.recent_s)) throw std::invalid_argument("--recent must be 0 (every active cluster) or positive seconds");
+  run.validate();
   SensorGeometry geometry;
   std::vector<TrainingSample> samples;
   nlohmann::json per_recording = nlohmann::json::array();

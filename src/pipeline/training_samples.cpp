@@ -1,6 +1,7 @@
 #include "pipeline/training_samples.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "corners/cpu_detector.hpp"
 #include "egomotion/velocity_history.hpp"
@@ -9,9 +10,15 @@
 
 namespace imd {
 
+void TrainingRunOptions::validate() const {
+  if (!(recent_s >= 0) || !std::isfinite(recent_s))
+    throw std::invalid_argument("training: the recent-cluster window must be 0 (every active cluster) or positive seconds");
+}
+
 std::vector<TrainingSample> collect_training_samples(EventStream& events, const std::vector<VelocitySample>& velocities,
                                                      const TrainingRunOptions& o, TrainingRunSummary& summary,
                                                      const std::function<void(std::uint64_t, double)>& progress) {
+  o.validate();
   const SensorGeometry g = events.info().geometry;
   CpuDetector corners = make_cpu_detector(g, o.harris);
   CornerTracker tracker(g, o.tracker);

@@ -28,6 +28,9 @@ struct TrainingRunOptions {
   static TrainingRunOptions paper(const HarrisParameters& harris, const TrackerParameters& tracker) {
     return {harris, tracker, 5, 0, false};
   }
+  // Throws std::invalid_argument if recent_s is impossible (the corner and tracking parameters
+  // validate themselves).
+  void validate() const;
 };
 
 struct TrainingRunSummary {
