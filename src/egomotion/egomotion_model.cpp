@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include <Eigen/Dense>
 
 #include "egomotion/model_folder.hpp"
 #include "version.hpp"
@@ -173,9 +174,10 @@ EgoMotionModel EgoMotionModel::train_with_position(const std::vector<TrainingSam
   std::vector<TrainingSample> rows;
   for (const TrainingSample& s : samples)
     for (const ClusterObservation& c : s.clusters) {
+      const auto [u, w] = frame.normalise(c.x, c.y);
       std::vector<double> inputs = c.velocity;
-      inputs.push_back((c.x - frame.cx) / frame.half_width);
-      inputs.push_back((c.y - frame.cy) / frame.half_height);
+      inputs.push_back(u);
+      inputs.push_back(w);
       FlowStatistics target = s.statistics;
       target.mu_vx = c.vx;
       target.mu_vy = c.vy;
@@ -191,33 +193,13 @@ EgoMotionModel EgoMotionModel::train_with_position(const std::vector<TrainingSam
 FlowField EgoMotionModel::field(const std::vector<double>& velocity) const {
   if (!position_inputs()) return FlowField::uniform(predict(velocity));
   // Least squares of the quadratic basis through the 3 x 3 grid: (BᵀB)⁻¹Bᵀ, computed once.
-  static const std::array<std::array<double, 9>, 6> fit = [] {
-    std::array<std::array<double, 6>, 9> b{};
-    for (int i = 0; i < 9; ++i) b[static_cast<std::size_t>(i)] = FlowField::basis(i % 3 - 1.0, i / 3 - 1.0);
-    std::array<std::array<double, 12>, 6> a{};  // [BᵀB | I], reduced to [I | (BᵀB)⁻¹]
-    for (std::size_t r = 0; r < 6; ++r) {
-      for (std::size_t c = 0; c < 6; ++c)
-        for (std::size_t i = 0; i < 9; ++i) a[r][c] += b[i][r] * b[i][c];
-      a[r][6 + r] = 1;
+  static const Eigen::Matrix<double, 6, 9> fit = [] {
+    Eigen::Matrix<double, 9, 6> b;
+    for (int i = 0; i < 9; ++i) {
+      const auto row = FlowField::basis(i % 3 - 1.0, i / 3 - 1.0);
+      for (int k = 0; k < 6; ++k) b(i, k) = row[static_cast<std::size_t>(k)];
     }
-    for (std::size_t c = 0; c < 6; ++c) {
-      std::size_t pivot = c;
-      for (std::size_t r = c + 1; r < 6; ++r)
-        if (std::abs(a[r][c]) > std::abs(a[pivot][c])) pivot = r;
-      std::swap(a[c], a[pivot]);
-      const double d = a[c][c];
-      for (double& x : a[c]) x /= d;
-      for (std::size_t r = 0; r < 6; ++r)
-        if (r != c) {
-          const double f = a[r][c];
-          for (std::size_t k = 0; k < 12; ++k) a[r][k] -= f * a[c][k];
-        }
-    }
-    std::array<std::array<double, 9>, 6> p{};
-    for (std::size_t r = 0; r < 6; ++r)
-      for (std::size_t i = 0; i < 9; ++i)
-        for (std::size_t c = 0; c < 6; ++c) p[r][i] += a[r][6 + c] * b[i][c];
-    return p;
+    return Eigen::Matrix<double, 6, 9>((b.transpose() * b).ldlt().solve(b.transpose()));
   }();
   FlowField f = FlowField::normalised_for(position_sensor_.width, position_sensor_.height);
   std::vector<double> inputs = velocity;
@@ -227,8 +209,8 @@ FlowField EgoMotionModel::field(const std::vector<double>& velocity) const {
     inputs[velocity.size() + 1] = static_cast<double>(i / 3) - 1.0;
     const FlowPrediction p = predict(inputs);
     for (std::size_t k = 0; k < 6; ++k) {
-      f.mean_x[k] += fit[k][i] * p.mu_vx;
-      f.mean_y[k] += fit[k][i] * p.mu_vy;
+      f.mean_x[k] += fit(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) * p.mu_vx;
+      f.mean_y[k] += fit(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) * p.mu_vy;
     }
     f.constant[0] += p.s_vx / 9;
     f.constant[1] += p.s_vxvy / 9;

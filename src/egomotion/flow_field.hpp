@@ -38,8 +38,11 @@ struct FlowField {
     f.constant = {p.s_vx, p.s_vxvy, p.s_vy};
     return f;
   }
+  // The normalised position (u, w) of pixel (x, y).
+  std::array<double, 2> normalise(double x, double y) const { return {(x - cx) / half_width, (y - cy) / half_height}; }
   FlowPrediction at(double x, double y) const {
-    const auto b = basis((x - cx) / half_width, (y - cy) / half_height);
+    const auto [u, w] = normalise(x, y);
+    const auto b = basis(u, w);
     FlowPrediction p;
     for (int i = 0; i < 6; ++i) {
       p.mu_vx += mean_x[static_cast<std::size_t>(i)] * b[static_cast<std::size_t>(i)];

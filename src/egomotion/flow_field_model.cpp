@@ -59,7 +59,8 @@ FlowFieldModel FlowFieldModel::train(const std::vector<TrainingSample>& samples,
   Eigen::VectorXd yx(static_cast<Eigen::Index>(rows.size())), yy(static_cast<Eigen::Index>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const ClusterObservation& r = *rows[i];
-    const auto b = FlowField::basis((r.x - frame.cx) / frame.half_width, (r.y - frame.cy) / frame.half_height);
+    const auto [u, w] = frame.normalise(r.x, r.y);
+    const auto b = FlowField::basis(u, w);
     const auto row = static_cast<Eigen::Index>(i);
     for (std::size_t j = 0; j <= dims; ++j) {
       const double v = j < dims ? r.velocity[j] / m.input_scale_[j] : 1.0;
