@@ -26,6 +26,10 @@ target_include_directories(imd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
 
+add_library(imd_parallel STATIC parallel/worker_pool.cpp)
+target_include_directories(imd_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(imd_parallel PUBLIC Threads::Threads)
+
 add_library(imd_corners STATIC
   corners/cpu_avx512_detector.cpp
   corners/cpu_detector.cpp
@@ -33,8 +37,9 @@ add_library(imd_corners STATIC
   corners/cpu_reference_detector.cpp
   corners/harris_parameters.cpp
   corners/harris_score.cpp
+  corners/strip_threaded_detector.cpp
   corners/window_selection.cpp)
-target_link_libraries(imd_corners PUBLIC imd_events)
+target_link_libraries(imd_corners PUBLIC imd_events imd_parallel)
 
 configure_file(version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)
 

@@ -185,10 +185,20 @@ IMD_AVX512 std::int64_t CpuAvx512Detector::score(const std::uint32_t* rows) cons
   return kKDenominator * det - tables_.k_numerator * trace * trace;
 }
 
-void CpuAvx512Detector::process(EventSpan events, std::vector<CornerEvent>& out) { (this->*run_)(events, out); }
+void CpuAvx512Detector::process(EventSpan events, std::vector<CornerEvent>& out) {
+  const std::size_t first = out.size();
+  out.resize(first + events.size());
+  const std::size_t done = (this->*run_)(events, nullptr, out.data() + first, nullptr);
+  out.resize(first + done);
+  if (done < events.size()) throw std::invalid_argument("event outside the sensor");
+}
+
+void CpuAvx512Detector::score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) {
+  if ((this->*run_)(events, scored, nullptr, scores) < events.size()) throw std::invalid_argument("event outside the sensor");
+}
 
 template <int side, int n>
-IMD_AVX512 void CpuAvx512Detector::run(EventSpan events, std::vector<CornerEvent>& out) {
+IMD_AVX512 std::size_t CpuAvx512Detector::run(EventSpan events, const std::uint8_t* scored, CornerEvent* corners, std::int64_t* scores) {
   constexpr int l = side / 2;
   const auto w = static_cast<int>(geometry_.width), h = static_cast<int>(geometry_.height);
   const auto q = static_cast<std::uint32_t>(parameters_.window_events);
@@ -196,21 +206,20 @@ IMD_AVX512 void CpuAvx512Detector::run(EventSpan events, std::vector<CornerEvent
   const auto in_window = static_cast<__mmask16>((1u << side) - 1);
   const __m512i all_ones = _mm512_set1_epi32(-1);
   std::uint32_t rows[16];
-  // Written through a pointer: push_back would store the vector's end back to memory per event.
-  const std::size_t first = out.size();
-  out.resize(first + events.size());
-  CornerEvent* written = out.data() + first;
-  for (const Event& e : events) {
-    if (!geometry_.contains(e.x, e.y)) {
-      out.resize(static_cast<std::size_t>(written - out.data()));
-      throw std::invalid_argument("event outside the sensor");
-    }
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const Event& e = events[i];
+    if (!geometry_.contains(e.x, e.y)) return i;
     const std::size_t polarity_plane = parameters_.split_polarity ? e.p : 0;
     const std::size_t pixel = static_cast<std::size_t>(e.y) * w + e.x + polarity_plane * w * h;
     const std::uint64_t now = ++sequence_;
     const auto now32 = static_cast<std::uint32_t>(now);
     if (now % refresh_period_ == 0) clamp_old_ages(now32);
     std::uint32_t* stamps = stamps_.data() + polarity_plane * plane_;
+    if (scored && !scored[i]) {  // only the surface changes
+      stamps[static_cast<std::size_t>(e.y + l) * stride_ + e.x + l] = now32;
+      sequence_numbers_[pixel] = now;
+      continue;
+    }
     // With a margin of l, the window's top-left pixel sits at the event's own coordinates.
     const std::uint32_t* top_left = stamps + static_cast<std::size_t>(e.y) * stride_ + e.x;
     const __m512i now_v = _mm512_set1_epi32(static_cast<int>(now32));
@@ -252,12 +261,12 @@ IMD_AVX512 void CpuAvx512Detector::run(EventSpan events, std::vector<CornerEvent
       for (int round = 0;; ++round) {
         if (enough_count - q <= kStepLimit) {  // drop the oldest ones, one at a time
           oldest = static_cast<std::uint32_t>(enough);
-          for (std::uint32_t i = q; i < enough_count; ++i) oldest = oldest_within<side>(ages, oldest) - 1;
+          for (std::uint32_t k = q; k < enough_count; ++k) oldest = oldest_within<side>(ages, oldest) - 1;
           break;
         }
         if (below >= 0 && q - below_count <= kStepLimit) {  // take the next newest, one at a time
           oldest = static_cast<std::uint32_t>(below);
-          for (std::uint32_t i = below_count; i < q; ++i) oldest = newest_beyond<side>(ages, oldest);
+          for (std::uint32_t k = below_count; k < q; ++k) oldest = newest_beyond<side>(ages, oldest);
           break;
         }
         const std::int64_t span = enough - below;
@@ -285,8 +294,12 @@ IMD_AVX512 void CpuAvx512Detector::run(EventSpan events, std::vector<CornerEvent
       for (int r = 0; r < side; ++r) rows[r] = _mm512_cmple_epu32_mask(ages[r], limit);
     }
     const std::int64_t s = score<side, n>(rows);
-    *written++ = {e, s, s > tables_.threshold};
+    if (scored)
+      *scores++ = s;
+    else
+      *corners++ = {e, s, s > tables_.threshold};
   }
+  return events.size();
 }
 
 }  // namespace imd

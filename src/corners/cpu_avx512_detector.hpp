@@ -15,13 +15,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "corners/corner_detector.hpp"
+#include "corners/cpu_corner_detector.hpp"
 #include "corners/harris_parameters.hpp"
 #include "events/sensor_geometry.hpp"
 
 namespace imd {
 
-class CpuAvx512Detector : public CornerDetector {
+class CpuAvx512Detector : public CpuCornerDetector {
  public:
   // How each event's patch was found: counts for tests and benchmarks.
   struct Statistics {
@@ -38,17 +38,22 @@ class CpuAvx512Detector : public CornerDetector {
 
   CpuAvx512Detector(SensorGeometry geometry, const HarrisParameters& parameters, std::uint32_t refresh_period = 1u << 30);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
+  void score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) override;
   const Statistics& statistics() const { return statistics_; }
 
  private:
-  // Built for AVX-512 whatever the rest is built for; called only where supported().
+  // Built for AVX-512 whatever the rest is built for; called only where supported(). Without
+  // `scored`, writes every event's CornerEvent to `corners`; with it, the chosen events' scores
+  // to `scores`. Returns the index of the first event outside the sensor (and stops there), or
+  // the span's size.
   template <int side, int n>
-  __attribute__((target("avx512f,avx512bw,avx512vl,avx2,popcnt"))) void run(EventSpan events, std::vector<CornerEvent>& out);
+  __attribute__((target("avx512f,avx512bw,avx512vl,avx2,popcnt"))) std::size_t run(EventSpan events, const std::uint8_t* scored,
+                                                                                   CornerEvent* corners, std::int64_t* scores);
   template <int side, int n>
   __attribute__((target("avx512f,avx512bw,avx512vl,avx2,popcnt"))) std::int64_t score(const std::uint32_t* rows) const;
   void clamp_old_ages(std::uint32_t now);
 
-  void (CpuAvx512Detector::*run_)(EventSpan, std::vector<CornerEvent>&) = nullptr;
+  std::size_t (CpuAvx512Detector::*run_)(EventSpan, const std::uint8_t*, CornerEvent*, std::int64_t*) = nullptr;
 
   SensorGeometry geometry_;
   HarrisParameters parameters_;

@@ -59,22 +59,37 @@ std::int64_t CpuFastDetector::score(const std::uint32_t* rows) const {
   return kKDenominator * det - tables_.k_numerator * trace * trace;
 }
 
-void CpuFastDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+void CpuFastDetector::apply(const Event& e) {
+  if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("event outside the sensor");
+  const auto w = static_cast<std::size_t>(geometry_.width), h = static_cast<std::size_t>(geometry_.height);
+  surface_[(parameters_.split_polarity ? e.p * w * h : 0) + e.y * w + e.x] = ++sequence_;
+}
+
+std::int64_t CpuFastDetector::apply_and_score(const Event& e) {
+  apply(e);
   const int l = parameters_.radius;
   const auto w = static_cast<int>(geometry_.width), h = static_cast<int>(geometry_.height);
-  const auto q = static_cast<std::uint32_t>(parameters_.window_events);
+  const std::uint64_t* surface = surface_.data() + (parameters_.split_polarity ? static_cast<std::size_t>(e.p) * w * h : 0);
   std::uint32_t rows[32];
+  const WindowBounds b = clipped_window(e.x, e.y, l, w, h);
+  patch_rows(surface, w, e.x, e.y, l, b, oldest_in_patch(surface, w, b, sequence_, static_cast<std::uint32_t>(parameters_.window_events), values_), rows);
+  return score(rows);
+}
+
+void CpuFastDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
   out.reserve(out.size() + events.size());
   for (const Event& e : events) {
-    if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("event outside the sensor");
-    std::uint64_t* surface = surface_.data() + (parameters_.split_polarity ? static_cast<std::size_t>(e.p) * w * h : 0);
-    const std::uint64_t now = ++sequence_;
-    surface[static_cast<std::size_t>(e.y) * w + e.x] = now;
-    const WindowBounds b = clipped_window(e.x, e.y, l, w, h);
-    patch_rows(surface, w, e.x, e.y, l, b, oldest_in_patch(surface, w, b, now, q, values_), rows);
-    const std::int64_t s = score(rows);
+    const std::int64_t s = apply_and_score(e);
     out.push_back({e, s, s > tables_.threshold});
   }
+}
+
+void CpuFastDetector::score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) {
+  for (std::size_t i = 0; i < events.size(); ++i)
+    if (scored[i])
+      *scores++ = apply_and_score(events[i]);
+    else
+      apply(events[i]);
 }
 
 }  // namespace imd

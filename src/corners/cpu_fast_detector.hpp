@@ -8,19 +8,23 @@
 #include <cstdint>
 #include <vector>
 
-#include "corners/corner_detector.hpp"
+#include "corners/cpu_corner_detector.hpp"
 #include "corners/harris_parameters.hpp"
 #include "events/sensor_geometry.hpp"
 
 namespace imd {
 
-class CpuFastDetector : public CornerDetector {
+class CpuFastDetector : public CpuCornerDetector {
  public:
   CpuFastDetector(SensorGeometry geometry, const HarrisParameters& parameters);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
+  void score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) override;
 
  private:
   std::int64_t score(const std::uint32_t* rows) const;
+  // Applies events[i] to the surface and returns its score.
+  std::int64_t apply_and_score(const Event& e);
+  void apply(const Event& e);
 
   SensorGeometry geometry_;
   HarrisParameters parameters_;

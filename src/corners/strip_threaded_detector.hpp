@@ -1,0 +1,53 @@
+#pragma once
+// The corner stage on several cores, exactly: the sensor is cut into vertical strips, one per
+// worker. Each strip keeps the surface of its columns plus an l-pixel halo on either side,
+// applies every event that falls there in time order, and scores only the events of its own
+// columns. An event's window never leaves its strip and halo, and a strip sees the events there
+// in their order, so each score is the one-thread path's; the results are written back in input
+// order. Strip widths are set once, from the first packet's columns, so that the strips get
+// about as many events each.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "corners/cpu_corner_detector.hpp"
+#include "corners/harris_parameters.hpp"
+#include "events/sensor_geometry.hpp"
+#include "parallel/worker_pool.hpp"
+
+namespace imd {
+
+class StripThreadedDetector : public CornerDetector {
+ public:
+  // threads >= 1; a sensor narrower than that gets one strip per column.
+  StripThreadedDetector(SensorGeometry geometry, const HarrisParameters& parameters, unsigned threads);
+  void process(EventSpan events, std::vector<CornerEvent>& out) override;
+
+  unsigned threads() const { return pool_.size(); }
+  // The strips' first columns, and the width last; empty until the first events arrive.
+  std::vector<int> boundaries() const;
+
+ private:
+  struct Strip {
+    int x0 = 0, x1 = 0;        // its own columns: [x0, x1)
+    int first = 0, end = 0;    // the columns its surface holds: [x0 - l, x1 + l) within the sensor
+    std::unique_ptr<CpuCornerDetector> detector;
+    // The packet's events in [first, end), shifted by -first, whether each is the strip's own,
+    // and each own event's position in the packet. Reused from packet to packet.
+    std::vector<Event> events;
+    std::vector<std::uint8_t> own;
+    std::vector<std::uint32_t> source;
+    std::vector<std::int64_t> scores;
+  };
+  void cut_strips(EventSpan first_packet);
+  void run_strip(Strip& s, EventSpan events, CornerEvent* out);
+
+  SensorGeometry geometry_;
+  HarrisParameters parameters_;
+  std::int64_t threshold_;
+  std::vector<Strip> strips_;
+  WorkerPool pool_;
+};
+
+}  // namespace imd

@@ -1,0 +1,152 @@
+// The corner stage in strips on several threads against the one-thread path: the same corner
+// event for every input event, for any number of threads and any packet size.
+
+#include "corners/strip_threaded_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include "corners/cpu_avx512_detector.hpp"
+#include "corners/cpu_detector.hpp"
+#include "corners/cpu_fast_detector.hpp"
+#include "io/event_files.hpp"
+#include "io/native_format.hpp"
+#include "io/recording.hpp"
+#include "sim/simulator.hpp"
+#include "test_support.hpp"
+
+namespace imd {
+namespace {
+
+std::vector<CornerEvent> one_thread(SensorGeometry g, const HarrisParameters& p, EventSpan events) {
+  std::vector<CornerEvent> out;
+  make_one_thread_cpu_detector(g, p)->process(events, out);
+  return out;
+}
+
+std::vector<CornerEvent> in_strips(SensorGeometry g, const HarrisParameters& p, EventSpan events, unsigned threads, std::size_t packet) {
+  StripThreadedDetector d(g, p, threads);
+  EXPECT_EQ(d.threads(), std::min<unsigned>(threads, g.width));
+  std::vector<CornerEvent> out;
+  for (std::size_t i = 0; i < events.size(); i += packet) d.process(events.subspan(i, std::min(packet, events.size() - i)), out);
+  return out;
+}
+
+void expect_identical(const std::vector<CornerEvent>& got, const std::vector<CornerEvent>& want, const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  std::size_t differ = 0, first = got.size();
+  for (std::size_t i = 0; i < got.size(); ++i)
+    if (!(got[i] == want[i]) && differ++ == 0) first = i;
+  EXPECT_EQ(differ, 0u) << what << ": first difference at event " << first;
+}
+
+void expect_every_split_identical(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events, const std::string& what,
+                                  std::initializer_list<std::size_t> packets) {
+  const auto want = one_thread(g, p, events);
+  for (const unsigned threads : {1u, 2u, 3u, 5u, 8u})
+    for (const std::size_t packet : packets)
+      expect_identical(in_strips(g, p, events, threads, packet), want,
+                       what + ", " + std::to_string(threads) + " threads, packets of " + std::to_string(packet));
+}
+
+EventBuffer simulated_events() {
+  test::TempDir dir;
+  sim::SimulationConfig c = sim::preset_config("test-hand-130");
+  c.duration_s = 0.1;
+  sim::simulate(c, dir.path().string());
+  NativeReader r(RecordingPaths{dir.path().string()}.events());
+  return test::read_all(r);
+}
+
+TEST(StripThreadedDetector, IdenticalToOneThreadOnSimulatedEventsForAnyThreadsAndPacketSize) {
+  const EventBuffer events = simulated_events();
+  ASSERT_GT(events.size(), 20000u);
+  const EventBuffer head(events.begin(), events.begin() + 6000);
+  const SensorGeometry g{304, 240};
+  std::size_t corners = 0;
+  for (const CornerEvent& c : one_thread(g, {}, events)) corners += c.corner;
+  EXPECT_GT(corners, events.size() / 100) << "the comparison covers corner decisions too";
+  expect_every_split_identical(g, {}, events, "simulated", {1000, events.size()});
+  expect_every_split_identical(g, {}, head, "simulated head", {1});
+}
+
+TEST(StripThreadedDetector, IdenticalToOneThreadOnRealUzhEvents) {
+  IMD_REQUIRE_DATA();
+  auto reader = open_event_reader(test::data_file("uzh_event_camera_dataset/shapes_rotation/events.txt"));
+  const SensorGeometry g = reader->info().geometry;
+  EventBuffer events = test::read_all(*reader);
+  events.resize(std::min<std::size_t>(events.size(), 200000));
+  ASSERT_GE(events.size(), 30000u);
+  expect_every_split_identical(g, {}, events, "uzh shapes_rotation", {1000, events.size()});
+  const EventBuffer head(events.begin(), events.begin() + 6000);
+  expect_every_split_identical(g, {}, head, "uzh head", {1});
+}
+
+// Both one-thread paths under the strips, each window size up to the halo's widest, both
+// polarity modes; and a sensor narrower than the thread count, whose strips are one column.
+TEST(StripThreadedDetector, IdenticalForOtherParametersAndNarrowSensors) {
+  const SensorGeometry g{64, 48};
+  const EventBuffer events = test::synthetic_events(30000, g, 5);
+  for (const HarrisParameters& p : {HarrisParameters::paper(), HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3},
+                                    HarrisParameters{.radius = 7, .window_events = 60}, HarrisParameters{.split_polarity = true}}) {
+    const std::string what = "l " + std::to_string(p.radius) + " q " + std::to_string(p.window_events) + " " + cpu_path(p);
+    expect_every_split_identical(g, p, events, what, {1000, events.size()});
+  }
+  const SensorGeometry narrow{5, 40};
+  const EventBuffer few = test::synthetic_events(5000, narrow, 9);
+  const auto want = one_thread(narrow, {}, few);
+  expect_identical(in_strips(narrow, {}, few, 8, few.size()), want, "5 columns, 8 threads asked");
+}
+
+TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
+  const SensorGeometry g{100, 10};
+  // Three quarters of the events in columns 0..9, the rest spread over 10..99.
+  EventBuffer events;
+  for (int i = 0; i < 8000; ++i)
+    events.push_back(make_event(i, static_cast<std::uint16_t>(i % 4 != 3 ? i % 10 : 10 + i % 90), static_cast<std::uint16_t>(i % 10), 1));
+  StripThreadedDetector d(g, {}, 2);
+  std::vector<CornerEvent> out;
+  d.process(events, out);
+  const std::vector<int> b = d.boundaries();
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(b.front(), 0);
+  EXPECT_EQ(b.back(), 100);
+  EXPECT_GT(b[1], 3);
+  EXPECT_LT(b[1], 10) << "half the events lie left of the cut";
+  expect_identical(out, one_thread(g, {}, events), "balanced strips");
+}
+
+// As on one thread, an event outside the sensor stops the packet there: the events before it
+// are scored, the call throws.
+TEST(StripThreadedDetector, AnEventOutsideTheSensorScoresThoseBeforeItAndThrows) {
+  const SensorGeometry g{64, 48};
+  EventBuffer events = test::synthetic_events(9000, g, 3);
+  events[7000].x = 64;
+  StripThreadedDetector d(g, {}, 3);
+  std::vector<CornerEvent> got;
+  EXPECT_THROW(d.process(events, got), std::invalid_argument);
+  const auto want = one_thread(g, {}, EventSpan(events).first(7000));
+  expect_identical(got, want, "prefix before the bad event");
+}
+
+// The halo's events are applied without a score; what is scored is what the full pass gives.
+TEST(CpuCornerDetector, ScoringASubsetGivesThoseEventsFullPassScores) {
+  const SensorGeometry g{64, 48};
+  const EventBuffer events = test::synthetic_events(20000, g, 7);
+  std::vector<std::uint8_t> scored(events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) scored[i] = (i * 7919) % 3 == 0;
+  std::vector<std::unique_ptr<CpuCornerDetector>> paths;
+  paths.push_back(std::make_unique<CpuFastDetector>(g, HarrisParameters{}));
+  if (CpuAvx512Detector::supported({})) paths.push_back(std::make_unique<CpuAvx512Detector>(g, HarrisParameters{}));
+  const auto all = one_thread(g, {}, events);
+  for (auto& d : paths) {
+    std::vector<std::int64_t> got(events.size(), -1), want;
+    d->score_subset(events, scored.data(), got.data());
+    for (std::size_t i = 0; i < events.size(); ++i)
+      if (scored[i]) want.push_back(all[i].score);
+    got.resize(want.size());
+    EXPECT_EQ(got, want) << "a third of the events scored";
+  }
+}
+
+}  // namespace
+}  // namespace imd
