@@ -81,7 +81,7 @@ for i in "${!names[@]}"; do
   for s in $seeds; do
     [ -z "${seen[$k-$s]:-}" ] && [ ! -s "$out/models/$k-$s.json" ] || continue
     seen[$k-$s]=1
-    echo "'$imd' train '$recordings/$s/train' --out '$out/models/$k-$s' ${train_opts[$i]} --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
+    echo "'$imd' train '$recordings/$s/train' --out '$out/models/$k-$s' ${train_opts[$i]} --threads 1 --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
   done
 done | parallel
 
@@ -91,7 +91,7 @@ for i in "${!names[@]}"; do
   for s in $seeds; do
     for p in $presets; do
       r="$out/runs/${names[$i]}/$s/$p"
-      echo "mkdir -p '$r' && '$imd' run '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm '$r/labelled.imdlab'"
+      echo "mkdir -p '$r' && '$imd' run '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu --threads 1 ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm '$r/labelled.imdlab'"
     done
   done
 done | parallel

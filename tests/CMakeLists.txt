@@ -36,6 +36,7 @@ add_executable(imd_tests
   sim/true_corners_test.cpp
   tracking/corner_tracker_test.cpp
   tracking/line_fit_test.cpp
+  host/corner_backend_test.cpp
   host/vulkan_context_test.cpp
   host/vulkan_corner_detector_test.cpp
   cli/corner_quality_cli_test.cpp

@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
+#include "cli/threads_option.hpp"
 #include "corners/cpu_detector.hpp"
 #include "eval/corner_quality.hpp"
 #include "io/native_format.hpp"
@@ -21,6 +22,7 @@ namespace {
 struct CornerQualityArgs {
   std::string recording;
   HarrisArgs harris;
+  unsigned threads = 1;
   double radius_px = 2;
   double frame_ms = 1;
   double min_visible_ms = 20;
@@ -36,7 +38,7 @@ void run_corner_quality(const CornerQualityArgs& a) {
   const std::vector<sim::SceneCorner> corners = sim::scene_corners(world.scene(), config.pixels.contrast_on);
   NativeReader reader(paths.events());
   const SensorGeometry g = reader.info().geometry;
-  CpuDetector cpu = make_cpu_detector(g, harris);
+  CpuDetector cpu = make_cpu_detector(g, harris, a.threads);
   const auto frame_us = static_cast<std::int64_t>(a.frame_ms * 1000);
   CornerQualityMeter meter(g, a.radius_px, std::max(1, static_cast<int>(10.0 / a.frame_ms)));
   Progress progress("corner quality", a.quiet || a.json);
@@ -94,6 +96,7 @@ void add_corner_quality_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("corner-quality", "score the corner stage against a simulated recording's true corners");
   sub->add_option("REC", args->recording, "a recording folder made by imd simulate")->required()->check(CLI::ExistingDirectory);
   add_harris_options(*sub, args->harris);
+  add_threads_option(*sub, args->threads);
   sub->add_option("--near", args->radius_px, "how near a true corner counts, px")->check(CLI::PositiveNumber);
   sub->add_option("--frame-ms", args->frame_ms, "time step of the true corners")->check(CLI::Range(0.1, 10.0));
   sub->add_option("--min-visible-ms", args->min_visible_ms, "shortest visible life of a counted track")->check(CLI::NonNegativeNumber);

@@ -9,8 +9,10 @@
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "cli/threads_option.hpp"
 #include "corners/cpu_detector.hpp"
 #include "corners/cpu_reference_detector.hpp"
+#include "corner_backend.hpp"
 #include "io/event_array_format.hpp"
 #include "vulkan_corner_detector.hpp"
 
@@ -19,8 +21,9 @@ namespace imd::cli {
 namespace {
 
 struct CornersArgs {
-  std::string in, out, scores, backend = "cpu";  // cpu: the fast path; reference: the specification
+  std::string in, out, scores, backend = "auto";  // cpu: the fast path; reference: the specification
   std::size_t batch = 65536;
+  unsigned threads = 1;
   std::size_t step = 0;  // the device's default
   HarrisArgs harris_args;
   ReadArgs read;
@@ -34,18 +37,25 @@ void run_corners(const CornersArgs& a) {
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<vk::VulkanContext> context;
   std::unique_ptr<CornerDetector> detector;
-  std::string device = "cpu";
+  std::string device = "cpu", backend = a.backend, reason = "asked for";
   std::size_t step = 0;
-  if (a.backend == "vulkan") {
+  unsigned threads = 1;
+  if (backend == "auto") {
+    const vk::BackendChoice choice = vk::choose_corner_backend();
+    backend = choice.kind == vk::CornerBackendKind::vulkan ? "vulkan" : "cpu";
+    reason = choice.reason;
+  }
+  if (backend == "vulkan") {
     context = std::make_unique<vk::VulkanContext>();
     detector = std::make_unique<vk::VulkanCornerDetector>(*context, g, harris, vk::VulkanCornerOptions{.batch_size = a.batch, .step_size = a.step});
     step = static_cast<vk::VulkanCornerDetector&>(*detector).step_size();
-  } else if (a.backend == "reference") {
+  } else if (backend == "reference") {
     detector = std::make_unique<CpuReferenceDetector>(g, harris);
   } else {
-    CpuDetector cpu = make_cpu_detector(g, harris);
+    CpuDetector cpu = make_cpu_detector(g, harris, a.threads);
     detector = std::move(cpu.detector);
     device = "cpu (" + cpu.path + ")";
+    threads = cpu.threads;
   }
   auto writer = open_event_writer(a.out, g);
   std::unique_ptr<EventArrayWriter<std::int64_t>> scores;
@@ -79,9 +89,11 @@ void run_corners(const CornersArgs& a) {
   progress.finish();
   const nlohmann::json j = {{"in", a.in},
                             {"out", a.out},
-                            {"backend", a.backend},
+                            {"backend", backend},
                             {"device", context ? context->description().name : device},
-                            {"batch", a.backend == "vulkan" ? a.batch : 0},
+                            {"threads", threads},
+                            {"backend_reason", reason},
+                            {"batch", backend == "vulkan" ? a.batch : 0},
                             {"step", step},
                             {"radius", harris.radius},
                             {"window_events", harris.window_events},
@@ -92,9 +104,9 @@ void run_corners(const CornersArgs& a) {
                             {"mev_per_s", compute_s > 0 ? static_cast<double>(events) / compute_s / 1e6 : 0.0}};
   if (a.json) std::printf("%s\n", j.dump(2).c_str());
   else if (!a.quiet)
-    std::fprintf(stderr, "imd corners: %llu of %llu events are corners (%s, %.2f M ev/s)\n",
-                 static_cast<unsigned long long>(corner_count), static_cast<unsigned long long>(events), a.backend.c_str(),
-                 j["mev_per_s"].get<double>());
+    std::fprintf(stderr, "imd corners: %llu of %llu events are corners (%s on %s, %u thread%s; %s; %.2f M ev/s)\n",
+                 static_cast<unsigned long long>(corner_count), static_cast<unsigned long long>(events), backend.c_str(),
+                 j["device"].get<std::string>().c_str(), threads, threads > 1 ? "s" : "", reason.c_str(), j["mev_per_s"].get<double>());
 }
 
 }  // namespace
@@ -105,8 +117,11 @@ void add_corners_command(CLI::App& app) {
   sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "the corner events, as an event file (format from the extension)")->required();
   sub->add_option("--scores", args->scores, "also write every event's score, aligned with the input (per-event array)");
-  sub->add_option("--backend", args->backend, "cpu (the fastest exact CPU path: AVX-512 where the CPU has it), reference (the specification, slow) or vulkan; all give the same scores")
-      ->check(CLI::IsMember({"cpu", "reference", "vulkan"}));
+  sub->add_option("--backend", args->backend,
+                  "auto (default: Vulkan on a GPU, else the CPU path; lavapipe is no GPU), cpu (the fastest exact CPU path: AVX-512 "
+                  "where the CPU has it, on --threads), reference (the specification, slow) or vulkan; all give the same scores")
+      ->check(CLI::IsMember({"auto", "cpu", "reference", "vulkan"}));
+  add_threads_option(*sub, args->threads);
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--step", args->step,

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "corner_backend.hpp"
 #include "vulkan_context.hpp"
 
 namespace imd::cli {
@@ -21,18 +22,22 @@ void run_devices(const DevicesArgs& a) {
   const auto devices = vk::VulkanContext::list_devices();
   std::string chosen;
   if (!devices.empty()) chosen = vk::VulkanContext().description().name;
+  const vk::BackendChoice auto_choice = vk::choose_corner_backend(devices);
   if (a.json) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& d : devices)
       list.push_back({{"name", d.name}, {"type", d.type}, {"driver", d.driver},
                       {"api", std::to_string(VK_API_VERSION_MAJOR(d.api_version)) + "." +
                                   std::to_string(VK_API_VERSION_MINOR(d.api_version))}});
-    std::printf("%s\n", nlohmann::json{{"devices", list}, {"chosen", chosen}}.dump(2).c_str());
+    std::printf("%s\n", nlohmann::json{{"devices", list}, {"chosen", chosen},
+                                       {"auto_backend", auto_choice.kind == vk::CornerBackendKind::vulkan ? "vulkan" : "cpu"},
+                                       {"auto_reason", auto_choice.reason}}.dump(2).c_str());
   } else {
     for (std::size_t i = 0; i < devices.size(); ++i)
       std::printf("%zu: %s (%s, driver %s)%s\n", i, devices[i].name.c_str(), devices[i].type.c_str(),
                   devices[i].driver.c_str(), devices[i].name == chosen ? "  <- used" : "");
     if (devices.empty()) std::printf("no Vulkan device\n");
+    std::printf("--backend auto: %s (%s)\n", auto_choice.kind == vk::CornerBackendKind::vulkan ? "vulkan" : "cpu", auto_choice.reason.c_str());
   }
   if (a.require && devices.empty()) throw std::runtime_error("no Vulkan device found and --require was given");
 }

@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
+#include "cli/threads_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "corner_backend.hpp"
@@ -30,8 +31,9 @@ namespace imd::cli {
 namespace {
 
 struct RunArgs {
-  std::string recording, model, out, velocity = "auto", backend = "vulkan", oracle = "none";
+  std::string recording, model, out, velocity = "auto", backend = "auto", oracle = "none";
   std::size_t batch = 65536;
+  unsigned threads = 1;
   HarrisArgs harris;
   TrackerArgs tracker;
   ClassifierArgs classifier;
@@ -92,6 +94,12 @@ class TruthScore {
   std::uint64_t flow_ = 0, object_flow_ = 0, true_positive_ = 0, false_positive_ = 0;
 };
 
+// "avx-512 on 2 threads", "vulkan on NVIDIA ...".
+std::string backend_summary(const vk::CornerBackend& b) {
+  if (b.name == "vulkan") return "vulkan on " + b.device;
+  return b.name + " on " + std::to_string(b.threads) + " thread" + (b.threads > 1 ? "s" : "");
+}
+
 nlohmann::json stage(double seconds, std::uint64_t items) {
   return {{"seconds", seconds}, {"mev_per_s", static_cast<double>(items) / std::max(seconds, 1e-9) / 1e6}};
 }
@@ -105,7 +113,7 @@ void run_pipeline(const RunArgs& a) {
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
   auto events = open_event_reader(paths.events());
   const SensorGeometry g = events->info().geometry;
-  vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch);
+  vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch, a.threads);
   if (!backend.fallback_reason.empty())
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
@@ -159,6 +167,8 @@ void run_pipeline(const RunArgs& a) {
                       {"velocity_source", velocities.source},
                       {"backend", backend.name},
                       {"device", backend.device},
+                      {"threads", backend.threads},
+                      {"backend_reason", backend.reason},
                       {"events", s.events},
                       {"corner_events", s.corner_events},
                       {"flow_events", s.flow_events},
@@ -177,8 +187,9 @@ void run_pipeline(const RunArgs& a) {
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {
-    std::fprintf(stderr, "imd run: %llu events, %llu corner events (%s), %llu flow events, %llu labelled independent (T = %g); %.2f M ev/s\n",
-                 static_cast<unsigned long long>(s.events), static_cast<unsigned long long>(s.corner_events), backend.name.c_str(),
+    std::fprintf(stderr, "imd run: %llu events, %llu corner events (%s; %s), %llu flow events, %llu labelled independent (T = %g); %.2f M ev/s\n",
+                 static_cast<unsigned long long>(s.events), static_cast<unsigned long long>(s.corner_events),
+                 backend_summary(backend).c_str(), backend.reason.c_str(),
                  static_cast<unsigned long long>(s.flow_events), static_cast<unsigned long long>(s.independent_events), classifier.threshold,
                  j["mev_per_s"].get<double>());
     if (truth)
@@ -197,8 +208,11 @@ void add_run_command(CLI::App& app) {
   sub->add_option("REC", args->recording, "a recording folder: events plus joints.txt or imu.txt")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", args->model, "a model folder from imd train")->required();
   sub->add_option("--out", args->out, "folder for labelled.imdlab (the labelled flow events) and run.json")->required();
-  sub->add_option("--backend", args->backend, "corner stage: vulkan (default; the CPU with a warning when there is no device) or cpu")
-      ->check(CLI::IsMember({"vulkan", "cpu"}));
+  sub->add_option("--backend", args->backend,
+                  "corner stage: auto (default: Vulkan on a GPU, else the CPU path on all cores; lavapipe is no GPU), vulkan (the "
+                  "CPU with a warning when there is no device) or cpu")
+      ->check(CLI::IsMember({"auto", "vulkan", "cpu"}));
+  add_threads_option(*sub, args->threads);
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--oracle", args->oracle,

@@ -11,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
+#include "cli/threads_option.hpp"
 #include "cli/read_options.hpp"
 #include "cli/tracker_options.hpp"
 #include "corners/cpu_detector.hpp"
@@ -28,6 +29,7 @@ namespace {
 struct TrackArgs {
   std::string in, out;
   HarrisArgs harris;
+  unsigned threads = 1;
   TrackerArgs tracker;
   ReadArgs read;
   bool json = false, quiet = false;
@@ -39,7 +41,7 @@ void run_track(const TrackArgs& a) {
   auto stream = open_event_reader(recording ? paths.events() : a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;
   CpuDetector corners;
-  if (recording) corners = make_cpu_detector(g, a.harris.resolved());
+  if (recording) corners = make_cpu_detector(g, a.harris.resolved(), a.threads);
   // Truth, where the recording has it.
   std::unique_ptr<EventArrayReader<EventLabel>> labels;
   std::unique_ptr<EventArrayReader<ImageVelocity>> velocities;
@@ -128,6 +130,7 @@ void add_track_command(CLI::App& app) {
   sub->add_option("--out", args->out, "the flow events (a per-event array of flow events, .imdflow)")->required();
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
+  add_threads_option(*sub, args->threads);
   add_read_options(*sub, args->read);
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");

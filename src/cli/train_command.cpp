@@ -9,6 +9,7 @@
 #include "cli/given_option.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
+#include "cli/threads_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "egomotion/egomotion_model.hpp"
@@ -129,6 +130,7 @@ void add_train_command(CLI::App& app) {
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
+  add_threads_option(*sub, args->run.corner_threads);
   sub->add_flag("--json", args->json, "print the model's report as JSON");
   sub->add_flag("--quiet", args->quiet, "no progress display");
   args->app = sub;

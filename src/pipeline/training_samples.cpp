@@ -20,7 +20,7 @@ std::vector<TrainingSample> collect_training_samples(EventStream& events, const 
                                                      const std::function<void(std::uint64_t, double)>& progress) {
   o.validate();
   const SensorGeometry g = events.info().geometry;
-  CpuDetector corners = make_cpu_detector(g, o.harris);
+  CpuDetector corners = make_cpu_detector(g, o.harris, o.corner_threads);
   CornerTracker tracker(g, o.tracker);
   VelocitySchedule schedule(velocities);
   std::vector<TrainingSample> samples;

@@ -25,6 +25,7 @@ struct TrainingRunOptions {
   // fit's span, the sample's input being their mean, as classification predicts.
   double recent_s = 0.02;
   bool time_aligned = true;
+  unsigned corner_threads = 1;  // the CPU corner stage's threads (the same samples on any number)
   static TrainingRunOptions paper(const HarrisParameters& harris, const TrackerParameters& tracker) {
     return {harris, tracker, 5, 0, false};
   }

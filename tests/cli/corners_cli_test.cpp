@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "corner_backend.hpp"
 #include "test_support.hpp"
 
 namespace imd {
@@ -24,7 +25,9 @@ TEST(CornersCli, EveryBackendBatchAndStepWritesTheSameCorners) {
     std::string name, options;
   };
   const Run runs[] = {{"reference", "--backend reference"},
-                      {"cpu", "--backend cpu"},
+                      {"cpu", "--backend cpu --threads 1"},
+                      {"cpu-3-threads", "--backend cpu --threads 3"},
+                      {"auto", ""},
                       {"vulkan", "--backend vulkan"},
                       {"vulkan-small", "--backend vulkan --batch 5000 --step 333"}};
   for (const Run& r : runs) {
@@ -35,6 +38,13 @@ TEST(CornersCli, EveryBackendBatchAndStepWritesTheSameCorners) {
     EXPECT_GT(j["events"].get<std::uint64_t>(), 10000u) << r.name;
     EXPECT_GT(j["corners"].get<std::uint64_t>(), 0u) << r.name;
     EXPECT_GT(j["mev_per_s"].get<double>(), 0.0) << r.name;
+    if (r.name == "cpu-3-threads") {
+      EXPECT_EQ(j["threads"], 3);
+    }
+    if (r.name == "auto") {  // the CPU path on lavapipe, Vulkan on a GPU, and why
+      EXPECT_EQ(j["backend"], vk::choose_corner_backend().kind == vk::CornerBackendKind::vulkan ? "vulkan" : "cpu");
+      EXPECT_EQ(j["backend_reason"], vk::choose_corner_backend().reason);
+    }
     if (r.name == "vulkan-small") {
       EXPECT_EQ(j["batch"], 5000);
       EXPECT_EQ(j["step"], 333);
