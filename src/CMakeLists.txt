@@ -18,13 +18,14 @@ add_library(imd_io STATIC
   io/prophesee_header.cpp
   io/png_file.cpp
   io/proprioception_logs.cpp
+  io/read_ahead_stream.cpp
   io/recording.cpp
   io/text_format.cpp
   io/yarp_log_format.cpp)
 add_dependencies(imd_io imd_flatbuffers)
 target_include_directories(imd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(imd_io PUBLIC imd_events PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
+target_link_libraries(imd_io PUBLIC imd_events Threads::Threads PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
 
 add_library(imd_parallel STATIC parallel/worker_pool.cpp)
 target_include_directories(imd_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,6 +24,7 @@ add_executable(imd_tests
   io/native_format_test.cpp
   io/prophesee_test.cpp
   io/proprioception_logs_test.cpp
+  io/read_ahead_stream_test.cpp
   io/text_format_test.cpp
   io/yarp_log_test.cpp
   pipeline/independent_motion_pipeline_test.cpp

@@ -21,6 +21,7 @@
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
+#include "io/read_ahead_stream.hpp"
 #include "pipeline/flow_oracle.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
 #include "pipeline/recording_velocities.hpp"
@@ -38,6 +39,7 @@ struct RunArgs {
   TrackerArgs tracker;
   ClassifierArgs classifier;
   AdaptiveWindowParameters estimator;
+  std::string overlap = "auto";
   bool json = false, quiet = false;
 };
 
@@ -111,13 +113,19 @@ void run_pipeline(const RunArgs& a) {
   const bool use_oracle = a.oracle == "flow";
   const RecordingPaths paths{a.recording};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
-  auto events = open_event_reader(paths.events());
+  std::unique_ptr<EventStream> events = open_event_reader(paths.events());
   const SensorGeometry g = events->info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch, a.threads);
   if (!backend.fallback_reason.empty())
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
+  // Overlapping pays where the corner stage leaves the CPU cores to tracking: on a GPU, or on
+  // fewer threads than cores. On all cores it only makes the threads take turns (measured:
+  // bench_pipeline). Reading ahead comes with it: reading is a stage too.
+  const bool overlap = a.overlap == "on" || (a.overlap == "auto" && (backend.name == "vulkan" || backend.threads < all_cores()));
+  pipeline.set_overlap(overlap);
+  if (overlap) events = std::make_unique<ReadAheadStream>(std::move(events));
   // The readers give every sample of a log the same width, so the first tells.
   if (!velocities.samples.empty() && static_cast<int>(velocities.samples.front().v.size()) != pipeline.input_dimensions())
     throw std::runtime_error(a.recording + ": " + std::to_string(velocities.samples.front().v.size()) + " velocity values (" +
@@ -168,6 +176,7 @@ void run_pipeline(const RunArgs& a) {
                       {"backend", backend.name},
                       {"device", backend.device},
                       {"threads", backend.threads},
+                      {"overlap", overlap},
                       {"backend_reason", backend.reason},
                       {"events", s.events},
                       {"corner_events", s.corner_events},
@@ -213,6 +222,11 @@ void add_run_command(CLI::App& app) {
                   "CPU with a warning when there is no device) or cpu")
       ->check(CLI::IsMember({"auto", "vulkan", "cpu"}));
   add_threads_option(*sub, args->threads);
+  sub->add_option("--overlap", args->overlap,
+                  "on: read ahead, and find the next chunk's corners while this one is tracked and classified; off: one "
+                  "stage after the other; auto (default): on where the corner stage leaves cores free (Vulkan, or fewer "
+                  "--threads than cores). The same labels either way")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   sub->add_option("--oracle", args->oracle,

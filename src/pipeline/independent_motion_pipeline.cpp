@@ -1,5 +1,6 @@
 #include "pipeline/independent_motion_pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -7,6 +8,10 @@
 namespace imd {
 
 namespace {
+
+// Packets of at least two chunks are overlapped. A chunk's corners take about a millisecond on
+// two cores, well above the cost of handing a chunk between the threads.
+constexpr std::size_t kOverlapChunkEvents = 16384;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -17,7 +22,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 IndependentMotionPipeline::IndependentMotionPipeline(std::unique_ptr<CornerDetector> corners, SensorGeometry geometry,
                                                      const TrackerParameters& tracker, std::unique_ptr<FlowPredictor> model,
                                                      const ClassifierOptions& classifier)
-    : corners_(std::move(corners)), tracker_(geometry, tracker), model_(std::move(model)),
+    : geometry_(geometry), corners_(std::move(corners)), tracker_(geometry, tracker), model_(std::move(model)),
       classifier_(model_ ? *model_ : throw std::invalid_argument("pipeline: no ego-motion model"), classifier) {
   if (!corners_) throw std::invalid_argument("pipeline: no corner detector");
 }
@@ -30,16 +35,63 @@ void IndependentMotionPipeline::push_velocity(VelocitySample s) {
 }
 
 void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEvent>& out) {
+  if (std::any_of(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); }))
+    throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
   corner_events_.clear();
-  auto start = std::chrono::steady_clock::now();
-  corners_->process(events, corner_events_);
-  statistics_.corner_seconds += seconds_since(start);
   const std::size_t first = out.size();
+  if (overlap_ && events.size() >= 2 * kOverlapChunkEvents) {
+    process_overlapped(events, out);
+  } else {
+    const auto start = std::chrono::steady_clock::now();
+    corners_->process(events, corner_events_);
+    statistics_.corner_seconds += seconds_since(start);
+    run_downstream(corner_events_, out);
+  }
+  statistics_.events += events.size();
+  statistics_.corner_events = tracker_.statistics().corner_events;
+  statistics_.flow_events = tracker_.statistics().flow_events;
+  for (std::size_t i = first; i < out.size(); ++i) statistics_.independent_events += out[i].independent;
+}
+
+// Chunk k + 1's corners on the second worker while this thread runs chunk k downstream; the
+// corner stage sees the chunks in order, so its output is the whole packet's.
+void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector<LabelledEvent>& out) {
+  if (!overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
+  const std::size_t chunks = (events.size() + kOverlapChunkEvents - 1) / kOverlapChunkEvents;
+  const auto chunk = [&](std::size_t k) {
+    return events.subspan(k * kOverlapChunkEvents, std::min(kOverlapChunkEvents, events.size() - k * kOverlapChunkEvents));
+  };
+  corner_events_.reserve(events.size());
+  const auto find_corners = [&](std::size_t k) {
+    std::vector<CornerEvent>& c = chunk_corners_[k % 2];
+    c.clear();
+    const auto start = std::chrono::steady_clock::now();
+    corners_->process(chunk(k), c);
+    return seconds_since(start);
+  };
+  statistics_.corner_seconds += find_corners(0);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
+    const std::size_t from = corner_events_.size();
+    corner_events_.insert(corner_events_.end(), ready.begin(), ready.end());
+    double corner_seconds = 0;
+    overlap_workers_->run([&](unsigned worker) {
+      if (worker == 1) {
+        if (k + 1 < chunks) corner_seconds = find_corners(k + 1);
+      } else {
+        run_downstream(std::span<const CornerEvent>(corner_events_).subspan(from), out);
+      }
+    });
+    statistics_.corner_seconds += corner_seconds;
+  }
+}
+
+void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corners, std::vector<LabelledEvent>& out) {
   schedule_.run(
-      corner_events_,
+      corners,
       [&](std::span<const CornerEvent> run) {
         flow_.clear();
-        start = std::chrono::steady_clock::now();
+        auto start = std::chrono::steady_clock::now();
         tracker_.process(run, flow_);
         statistics_.tracking_seconds += seconds_since(start);
         if (flow_hook_) flow_hook_(flow_);
@@ -48,10 +100,6 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
         statistics_.classification_seconds += seconds_since(start);
       },
       [&](const VelocitySample& v) { apply(v); });
-  statistics_.events += events.size();
-  statistics_.corner_events = tracker_.statistics().corner_events;
-  statistics_.flow_events = tracker_.statistics().flow_events;
-  for (std::size_t i = first; i < out.size(); ++i) statistics_.independent_events += out[i].independent;
 }
 
 void IndependentMotionPipeline::finish() {

@@ -16,6 +16,7 @@
 #include "egomotion/flow_predictor.hpp"
 #include "events/labelled_event.hpp"
 #include "events/sensor_geometry.hpp"
+#include "parallel/worker_pool.hpp"
 #include "pipeline/velocity_schedule.hpp"
 #include "tracking/corner_tracker.hpp"
 
@@ -37,12 +38,19 @@ class IndependentMotionPipeline {
   // The robot's velocity at time s.t (same clock as the events), as many values as the model
   // takes. It applies to the events after s.t; one that arrives late applies from now on.
   void push_velocity(VelocitySample s);
-  // Appends a LabelledEvent for each event of the packet that becomes a flow event.
+  // Appends a LabelledEvent for each event of the packet that becomes a flow event. A large
+  // packet is run in chunks with the stages overlapped (see set_overlap); the labels are the
+  // same either way and all are returned by this call. Throws std::invalid_argument, before
+  // anything of the packet is run, if an event lies outside the sensor.
   void process(EventSpan events, std::vector<LabelledEvent>& out);
+  // On (default): the corners of a packet's next chunk are found on a second thread while this
+  // one tracks and classifies the chunk before. Off: one stage after the other.
+  void set_overlap(bool on) { overlap_ = on; }
   // Hands out the velocity samples after the last event (end of a recording).
   void finish();
 
-  // The last packet's corner events, one per input event (to pair the labels with per-event truth).
+  // The last packet's corner events, one per input event (to pair the labels with per-event truth);
+  // inside the flow hook, those of the packet so far.
   std::span<const CornerEvent> corner_events() const { return corner_events_; }
   const PipelineStatistics& statistics() const { return statistics_; }
   int input_dimensions() const { return model_->input_dimensions(); }
@@ -53,6 +61,14 @@ class IndependentMotionPipeline {
  private:
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.
   void apply(const VelocitySample& v);
+  // Tracking and classification of corner events, and the velocity samples among them.
+  void run_downstream(std::span<const CornerEvent> corners, std::vector<LabelledEvent>& out);
+  void process_overlapped(EventSpan events, std::vector<LabelledEvent>& out);
+
+  SensorGeometry geometry_;
+  bool overlap_ = true;
+  std::unique_ptr<WorkerPool> overlap_workers_;  // this thread and the corners' thread, once needed
+  std::vector<CornerEvent> chunk_corners_[2];    // a chunk's corners, while the other is tracked
   std::unique_ptr<CornerDetector> corners_;
   CornerTracker tracker_;
   std::unique_ptr<FlowPredictor> model_;

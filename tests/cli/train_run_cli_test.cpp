@@ -52,6 +52,15 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
   const auto d8 = nlohmann::json::parse(test::run_command(test::imd_binary() + " run --json --backend cpu --threshold 8 " + test_rec + " --model " +
                                                           model + " --out " + dir.file("run8")).output);
   EXPECT_NE(d8["backend"], "vulkan");
+  // The stages overlapped and one after the other: byte-identical labels.
+  for (const char* overlap : {"on", "off"}) {
+    const std::string o = dir.file(std::string("run-overlap-") + overlap);
+    const auto r = test::run_command(test::imd_binary() + " run --json --backend cpu --threads 2 --threshold 8 --overlap " + overlap + " " +
+                                     test_rec + " --model " + model + " --out " + o);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(nlohmann::json::parse(r.output)["overlap"], std::string(overlap) == "on");
+    EXPECT_EQ(test::read_bytes(o + "/labelled.imdlab"), test::read_bytes(dir.file("run8/labelled.imdlab"))) << overlap;
+  }
   EXPECT_EQ(d8["flow_events"], j["flow_events"]);
   EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);
   EventArrayReader<LabelledEvent> labelled8(dir.file("run8/labelled.imdlab"));

@@ -6,6 +6,7 @@
 #include "pipeline/independent_motion_pipeline.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,25 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
     corner_events.insert(corner_events.end(), batch.corner_events().begin(), batch.corner_events().end());
   }
   batch.finish();
+
+  // The stages one after the other, on all cores and on one, in a single packet: the overlapped
+  // run above (packets of 65536 are run in overlapped chunks) gives the same labels.
+  for (const unsigned threads : {1u, 2u}) {
+    IndependentMotionPipeline sequential(make_cpu_detector(g, {}, threads).detector, g, {}, load_flow_predictor(model_dir), {});
+    sequential.set_overlap(false);
+    for (const VelocitySample& v : velocities) sequential.push_velocity(v);
+    std::vector<LabelledEvent> one_by_one;
+    sequential.process(events, one_by_one);
+    ASSERT_EQ(one_by_one.size(), from_file.size()) << threads;
+    EXPECT_EQ(std::memcmp(one_by_one.data(), from_file.data(), from_file.size() * sizeof(LabelledEvent)), 0) << threads;
+    EXPECT_EQ(sequential.statistics().independent_events, batch.statistics().independent_events);
+  }
+  // An event outside the sensor is refused before anything of its packet is run.
+  EventBuffer bad(events.begin(), events.begin() + 40000);
+  bad[39000].y = static_cast<std::uint16_t>(g.height);
+  std::vector<LabelledEvent> none;
+  EXPECT_THROW(batch.process(bad, none), std::invalid_argument);
+  EXPECT_TRUE(none.empty());
 
   // Live: packets of random sizes; a velocity sample is pushed once the events have reached its
   // time, as a robot's would arrive; corners on the Vulkan device in small batches.
