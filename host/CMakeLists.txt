@@ -4,7 +4,7 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 
 # GLSL → SPIR-V at build time: a header embedding the words, and the .spv for spirv-val.
 set(IMD_SHADER_DIR ${CMAKE_BINARY_DIR}/generated/shaders)
-set(IMD_SHADERS harris_corners)
+set(IMD_SHADERS harris_corners prepare_events corner_flags)
 set(IMD_SHADER_HEADERS)
 foreach(shader ${IMD_SHADERS})
   set(source ${CMAKE_SOURCE_DIR}/shaders/${shader}.comp)

@@ -168,9 +168,27 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
   }
 }
 
+VulkanContext::VulkanContext(const BorrowedDevice& d)
+    : instance_(d.instance), physical_(d.physical_device), device_(d.device), queue_(d.queue), queue_family_(d.queue_family),
+      borrowed_(true) {
+  if (!instance_ || !physical_ || !device_ || !queue_) throw std::invalid_argument("Vulkan: a borrowed device with a null handle");
+  description_ = describe(physical_);
+  VkPhysicalDeviceFeatures supported{};
+  vkGetPhysicalDeviceFeatures(physical_, &supported);
+  if (!supported.shaderInt64)
+    throw std::invalid_argument("Vulkan: device " + description_.name + " lacks shaderInt64, which the exact corner scores need");
+  std::uint32_t n = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+  std::vector<VkQueueFamilyProperties> families(n);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, families.data());
+  if (queue_family_ >= n || (families[queue_family_].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0)
+    throw std::invalid_argument("Vulkan: queue family " + std::to_string(queue_family_) + " of " + description_.name + " has no compute");
+}
+
 VulkanContext::~VulkanContext() { release(); }
 
 void VulkanContext::release() {
+  if (borrowed_) return;
   if (device_) vkDestroyDevice(device_, nullptr);
   device_ = VK_NULL_HANDLE;
   if (messenger_) {

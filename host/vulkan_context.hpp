@@ -23,10 +23,25 @@ struct ContextOptions {
   std::optional<std::uint32_t> device_index;  // force a device; else the best one
 };
 
+// A device the caller made and owns (as VkFFT takes its user's): imd's GPU stages run on its
+// queue. It must have been created with shaderInt64 enabled; the caller keeps every handle alive
+// until the stages that use it are destroyed, and does not use the queue from another thread
+// while a stage submits to it.
+struct BorrowedDevice {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;  // of a family with compute
+  std::uint32_t queue_family = 0;
+};
+
 class VulkanContext {
  public:
   // Throws std::runtime_error with a message saying what is missing (loader, driver, device).
   explicit VulkanContext(const ContextOptions& options = {});
+  // On the caller's device; destroys nothing of it. Throws std::invalid_argument for a null
+  // handle or a device without shaderInt64 or a queue family without compute.
+  explicit VulkanContext(const BorrowedDevice& device);
   ~VulkanContext();
   VulkanContext(const VulkanContext&) = delete;
   VulkanContext& operator=(const VulkanContext&) = delete;
@@ -53,6 +68,7 @@ class VulkanContext {
   std::uint32_t queue_family_ = 0;
   DeviceDescription description_;
   std::vector<std::string> messages_;
+  bool borrowed_ = false;  // the caller's handles: nothing to destroy
 };
 
 }  // namespace imd::vk

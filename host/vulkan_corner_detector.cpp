@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "corner_flags_spv.h"
 #include "harris_corners_spv.h"
+#include "prepare_events_spv.h"
 
 namespace imd::vk {
 
@@ -189,6 +191,8 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
                                 static_cast<std::int32_t>(kKDenominator),
                                 static_cast<std::uint32_t>(step_size_),
                                 0};
+  static_assert(sizeof constants == sizeof push_constants_);
+  std::memcpy(push_constants_.data(), &constants, sizeof constants);
   VkCommandBufferBeginInfo reusable{};
   reusable.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   for (Slot& slot : slots_) {
@@ -230,6 +234,228 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
 
 std::size_t VulkanCornerDetector::default_step_size(const VulkanContext& context, std::size_t batch_size) {
   return context.description().type == "cpu" ? std::min(batch_size, kCpuDeviceStep) : batch_size;
+}
+
+namespace {
+
+VkShaderModule make_shader(VkDevice device, const std::uint32_t* words, std::size_t bytes) {
+  VkShaderModuleCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  info.codeSize = bytes;
+  info.pCode = words;
+  VkShaderModule module = VK_NULL_HANDLE;
+  check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
+  return module;
+}
+
+// A layout of `count` storage buffers at bindings 0..count-1, and a pipeline layout with it and
+// `push_bytes` of push constants.
+void make_layouts(VkDevice device, std::uint32_t count, std::uint32_t push_bytes, VkDescriptorSetLayout& set, VkPipelineLayout& pipeline) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
+  for (std::uint32_t b = 0; b < count; ++b)
+    bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo layout{};
+  layout.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  layout.bindingCount = count;
+  layout.pBindings = bindings.data();
+  check(vkCreateDescriptorSetLayout(device, &layout, nullptr, &set), "vkCreateDescriptorSetLayout");
+  const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  info.setLayoutCount = 1;
+  info.pSetLayouts = &set;
+  info.pushConstantRangeCount = 1;
+  info.pPushConstantRanges = &push;
+  check(vkCreatePipelineLayout(device, &info, nullptr, &pipeline), "vkCreatePipelineLayout");
+}
+
+VkPipeline make_pipeline(VkDevice device, VkShaderModule module, VkPipelineLayout layout) {
+  VkComputePipelineCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+  info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateComputePipelines");
+  return pipeline;
+}
+
+VkDescriptorSet make_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout, const std::vector<VkBuffer>& buffers) {
+  VkDescriptorSetAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &layout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  check(vkAllocateDescriptorSets(device, &alloc, &set), "vkAllocateDescriptorSets");
+  std::vector<VkDescriptorBufferInfo> infos(buffers.size());
+  std::vector<VkWriteDescriptorSet> writes(buffers.size());
+  for (std::uint32_t b = 0; b < buffers.size(); ++b) {
+    infos[b] = {buffers[b], 0, VK_WHOLE_SIZE};
+    writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, nullptr, set, b, 0, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nullptr, &infos[b], nullptr};
+  }
+  vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  return set;
+}
+
+struct PreparePushConstants {
+  std::uint32_t width, height, split_polarity, step_size;
+  std::uint64_t first_step;
+};
+
+struct FlagsPushConstants {
+  std::int64_t threshold;
+  std::uint32_t count, padding;
+};
+
+void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags from_stages, VkAccessFlags from, VkPipelineStageFlags to_stages,
+                    VkAccessFlags to) {
+  const VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, from, to};
+  vkCmdPipelineBarrier(commands, from_stages, to_stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
+}  // namespace
+
+struct VulkanCornerDetector::DeviceSide {
+  VkDevice device;
+  CallerBuffers caller;
+  std::unique_ptr<Buffer> packed, previous, batch, last_sequence, last_step, status;
+  VkShaderModule prepare_shader = VK_NULL_HANDLE, flags_shader = VK_NULL_HANDLE;
+  VkDescriptorSetLayout prepare_set_layout = VK_NULL_HANDLE, flags_set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout prepare_layout = VK_NULL_HANDLE, flags_layout = VK_NULL_HANDLE;
+  VkPipeline prepare = VK_NULL_HANDLE, flags = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDescriptorSet prepare_set = VK_NULL_HANDLE, score_set = VK_NULL_HANDLE, flags_set = VK_NULL_HANDLE;
+
+  ~DeviceSide() {
+    if (pool) vkDestroyDescriptorPool(device, pool, nullptr);
+    for (VkPipeline p : {prepare, flags})
+      if (p) vkDestroyPipeline(device, p, nullptr);
+    for (VkPipelineLayout l : {prepare_layout, flags_layout})
+      if (l) vkDestroyPipelineLayout(device, l, nullptr);
+    for (VkDescriptorSetLayout l : {prepare_set_layout, flags_set_layout})
+      if (l) vkDestroyDescriptorSetLayout(device, l, nullptr);
+    for (VkShaderModule m : {prepare_shader, flags_shader})
+      if (m) vkDestroyShaderModule(device, m, nullptr);
+  }
+};
+
+VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
+                                           const CallerBuffers& buffers, const VulkanCornerOptions& options)
+    : VulkanCornerDetector(context, geometry, parameters, options) {
+  if (!buffers.events || !buffers.scores || !buffers.corners) throw std::invalid_argument("caller buffers: a null VkBuffer");
+  const VkDevice device = context.device();
+  device_side_ = std::make_unique<DeviceSide>();
+  DeviceSide& d = *device_side_;
+  d.device = device;
+  d.caller = buffers;
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  const std::size_t pixels = last_sequence_.size();
+  d.packed = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::device_local);
+  d.previous = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::device_local);
+  d.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::device_local);
+  d.last_sequence = std::make_unique<Buffer>(context, pixels * 8, storage, Buffer::Where::device_local);
+  d.last_step = std::make_unique<Buffer>(context, pixels * 8, storage, Buffer::Where::device_local);
+  d.status = std::make_unique<Buffer>(context, 4, storage, Buffer::Where::host_visible);
+  std::memset(d.status->mapped(), 0, 4);
+  d.prepare_shader = make_shader(device, prepare_events_spv, sizeof prepare_events_spv);
+  d.flags_shader = make_shader(device, corner_flags_spv, sizeof corner_flags_spv);
+  make_layouts(device, 7, sizeof(PreparePushConstants), d.prepare_set_layout, d.prepare_layout);
+  make_layouts(device, 2, sizeof(FlagsPushConstants), d.flags_set_layout, d.flags_layout);
+  d.prepare = make_pipeline(device, d.prepare_shader, d.prepare_layout);
+  d.flags = make_pipeline(device, d.flags_shader, d.flags_layout);
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 7 + 6 + 2};
+  VkDescriptorPoolCreateInfo pool_info{};
+  pool_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  pool_info.maxSets = 3;
+  pool_info.poolSizeCount = 1;
+  pool_info.pPoolSizes = &size;
+  check(vkCreateDescriptorPool(device, &pool_info, nullptr, &d.pool), "vkCreateDescriptorPool");
+  d.prepare_set = make_set(device, d.pool, d.prepare_set_layout,
+                           {buffers.events, d.packed->handle(), d.previous->handle(), d.last_sequence->handle(), d.last_step->handle(),
+                            d.batch->handle(), d.status->handle()});
+  d.score_set = make_set(device, d.pool, set_layout_,
+                         {d.packed->handle(), surface_->handle(), d.previous->handle(), buffers.scores, table_buffer_->handle(),
+                          d.batch->handle()});
+  d.flags_set = make_set(device, d.pool, d.flags_set_layout, {buffers.scores, buffers.corners});
+  // What the host path keeps per pixel starts as it does there: never fired, no step.
+  VkCommandBufferAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+  alloc.commandPool = command_pool_;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VkCommandBuffer init = VK_NULL_HANDLE;
+  check(vkAllocateCommandBuffers(device, &alloc, &init), "vkAllocateCommandBuffers");
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vkBeginCommandBuffer(init, &begin), "vkBeginCommandBuffer");
+  vkCmdFillBuffer(init, d.last_sequence->handle(), 0, VK_WHOLE_SIZE, 0);
+  vkCmdFillBuffer(init, d.last_step->handle(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
+  check(vkEndCommandBuffer(init), "vkEndCommandBuffer");
+  VkSubmitInfo submit_info{};
+  submit_info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit_info.commandBufferCount = 1;
+  submit_info.pCommandBuffers = &init;
+  check(vkQueueSubmit(context.queue(), 1, &submit_info, slots_[0].fence), "vkQueueSubmit");
+  check(vkWaitForFences(device, 1, &slots_[0].fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vkResetFences(device, 1, &slots_[0].fence), "vkResetFences");
+  vkFreeCommandBuffers(device, command_pool_, 1, &init);
+}
+
+void VulkanCornerDetector::record(VkCommandBuffer commands, std::uint32_t count) {
+  if (!device_side_) throw std::logic_error("record() needs a corner detector made on the caller's buffers");
+  if (count > batch_size_)
+    throw std::invalid_argument("record: " + std::to_string(count) + " events, the batch size is " + std::to_string(batch_size_));
+  if (count == 0) return;
+  const DeviceSide& d = *device_side_;
+  const BatchParameters batch{sequence_, count, 0};
+  const PreparePushConstants prepare{geometry_.width, geometry_.height, parameters_.split_polarity ? 1u : 0u,
+                                     static_cast<std::uint32_t>(step_size_), steps_begun_};
+  sequence_ += count;
+  steps_begun_ += steps_;
+  const VkPipelineStageFlags compute = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, transfer = VK_PIPELINE_STAGE_TRANSFER_BIT;
+  // The caller's writes of the events, and the batch before, which read what this one rewrites.
+  memory_barrier(commands, compute | transfer | VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_WRITE_BIT, compute | transfer,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
+  vkCmdUpdateBuffer(commands, d.batch->handle(), 0, sizeof batch, &batch);
+  memory_barrier(commands, transfer, VK_ACCESS_TRANSFER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT);
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare);
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare_layout, 0, 1, &d.prepare_set, 0, nullptr);
+  vkCmdPushConstants(commands, d.prepare_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof prepare, &prepare);
+  vkCmdDispatch(commands, 1, 1, 1);
+  memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  // The steps, as the host path records them (vkCmdDispatch: the counts are known now).
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &d.score_set, 0, nullptr);
+  vkCmdPushConstants(commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push_constants_, push_constants_.data());
+  for (std::size_t first = 0; first < count; first += step_size_) {
+    if (first > 0) memory_barrier(commands, compute, VK_ACCESS_SHADER_READ_BIT, compute, VK_ACCESS_SHADER_WRITE_BIT);
+    const auto step_first = static_cast<std::uint32_t>(first);
+    vkCmdPushConstants(commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, offsetof(PushConstants, step_first), sizeof step_first,
+                       &step_first);
+    const auto groups = static_cast<std::uint32_t>((std::min<std::size_t>(step_size_, count - first) + kWorkgroup - 1) / kWorkgroup);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[0]);
+    vkCmdDispatch(commands, groups, 1, 1);
+    memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[1]);
+    vkCmdDispatch(commands, groups, 1, 1);
+  }
+  memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT);
+  const FlagsPushConstants flags{tables_.threshold, count, 0};
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.flags);
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.flags_layout, 0, 1, &d.flags_set, 0, nullptr);
+  vkCmdPushConstants(commands, d.flags_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof flags, &flags);
+  vkCmdDispatch(commands, (count + kWorkgroup - 1) / kWorkgroup, 1, 1);
+  // For whatever the caller does next with the scores and flags.
+  memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute | transfer | VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+}
+
+std::uint64_t VulkanCornerDetector::events_outside_sensor() const {
+  return device_side_ ? *static_cast<const std::uint32_t*>(device_side_->status->mapped()) : 0;
 }
 
 VulkanCornerDetector::~VulkanCornerDetector() {
@@ -301,6 +527,7 @@ void VulkanCornerDetector::collect(Slot& slot, std::vector<CornerEvent>& out) {
 }
 
 void VulkanCornerDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+  if (device_side_) throw std::logic_error("a corner detector on the caller's buffers takes its events through record()");
   for (std::size_t start = 0; start < events.size(); start += batch_size_) {
     Slot& slot = slots_[next_slot_];
     next_slot_ = (next_slot_ + 1) % slots_.size();

@@ -38,10 +38,24 @@ struct VulkanCornerOptions {
   ShaderWork work = ShaderWork::score;
 };
 
+// The device-side interface's buffers, which the caller owns (as a GPU event-vision system's own
+// stages do), each large enough for a batch: batch_size events.
+struct CallerBuffers {
+  VkBuffer events = VK_NULL_HANDLE;   // imd::Event records (16 bytes), read from offset 0
+  VkBuffer scores = VK_NULL_HANDLE;   // one int64 score per event, written
+  VkBuffer corners = VK_NULL_HANDLE;  // one uint32 per event, written: 1 for a corner, else 0
+};
+
 class VulkanCornerDetector : public CornerDetector {
  public:
+  // The host interface: process() takes events from the host and returns their scores.
   VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
                        const VulkanCornerOptions& options = {});
+  // The device-side interface (record()) on the caller's buffers, for a caller whose events are
+  // on the device already; typically with a context on the caller's own device (BorrowedDevice).
+  // The buffers need STORAGE_BUFFER usage. process() is not available on such a detector.
+  VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
+                       const CallerBuffers& buffers, const VulkanCornerOptions& options = {});
   // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
   static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
   std::size_t step_size() const { return step_size_; }
@@ -51,7 +65,22 @@ class VulkanCornerDetector : public CornerDetector {
 
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
 
+  // Records into the caller's command buffer the corner stage for the first `count` (at most
+  // batch_size) events of buffers.events: their scores and corner flags land in buffers.scores
+  // and buffers.corners, exactly the CPU path's, continuing the surface of the batches recorded
+  // before. Synchronisation, all recorded here: the commands wait for earlier transfer, compute
+  // and host writes (so the caller's writes of the events are seen) and for the batch recorded
+  // before; the scores and flags are visible to compute, transfer and host reads recorded or
+  // done after it. Command buffers must run on the context's queue in the order they were
+  // recorded, each exactly once. The caller may rewrite buffers.events once this batch's
+  // commands have run (a later command in the same queue, or after its fence).
+  void record(VkCommandBuffer commands, std::uint32_t count);
+  // Events recorded so far that lay outside the sensor (each was scored at the nearest pixel
+  // inside, a meaningless score): read once the caller's submissions have completed.
+  std::uint64_t events_outside_sensor() const;
+
  private:
+  struct DeviceSide;  // the record() path's pipelines, sets and device-resident host state
   struct Slot {
     std::unique_ptr<Buffer> events, previous, scores, batch, indirect;
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
@@ -86,6 +115,8 @@ class VulkanCornerDetector : public CornerDetector {
   std::vector<std::uint64_t> last_step_;
   std::uint64_t sequence_ = 0;
   std::uint64_t steps_begun_ = 0;
+  std::array<std::uint32_t, 8> push_constants_{};  // the scoring pass's, step_first last
+  std::unique_ptr<DeviceSide> device_side_;
 };
 
 }  // namespace imd::vk

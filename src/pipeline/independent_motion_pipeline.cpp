@@ -69,7 +69,12 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector
     corners_->process(chunk(k), c);
     return seconds_since(start);
   };
-  statistics_.corner_seconds += find_corners(0);
+  // Every chunk's corners on the second worker, so the corner surface stays in its core's cache.
+  double first_seconds = 0;
+  overlap_workers_->run([&](unsigned worker) {
+    if (worker == 1) first_seconds = find_corners(0);
+  });
+  statistics_.corner_seconds += first_seconds;
   for (std::size_t k = 0; k < chunks; ++k) {
     const std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
     const std::size_t from = corner_events_.size();

@@ -1,0 +1,170 @@
+// The device-side interface as a GPU event-vision system drives it: imd's corner stage on the
+// caller's VkDevice and queue, reading events from the caller's buffer and leaving scores and
+// corner flags in the caller's buffers, between the caller's own commands, under the validation
+// layer; the scores are the CPU reference's.
+
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "corners/cpu_reference_detector.hpp"
+#include "io/native_format.hpp"
+#include "io/recording.hpp"
+#include "sim/simulator.hpp"
+#include "test_support.hpp"
+#include "vulkan_buffer.hpp"
+#include "vulkan_corner_detector.hpp"
+
+namespace imd::vk {
+namespace {
+
+void succeed(VkResult r) { ASSERT_EQ(r, VK_SUCCESS); }
+
+// The caller's side: its own device (made here with imd's context, standing in for the
+// caller's code), command pool, fence and buffers.
+class CallerSide {
+ public:
+  explicit CallerSide(const VulkanContext& context) : context_(context) {
+    VkCommandPoolCreateInfo pool{};
+    pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool.queueFamilyIndex = context.queue_family();
+    succeed(vkCreateCommandPool(context.device(), &pool, nullptr, &pool_));
+    VkCommandBufferAllocateInfo alloc{};
+    alloc.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    alloc.commandPool = pool_;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    succeed(vkAllocateCommandBuffers(context.device(), &alloc, &commands_));
+    VkFenceCreateInfo fence{};
+    fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    succeed(vkCreateFence(context.device(), &fence, nullptr, &fence_));
+  }
+  ~CallerSide() {
+    vkDestroyFence(context_.device(), fence_, nullptr);
+    vkDestroyCommandPool(context_.device(), pool_, nullptr);
+  }
+  VkCommandBuffer begin() {
+    VkCommandBufferBeginInfo begin{};
+    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkBeginCommandBuffer(commands_, &begin);
+    return commands_;
+  }
+  void submit_and_wait() {
+    vkEndCommandBuffer(commands_);
+    VkSubmitInfo submit{};
+    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &commands_;
+    succeed(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
+    succeed(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+    succeed(vkResetFences(context_.device(), 1, &fence_));
+  }
+
+ private:
+  const VulkanContext& context_;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer commands_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+};
+
+EventBuffer device_side_test_events() {
+  test::TempDir dir;
+  sim::SimulationConfig c = sim::preset_config("test-hand-130");
+  c.duration_s = 0.08;
+  sim::simulate(c, dir.path().string());
+  NativeReader r(RecordingPaths{dir.path().string()}.events());
+  return test::read_all(r);
+}
+
+TEST(VulkanDeviceSide, ScoresEventsInTheCallersBuffersOnTheCallersDeviceAsTheCpuReference) {
+  IMD_REQUIRE_VULKAN();
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext callers(options);  // the caller's instance, device and queue
+  const EventBuffer events = device_side_test_events();
+  ASSERT_GT(events.size(), 20000u);
+  const SensorGeometry g{304, 240};
+  const HarrisParameters p;
+  std::vector<CornerEvent> want;
+  CpuReferenceDetector(g, p).process(events, want);
+  std::size_t corners = 0;
+  for (const CornerEvent& c : want) corners += c.corner;
+  ASSERT_GT(corners, 100u);
+  {
+    const VulkanContext borrowed(BorrowedDevice{callers.instance(), callers.physical_device(), callers.device(), callers.queue(),
+                                                callers.queue_family()});
+    constexpr std::size_t kBatch = 4000;
+    const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    // The caller's buffers: all of its events (staging), the batch the stage reads, its outputs,
+    // and where the caller copies each batch's outputs to.
+    Buffer staging(callers, events.size() * sizeof(Event), usage, Buffer::Where::host_visible);
+    std::memcpy(staging.mapped(), events.data(), events.size() * sizeof(Event));
+    Buffer batch(callers, kBatch * sizeof(Event), usage, Buffer::Where::device_local);
+    Buffer scores(callers, kBatch * 8, usage, Buffer::Where::device_local), flags(callers, kBatch * 4, usage, Buffer::Where::device_local);
+    Buffer all_scores(callers, events.size() * 8, usage, Buffer::Where::host_visible);
+    Buffer all_flags(callers, events.size() * 4, usage, Buffer::Where::host_visible);
+    VulkanCornerDetector detector(borrowed, g, p, CallerBuffers{batch.handle(), scores.handle(), flags.handle()}, {.batch_size = kBatch});
+    EXPECT_THROW(detector.process(events, want), std::logic_error);
+    EXPECT_THROW(detector.record(VK_NULL_HANDLE, kBatch + 1), std::invalid_argument);
+    CallerSide caller(callers);
+    // Several batches in one command buffer, of uneven sizes, each between the caller's copy in
+    // and copies out: the recorded barriers order them.
+    std::size_t done = 0;
+    while (done < events.size()) {
+      VkCommandBuffer commands = caller.begin();
+      for (int k = 0; k < 3 && done < events.size(); ++k) {
+        const std::size_t n = std::min<std::size_t>(done % 7 == 0 ? kBatch : 2777, events.size() - done);
+        const VkBufferCopy in{done * sizeof(Event), 0, n * sizeof(Event)};
+        vkCmdCopyBuffer(commands, staging.handle(), batch.handle(), 1, &in);
+        detector.record(commands, static_cast<std::uint32_t>(n));
+        const VkBufferCopy score_out{0, done * 8, n * 8}, flag_out{0, done * 4, n * 4};
+        vkCmdCopyBuffer(commands, scores.handle(), all_scores.handle(), 1, &score_out);
+        vkCmdCopyBuffer(commands, flags.handle(), all_flags.handle(), 1, &flag_out);
+        // The next batch's copy in overwrites what this one read: the caller's own barrier.
+        const VkMemoryBarrier reuse{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                                    VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT};
+        vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                             &reuse, 0, nullptr, 0, nullptr);
+        done += n;
+      }
+      caller.submit_and_wait();
+    }
+    const auto* got_scores = static_cast<const std::int64_t*>(all_scores.mapped());
+    const auto* got_flags = static_cast<const std::uint32_t*>(all_flags.mapped());
+    std::size_t differ = 0, first = events.size();
+    for (std::size_t i = 0; i < events.size(); ++i)
+      if ((got_scores[i] != want[i].score || got_flags[i] != (want[i].corner ? 1u : 0u)) && differ++ == 0) first = i;
+    EXPECT_EQ(differ, 0u) << "first difference at event " << first;
+    EXPECT_EQ(detector.events_outside_sensor(), 0u);
+  }
+  for (const auto& m : callers.validation_messages()) ADD_FAILURE() << "validation: " << m;
+}
+
+// An event outside the sensor cannot throw on the device: it is counted, and scored harmlessly.
+TEST(VulkanDeviceSide, CountsEventsOutsideTheSensor) {
+  IMD_REQUIRE_VULKAN();
+  VulkanContext context;
+  const SensorGeometry g{64, 48};
+  EventBuffer events = test::synthetic_events(1000, g, 3);
+  events[500].x = 64;
+  events[600].y = 1000;
+  const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  Buffer in(context, events.size() * sizeof(Event), usage, Buffer::Where::host_visible);
+  Buffer scores(context, events.size() * 8, usage, Buffer::Where::host_visible), flags(context, events.size() * 4, usage, Buffer::Where::host_visible);
+  std::memcpy(in.mapped(), events.data(), events.size() * sizeof(Event));
+  VulkanCornerDetector detector(context, g, {}, CallerBuffers{in.handle(), scores.handle(), flags.handle()}, {.batch_size = 1000});
+  CallerSide caller(context);
+  detector.record(caller.begin(), static_cast<std::uint32_t>(events.size()));
+  caller.submit_and_wait();
+  EXPECT_EQ(detector.events_outside_sensor(), 2u);
+  // The events before the first bad one are scored as on the CPU.
+  std::vector<CornerEvent> want;
+  CpuReferenceDetector(g, {}).process(EventSpan(events).first(500), want);
+  const auto* got = static_cast<const std::int64_t*>(scores.mapped());
+  for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(got[i], want[i].score) << i;
+}
+
+}  // namespace
+}  // namespace imd::vk
