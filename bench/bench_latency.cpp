@@ -2,7 +2,7 @@
 // (1 M ev/s by default: event i arrives i µs after the start, its timestamp and the velocity
 // samples' compressed to match), in packets of 1 ms as a camera driver hands them over. For
 // each event, the latency from its arrival (and from its packet's hand-over) to its label,
-// median and 99th percentile, per corner backend. A backend that cannot keep up falls
+// median and 99th percentile, per corner backend (the CPU path on one thread and on all cores, and Vulkan). A backend that cannot keep up falls
 // behind: its latency grows with the run, and the achieved rate says so.
 //
 //   build/bin/bench_latency [--rate EV_PER_S] [--packet-us US] [--seconds S] [--json FILE]
@@ -71,9 +71,12 @@ int main(int argc, char** argv) {
   for (VelocitySample& v : velocities) v.t = static_cast<std::int64_t>(static_cast<double>(v.t - t0) * squeeze);
 
   nlohmann::json results = nlohmann::json::array();
-  for (const vk::CornerBackendKind kind : {vk::CornerBackendKind::cpu, vk::CornerBackendKind::vulkan}) {
+  // The CPU path on one thread and on all cores, and Vulkan.
+  const std::vector<std::pair<vk::CornerBackendKind, unsigned>> backends = {
+      {vk::CornerBackendKind::cpu, 1u}, {vk::CornerBackendKind::cpu, all_cores()}, {vk::CornerBackendKind::vulkan, 1u}};
+  for (const auto& [kind, threads] : backends) {
     const auto packet_events = static_cast<std::size_t>(std::max(1.0, static_cast<double>(packet_us) / us_per_event));
-    vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, packet_events);
+    vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, packet_events, threads);
     if (!backend.fallback_reason.empty()) {
       std::fprintf(stderr, "bench_latency: no Vulkan device (%s); skipped\n", backend.fallback_reason.c_str());
       continue;
@@ -105,6 +108,7 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const nlohmann::json r = {{"backend", backend.name},
                               {"device", backend.device},
+                              {"threads", backend.threads},
                               {"events", events.size()},
                               {"labelled_events", from_arrival.size()},
                               {"input_rate_mev_per_s", rate / 1e6},
@@ -112,8 +116,8 @@ int main(int argc, char** argv) {
                               {"packet_us", packet_us},
                               {"latency_from_arrival_us", {{"median", quantile(from_arrival, 0.5)}, {"p99", quantile(from_arrival, 0.99)}}},
                               {"latency_from_handover_us", {{"median", quantile(from_handover, 0.5)}, {"p99", quantile(from_handover, 0.99)}}}};
-    std::printf("%-9s %-34s input %.2f M ev/s, achieved %.2f; latency from arrival median %.0f µs, p99 %.0f µs; from hand-over median %.0f, p99 %.0f\n",
-                backend.name.c_str(), backend.device.c_str(), rate / 1e6, r["achieved_rate_mev_per_s"].get<double>(),
+    std::printf("%-9s %2u thr %-34s input %.2f M ev/s, achieved %.2f; latency from arrival median %.0f µs, p99 %.0f µs; from hand-over median %.0f, p99 %.0f\n",
+                backend.name.c_str(), backend.threads, backend.device.c_str(), rate / 1e6, r["achieved_rate_mev_per_s"].get<double>(),
                 r["latency_from_arrival_us"]["median"].get<double>(), r["latency_from_arrival_us"]["p99"].get<double>(),
                 r["latency_from_handover_us"]["median"].get<double>(), r["latency_from_handover_us"]["p99"].get<double>());
     results.push_back(r);

@@ -38,6 +38,24 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
   std::uint32_t padding;
 };
 
+// Records commands once, runs them and waits: the set-up fills.
+template <typename Record>
+void run_once(VkDevice device, VkQueue queue, VkCommandBuffer commands, VkFence fence, Record record) {
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vkBeginCommandBuffer(commands, &begin), "vkBeginCommandBuffer");
+  record(commands);
+  check(vkEndCommandBuffer(commands), "vkEndCommandBuffer");
+  VkSubmitInfo submit_info{};
+  submit_info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit_info.commandBufferCount = 1;
+  submit_info.pCommandBuffers = &commands;
+  check(vkQueueSubmit(queue, 1, &submit_info, fence), "vkQueueSubmit");
+  check(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vkResetFences(device, 1, &fence), "vkResetFences");
+}
+
 }  // namespace
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry,
@@ -168,20 +186,8 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     slot.input.reserve(batch_size_);
   }
   // The surface starts empty (sequence 0 everywhere): one fill, then the slots' own recordings.
-  VkCommandBuffer init = slots_[0].commands;
-  VkCommandBufferBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  check(vkBeginCommandBuffer(init, &begin), "vkBeginCommandBuffer");
-  vkCmdFillBuffer(init, surface_->handle(), 0, VK_WHOLE_SIZE, 0);
-  check(vkEndCommandBuffer(init), "vkEndCommandBuffer");
-  VkSubmitInfo submit_info{};
-  submit_info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-  submit_info.commandBufferCount = 1;
-  submit_info.pCommandBuffers = &init;
-  check(vkQueueSubmit(context.queue(), 1, &submit_info, slots_[0].fence), "vkQueueSubmit");
-  check(vkWaitForFences(device, 1, &slots_[0].fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-  check(vkResetFences(device, 1, &slots_[0].fence), "vkResetFences");
+  run_once(device, context.queue(), slots_[0].commands, slots_[0].fence,
+           [&](VkCommandBuffer c) { vkCmdFillBuffer(c, surface_->handle(), 0, VK_WHOLE_SIZE, 0); });
   check(vkResetCommandPool(device, command_pool_, 0), "vkResetCommandPool");
   const PushConstants constants{geometry.width,
                                 geometry.height,
@@ -388,20 +394,10 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   alloc.commandBufferCount = 1;
   VkCommandBuffer init = VK_NULL_HANDLE;
   check(vkAllocateCommandBuffers(device, &alloc, &init), "vkAllocateCommandBuffers");
-  VkCommandBufferBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  check(vkBeginCommandBuffer(init, &begin), "vkBeginCommandBuffer");
-  vkCmdFillBuffer(init, d.last_sequence->handle(), 0, VK_WHOLE_SIZE, 0);
-  vkCmdFillBuffer(init, d.last_step->handle(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
-  check(vkEndCommandBuffer(init), "vkEndCommandBuffer");
-  VkSubmitInfo submit_info{};
-  submit_info.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-  submit_info.commandBufferCount = 1;
-  submit_info.pCommandBuffers = &init;
-  check(vkQueueSubmit(context.queue(), 1, &submit_info, slots_[0].fence), "vkQueueSubmit");
-  check(vkWaitForFences(device, 1, &slots_[0].fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-  check(vkResetFences(device, 1, &slots_[0].fence), "vkResetFences");
+  run_once(device, context.queue(), init, slots_[0].fence, [&](VkCommandBuffer c) {
+    vkCmdFillBuffer(c, d.last_sequence->handle(), 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(c, d.last_step->handle(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
+  });
   vkFreeCommandBuffers(device, command_pool_, 1, &init);
 }
 

@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <sys/wait.h>
 
+#include "io/native_format.hpp"
+#include "io/recording.hpp"
+#include "sim/simulator.hpp"
+
 namespace imd::test {
 
 std::string data_dir() {
@@ -112,6 +116,15 @@ CommandResult run_command(const std::string& command_line) {
   while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) output.append(buf.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+EventBuffer simulated_events(const std::string& preset, double seconds) {
+  TempDir dir;
+  sim::SimulationConfig c = sim::preset_config(preset);
+  c.duration_s = seconds;
+  sim::simulate(c, dir.path().string());
+  NativeReader r(RecordingPaths{dir.path().string()}.events());
+  return read_all(r);
 }
 
 }  // namespace imd::test

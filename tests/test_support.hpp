@@ -61,6 +61,9 @@ class VectorStream : public EventStream {
   StreamInfo info_;
 };
 
+// The events of `seconds` of a simulator preset (default seed), e.g. test-hand-130's 304 x 240.
+EventBuffer simulated_events(const std::string& preset, double seconds);
+
 // Deterministic pseudo-random events, non-decreasing in time, inside `geometry`.
 EventBuffer synthetic_events(std::size_t n, SensorGeometry geometry, std::uint32_t seed = 1, std::int64_t t0 = 0);
 

@@ -9,9 +9,6 @@
 #include "corners/cpu_detector.hpp"
 #include "corners/cpu_fast_detector.hpp"
 #include "io/event_files.hpp"
-#include "io/native_format.hpp"
-#include "io/recording.hpp"
-#include "sim/simulator.hpp"
 #include "test_support.hpp"
 
 namespace imd {
@@ -48,17 +45,8 @@ void expect_every_split_identical(SensorGeometry g, const HarrisParameters& p, c
                        what + ", " + std::to_string(threads) + " threads, packets of " + std::to_string(packet));
 }
 
-EventBuffer simulated_events() {
-  test::TempDir dir;
-  sim::SimulationConfig c = sim::preset_config("test-hand-130");
-  c.duration_s = 0.1;
-  sim::simulate(c, dir.path().string());
-  NativeReader r(RecordingPaths{dir.path().string()}.events());
-  return test::read_all(r);
-}
-
 TEST(StripThreadedDetector, IdenticalToOneThreadOnSimulatedEventsForAnyThreadsAndPacketSize) {
-  const EventBuffer events = simulated_events();
+  const EventBuffer events = test::simulated_events("test-hand-130", 0.1);
   ASSERT_GT(events.size(), 20000u);
   const EventBuffer head(events.begin(), events.begin() + 6000);
   const SensorGeometry g{304, 240};

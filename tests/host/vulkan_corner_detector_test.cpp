@@ -7,9 +7,6 @@
 
 #include "corners/cpu_reference_detector.hpp"
 #include "io/event_files.hpp"
-#include "io/native_format.hpp"
-#include "io/recording.hpp"
-#include "sim/simulator.hpp"
 #include "test_support.hpp"
 
 namespace imd::vk {
@@ -34,14 +31,7 @@ void expect_identical(const std::vector<CornerEvent>& got, const std::vector<Cor
 }
 
 EventBuffer simulated_events() {
-  static const EventBuffer events = [] {
-    test::TempDir dir;
-    sim::SimulationConfig c = sim::preset_config("test-hand-130");
-    c.duration_s = 0.12;
-    sim::simulate(c, dir.path().string());
-    NativeReader r(RecordingPaths{dir.path().string()}.events());
-    return test::read_all(r);
-  }();
+  static const EventBuffer events = test::simulated_events("test-hand-130", 0.12);
   return events;
 }
 

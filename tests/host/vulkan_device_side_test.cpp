@@ -8,9 +8,6 @@
 #include <gtest/gtest.h>
 
 #include "corners/cpu_reference_detector.hpp"
-#include "io/native_format.hpp"
-#include "io/recording.hpp"
-#include "sim/simulator.hpp"
 #include "test_support.hpp"
 #include "vulkan_buffer.hpp"
 #include "vulkan_corner_detector.hpp"
@@ -69,21 +66,12 @@ class CallerSide {
   VkFence fence_ = VK_NULL_HANDLE;
 };
 
-EventBuffer device_side_test_events() {
-  test::TempDir dir;
-  sim::SimulationConfig c = sim::preset_config("test-hand-130");
-  c.duration_s = 0.08;
-  sim::simulate(c, dir.path().string());
-  NativeReader r(RecordingPaths{dir.path().string()}.events());
-  return test::read_all(r);
-}
-
 TEST(VulkanDeviceSide, ScoresEventsInTheCallersBuffersOnTheCallersDeviceAsTheCpuReference) {
   IMD_REQUIRE_VULKAN();
   ContextOptions options;
   options.validation = true;
   VulkanContext callers(options);  // the caller's instance, device and queue
-  const EventBuffer events = device_side_test_events();
+  const EventBuffer events = test::simulated_events("test-hand-130", 0.08);
   ASSERT_GT(events.size(), 20000u);
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
