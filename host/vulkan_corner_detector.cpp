@@ -38,6 +38,86 @@ struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
   std::uint32_t padding;
 };
 
+VkShaderModule make_shader(VkDevice device, const std::uint32_t* words, std::size_t bytes) {
+  VkShaderModuleCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  info.codeSize = bytes;
+  info.pCode = words;
+  VkShaderModule module = VK_NULL_HANDLE;
+  check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
+  return module;
+}
+
+// A layout of `count` storage buffers at bindings 0..count-1, and a pipeline layout with it and
+// `push_bytes` of push constants.
+void make_layouts(VkDevice device, std::uint32_t count, std::uint32_t push_bytes, VkDescriptorSetLayout& set, VkPipelineLayout& pipeline) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
+  for (std::uint32_t b = 0; b < count; ++b)
+    bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo layout{};
+  layout.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  layout.bindingCount = count;
+  layout.pBindings = bindings.data();
+  check(vkCreateDescriptorSetLayout(device, &layout, nullptr, &set), "vkCreateDescriptorSetLayout");
+  const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  info.setLayoutCount = 1;
+  info.pSetLayouts = &set;
+  info.pushConstantRangeCount = 1;
+  info.pPushConstantRanges = &push;
+  check(vkCreatePipelineLayout(device, &info, nullptr, &pipeline), "vkCreatePipelineLayout");
+}
+
+VkPipeline make_pipeline(VkDevice device, VkShaderModule module, VkPipelineLayout layout,
+                         const VkSpecializationInfo* specialization = nullptr) {
+  VkComputePipelineCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+  info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = specialization;
+  info.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateComputePipelines");
+  return pipeline;
+}
+
+VkDescriptorSet make_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout, const std::vector<VkBuffer>& buffers) {
+  VkDescriptorSetAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &layout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  check(vkAllocateDescriptorSets(device, &alloc, &set), "vkAllocateDescriptorSets");
+  std::vector<VkDescriptorBufferInfo> infos(buffers.size());
+  std::vector<VkWriteDescriptorSet> writes(buffers.size());
+  for (std::uint32_t b = 0; b < buffers.size(); ++b) {
+    infos[b] = {buffers[b], 0, VK_WHOLE_SIZE};
+    writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, nullptr, set, b, 0, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nullptr, &infos[b], nullptr};
+  }
+  vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  return set;
+}
+
+struct PreparePushConstants {
+  std::uint32_t width, height, split_polarity, step_size;
+  std::uint64_t first_step;
+};
+
+struct FlagsPushConstants {
+  std::int64_t threshold;
+  std::uint32_t count, padding;
+};
+
+void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags from_stages, VkAccessFlags from, VkPipelineStageFlags to_stages,
+                    VkAccessFlags to) {
+  const VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, from, to};
+  vkCmdPipelineBarrier(commands, from_stages, to_stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
 // Records commands once, runs them and waits: the set-up fills.
 template <typename Record>
 void run_once(VkDevice device, VkQueue queue, VkCommandBuffer commands, VkFence fence, Record record) {
@@ -87,32 +167,10 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   table_buffer_ = std::make_unique<Buffer>(context, tables.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, Buffer::Where::host_visible);
   std::memcpy(table_buffer_->mapped(), tables.data(), tables.size() * 4);
 
-  VkShaderModuleCreateInfo shader_info{};
-  shader_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  shader_info.codeSize = sizeof harris_corners_spv;
-  shader_info.pCode = harris_corners_spv;
-  check(vkCreateShaderModule(device, &shader_info, nullptr, &shader_), "vkCreateShaderModule");
+  shader_ = make_shader(device, harris_corners_spv, sizeof harris_corners_spv);
 
-  std::array<VkDescriptorSetLayoutBinding, 6> bindings{};
-  for (std::uint32_t b = 0; b < bindings.size(); ++b) {
-    bindings[b].binding = b;
-    bindings[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    bindings[b].descriptorCount = 1;
-    bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-  }
-  VkDescriptorSetLayoutCreateInfo layout_info{};
-  layout_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  layout_info.bindingCount = static_cast<std::uint32_t>(bindings.size());
-  layout_info.pBindings = bindings.data();
-  check(vkCreateDescriptorSetLayout(device, &layout_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
-  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants)};
-  VkPipelineLayoutCreateInfo pipeline_layout_info{};
-  pipeline_layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  pipeline_layout_info.setLayoutCount = 1;
-  pipeline_layout_info.pSetLayouts = &set_layout_;
-  pipeline_layout_info.pushConstantRangeCount = 1;
-  pipeline_layout_info.pPushConstantRanges = &push;
-  check(vkCreatePipelineLayout(device, &pipeline_layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
+  constexpr std::uint32_t kBindings = 6;  // events, surface, previous, scores, tables, batch
+  make_layouts(device, kBindings, sizeof(PushConstants), set_layout_, pipeline_layout_);
   for (std::int32_t pass = 0; pass < 2; ++pass) {
     // PASS, RADIUS, SOBEL, Q (the shader's loops get constant trip counts), AGE_LIMIT, WORK.
     const std::array<std::uint32_t, 6> constants{static_cast<std::uint32_t>(pass), static_cast<std::uint32_t>(parameters.radius),
@@ -122,19 +180,10 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     std::array<VkSpecializationMapEntry, 6> entries{};
     for (std::uint32_t k = 0; k < entries.size(); ++k) entries[k] = {k, k * 4, 4};
     VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof constants, constants.data()};
-    VkComputePipelineCreateInfo info{};
-    info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-    info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = shader_;
-    info.stage.pName = "main";
-    info.stage.pSpecializationInfo = &specialization;
-    info.layout = pipeline_layout_;
-    check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipelines_[static_cast<std::size_t>(pass)]),
-          "vkCreateComputePipelines");
+    pipelines_[static_cast<std::size_t>(pass)] = make_pipeline(device, shader_, pipeline_layout_, &specialization);
   }
 
-  VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, static_cast<std::uint32_t>(bindings.size() * slots_.size())};
+  VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, static_cast<std::uint32_t>(kBindings * slots_.size())};
   VkDescriptorPoolCreateInfo pool_info{};
   pool_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
   pool_info.maxSets = static_cast<std::uint32_t>(slots_.size());
@@ -154,26 +203,9 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     slot.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::host_visible);
     slot.indirect = std::make_unique<Buffer>(context, steps_ * sizeof(VkDispatchIndirectCommand), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                                              Buffer::Where::host_visible);
-    VkDescriptorSetAllocateInfo alloc{};
-    alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-    alloc.descriptorPool = pool_;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &set_layout_;
-    check(vkAllocateDescriptorSets(device, &alloc, &slot.descriptors), "vkAllocateDescriptorSets");
-    const std::array<const Buffer*, 6> buffers = {slot.events.get(), surface_.get(), slot.previous.get(),
-                                                  slot.scores.get(), table_buffer_.get(), slot.batch.get()};
-    std::array<VkDescriptorBufferInfo, 6> infos{};
-    std::array<VkWriteDescriptorSet, 6> writes{};
-    for (std::uint32_t b = 0; b < 6; ++b) {
-      infos[b] = {buffers[b]->handle(), 0, VK_WHOLE_SIZE};
-      writes[b].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      writes[b].dstSet = slot.descriptors;
-      writes[b].dstBinding = b;
-      writes[b].descriptorCount = 1;
-      writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      writes[b].pBufferInfo = &infos[b];
-    }
-    vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+    slot.descriptors = make_set(device, pool_, set_layout_,
+                                {slot.events->handle(), surface_->handle(), slot.previous->handle(), slot.scores->handle(),
+                                 table_buffer_->handle(), slot.batch->handle()});
     VkCommandBufferAllocateInfo cmd{};
     cmd.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     cmd.commandPool = command_pool_;
@@ -241,88 +273,6 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
 std::size_t VulkanCornerDetector::default_step_size(const VulkanContext& context, std::size_t batch_size) {
   return context.description().type == "cpu" ? std::min(batch_size, kCpuDeviceStep) : batch_size;
 }
-
-namespace {
-
-VkShaderModule make_shader(VkDevice device, const std::uint32_t* words, std::size_t bytes) {
-  VkShaderModuleCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  info.codeSize = bytes;
-  info.pCode = words;
-  VkShaderModule module = VK_NULL_HANDLE;
-  check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
-  return module;
-}
-
-// A layout of `count` storage buffers at bindings 0..count-1, and a pipeline layout with it and
-// `push_bytes` of push constants.
-void make_layouts(VkDevice device, std::uint32_t count, std::uint32_t push_bytes, VkDescriptorSetLayout& set, VkPipelineLayout& pipeline) {
-  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
-  for (std::uint32_t b = 0; b < count; ++b)
-    bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-  VkDescriptorSetLayoutCreateInfo layout{};
-  layout.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  layout.bindingCount = count;
-  layout.pBindings = bindings.data();
-  check(vkCreateDescriptorSetLayout(device, &layout, nullptr, &set), "vkCreateDescriptorSetLayout");
-  const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
-  VkPipelineLayoutCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  info.setLayoutCount = 1;
-  info.pSetLayouts = &set;
-  info.pushConstantRangeCount = 1;
-  info.pPushConstantRanges = &push;
-  check(vkCreatePipelineLayout(device, &info, nullptr, &pipeline), "vkCreatePipelineLayout");
-}
-
-VkPipeline make_pipeline(VkDevice device, VkShaderModule module, VkPipelineLayout layout) {
-  VkComputePipelineCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-  info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = module;
-  info.stage.pName = "main";
-  info.layout = layout;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateComputePipelines");
-  return pipeline;
-}
-
-VkDescriptorSet make_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout, const std::vector<VkBuffer>& buffers) {
-  VkDescriptorSetAllocateInfo alloc{};
-  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-  alloc.descriptorPool = pool;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &layout;
-  VkDescriptorSet set = VK_NULL_HANDLE;
-  check(vkAllocateDescriptorSets(device, &alloc, &set), "vkAllocateDescriptorSets");
-  std::vector<VkDescriptorBufferInfo> infos(buffers.size());
-  std::vector<VkWriteDescriptorSet> writes(buffers.size());
-  for (std::uint32_t b = 0; b < buffers.size(); ++b) {
-    infos[b] = {buffers[b], 0, VK_WHOLE_SIZE};
-    writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, nullptr, set, b, 0, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nullptr, &infos[b], nullptr};
-  }
-  vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
-  return set;
-}
-
-struct PreparePushConstants {
-  std::uint32_t width, height, split_polarity, step_size;
-  std::uint64_t first_step;
-};
-
-struct FlagsPushConstants {
-  std::int64_t threshold;
-  std::uint32_t count, padding;
-};
-
-void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags from_stages, VkAccessFlags from, VkPipelineStageFlags to_stages,
-                    VkAccessFlags to) {
-  const VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, from, to};
-  vkCmdPipelineBarrier(commands, from_stages, to_stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-}
-
-}  // namespace
 
 struct VulkanCornerDetector::DeviceSide {
   VkDevice device;
