@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The stages' static libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(IMD_WERROR "Treat warnings as errors" OFF)
 option(IMD_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
@@ -42,6 +44,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_program(FLATC flatc REQUIRED)
+# The Python package is built with Debian's python3 and pybind11 (not whatever python3 comes
+# first on PATH), so that it imports in the interpreter `make install-python` installs it for.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+set(IMD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE IMD_PYTHON_PLATLIB OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(IMD_PYTHON_INSTALL_DIR ${IMD_PYTHON_PLATLIB} CACHE PATH "where make install-python puts the imd package")
 
 # AEDAT 4 flatbuffer schemas → C++ headers at build time.
 set(IMD_FBS io_header event_packet imu_packet)
@@ -59,6 +73,7 @@ add_custom_target(imd_flatbuffers DEPENDS ${IMD_FBS_HEADERS})
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(host)
+add_subdirectory(python)
 add_subdirectory(tests)
 if(IMD_BUILD_BENCH)
   add_subdirectory(bench)

@@ -81,6 +81,7 @@ target_link_libraries(imd_classify PUBLIC imd_egomotion)
 add_library(imd_pipeline STATIC
   pipeline/flow_oracle.cpp
   pipeline/independent_motion_pipeline.cpp
+  pipeline/model_training.cpp
   pipeline/recording_velocities.cpp
   pipeline/training_samples.cpp
   pipeline/velocity_schedule.cpp)
@@ -92,9 +93,10 @@ add_library(imd_eval STATIC
   eval/flow_quality.cpp
   eval/frame_canvas.cpp
   eval/gnuplot_figure.cpp
+  eval/label_evaluation.cpp
   eval/precision_recall.cpp
   eval/window_detection.cpp)
-target_link_libraries(imd_eval PUBLIC imd_events)
+target_link_libraries(imd_eval PUBLIC imd_io nlohmann_json::nlohmann_json)
 
 add_executable(imd
   cli/main.cpp

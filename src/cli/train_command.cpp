@@ -1,7 +1,7 @@
 // imd train REC... --out MODEL: the ego-motion model from recordings of a static scene.
 
 #include <cstdio>
-#include <filesystem>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -12,11 +12,7 @@
 #include "cli/threads_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
-#include "egomotion/egomotion_model.hpp"
-#include "egomotion/flow_field_model.hpp"
-#include "io/event_files.hpp"
-#include "pipeline/recording_velocities.hpp"
-#include "pipeline/training_samples.hpp"
+#include "pipeline/model_training.hpp"
 
 namespace imd::cli {
 
@@ -37,68 +33,44 @@ struct TrainArgs {
 };
 
 void run_train(const TrainArgs& a) {
-  a.training.validate();
   const bool paper = a.harris.paper();
-  TrainingRunOptions run = a.run;
-  run.harris = a.harris.resolved();
-  run.tracker = a.tracker.resolved(paper);
+  ModelTrainingOptions o;
+  o.run = a.run;
+  o.run.harris = a.harris.resolved();
+  o.run.tracker = a.tracker.resolved(paper);
   if (paper) {
-    const TrainingRunOptions rule = TrainingRunOptions::paper(run.harris, run.tracker);
-    if (!given(a.app, "--recent")) run.recent_s = rule.recent_s;
-    if (!given(a.app, "--time-aligned")) run.time_aligned = rule.time_aligned;
+    const TrainingRunOptions rule = TrainingRunOptions::paper(o.run.harris, o.run.tracker);
+    if (!given(a.app, "--recent")) o.run.recent_s = rule.recent_s;
+    if (!given(a.app, "--time-aligned")) o.run.time_aligned = rule.time_aligned;
   }
-  const std::string kind = paper && !given(a.app, "--model") ? "svr" : a.model;
-  run.validate();
-  SensorGeometry geometry;
-  std::vector<TrainingSample> samples;
-  nlohmann::json per_recording = nlohmann::json::array();
-  std::string source;
-  for (const std::string& rec : a.recordings) {
-    const RecordingPaths paths{rec};
-    const RecordingVelocities v = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
-    if (!source.empty() && v.source != source)
-      throw std::runtime_error(rec + ": velocities from " + v.source + ", the other recordings' from " + source);
-    source = v.source;
-    auto events = open_event_reader(paths.events());
-    if (geometry.valid() && !(events->info().geometry == geometry))
-      throw std::runtime_error(rec + ": sensor " + events->info().geometry.to_string() + ", the other recordings' " + geometry.to_string());
-    geometry = events->info().geometry;
-    Progress progress("train: " + rec, a.quiet || a.json);
-    TrainingRunSummary summary;
-    std::vector<TrainingSample> s = collect_training_samples(*events, v.samples, run, summary,
-                                                             [&](std::uint64_t n, double f) { progress.update(n, f); });
-    progress.finish();
-    if (!s.empty() && !samples.empty() && s.front().velocity.size() != samples.front().velocity.size())
-      throw std::runtime_error(rec + ": " + std::to_string(s.front().velocity.size()) + " velocity values per sample, the others " +
-                               std::to_string(samples.front().velocity.size()));
-    samples.insert(samples.end(), s.begin(), s.end());
-    per_recording.push_back({{"recording", rec},
-                             {"events", summary.events},
-                             {"corner_events", summary.corner_events},
-                             {"velocity_samples", summary.velocity_samples},
-                             {"training_samples", summary.training_samples}});
-  }
-  const Stopwatch fit;
-  std::unique_ptr<FlowPredictor> model;
-  if (kind == "svr") model = std::make_unique<EgoMotionModel>(EgoMotionModel::train(samples, a.training));
-  else if (kind == "svr-position") model = std::make_unique<EgoMotionModel>(EgoMotionModel::train_with_position(samples, geometry, a.training));
-  else model = std::make_unique<FlowFieldModel>(FlowFieldModel::train(samples, geometry, a.field));
-  const double fit_s = fit.seconds();
-  model->save(a.out);
-  nlohmann::json j = model->report();
-  j["velocity_source"] = source;
-  j["recordings"] = per_recording;
+  o.kind = paper && !given(a.app, "--model") ? "svr" : a.model;
+  o.velocity = parse_velocity_source(a.velocity);
+  o.estimator = a.estimator;
+  o.svr = a.training;
+  o.field = a.field;
+  std::unique_ptr<Progress> progress;
+  std::size_t shown = a.recordings.size();
+  const TrainedModel trained = train_model(a.recordings, o, [&](std::size_t r, std::uint64_t n, double f) {
+    if (r != shown) {
+      if (progress) progress->finish();
+      progress = std::make_unique<Progress>("train: " + a.recordings[r], a.quiet || a.json);
+      shown = r;
+    }
+    progress->update(n, f);
+  });
+  if (progress) progress->finish();
+  trained.model->save(a.out);
+  nlohmann::json j = trained.report;
   j["out"] = a.out;
-  j["training_seconds"] = fit_s;
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {
-    std::fprintf(stderr, "imd train: %zu samples (%s) → %s (%s model) in %.1f s\n", samples.size(), source.c_str(), a.out.c_str(),
-                 kind.c_str(), fit_s);
+    std::fprintf(stderr, "imd train: %zu samples (%s) → %s (%s model) in %.1f s\n", trained.samples, trained.velocity_source.c_str(),
+                 a.out.c_str(), o.kind.c_str(), j["training_seconds"].get<double>());
     if (j.contains("targets"))
       for (const auto& t : j["targets"])
-      std::fprintf(stderr, "  %-7s C %-6g gamma %-6g nu %-5g cross-validation RMSE %.3g\n", t["name"].get<std::string>().c_str(),
-                   t["c"].get<double>(), t["gamma"].get<double>(), t["nu"].get<double>(), t["cv_rmse"].get<double>());
+        std::fprintf(stderr, "  %-7s C %-6g gamma %-6g nu %-5g cross-validation RMSE %.3g\n", t["name"].get<std::string>().c_str(),
+                     t["c"].get<double>(), t["gamma"].get<double>(), t["nu"].get<double>(), t["cv_rmse"].get<double>());
   }
 }
 

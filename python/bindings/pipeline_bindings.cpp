@@ -1,0 +1,129 @@
+// The whole method as one streaming object, as a robot runs it: velocities pushed as they
+// arrive, event packets processed into labelled flow events.
+
+#include <mutex>
+
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "corner_backend.hpp"
+#include "keywords.hpp"
+#include "model.hpp"
+#include "pipeline/independent_motion_pipeline.hpp"
+
+namespace imd::python {
+
+namespace {
+
+class PyPipeline {
+ public:
+  PyPipeline(std::shared_ptr<Model> model, std::uint32_t width, std::uint32_t height, const std::string& backend,
+             std::optional<unsigned> threads, std::optional<bool> overlap, const std::string& preset, const py::kwargs& kwargs)
+      : geometry_{width, height} {
+    if (!geometry_.valid()) throw std::invalid_argument("sensor " + geometry_.to_string() + ": each side must be 1 to 65536");
+    const bool paper = is_paper_preset(preset);
+    Keywords k(kwargs);
+    const HarrisParameters harris = harris_from(k, paper);
+    const TrackerParameters tracker = tracker_from(k, paper);
+    const ClassifierOptions classifier = classifier_from(k, paper);
+    k.finish("Pipeline");
+    backend_ = vk::open_corner_backend(vk::parse_corner_backend(backend), geometry_, harris, 65536, threads.value_or(all_cores()));
+    pipeline_ = std::make_unique<IndependentMotionPipeline>(std::move(backend_.detector), geometry_, tracker,
+                                                            std::make_unique<SharedPredictor>(std::shared_ptr<const Model>(std::move(model))), classifier);
+    // As `imd run --overlap auto`: on where the corner stage leaves cores free.
+    pipeline_->set_overlap(overlap.value_or(backend_.name == "vulkan" || backend_.threads < all_cores()));
+  }
+
+  void push_velocity(std::int64_t t, const std::vector<double>& v) {
+    check_width(v.size(), "push_velocity");
+    const std::lock_guard lock(mutex_);
+    pipeline_->push_velocity({t, v});
+  }
+
+  void push_velocities(const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& t,
+                       const py::array_t<double, py::array::c_style | py::array::forcecast>& v) {
+    if (t.ndim() != 1 || v.ndim() != 2 || v.shape(0) != t.shape(0))
+      throw std::invalid_argument("push_velocities: t of shape (N,) and v of shape (N, dims) expected");
+    check_width(static_cast<std::size_t>(v.shape(1)), "push_velocities");
+    const auto tv = t.unchecked<1>();
+    const auto vv = v.unchecked<2>();
+    const std::lock_guard lock(mutex_);
+    for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+      VelocitySample s{tv(i), std::vector<double>(static_cast<std::size_t>(v.shape(1)))};
+      for (py::ssize_t j = 0; j < v.shape(1); ++j) s.v[static_cast<std::size_t>(j)] = vv(i, j);
+      pipeline_->push_velocity(std::move(s));
+    }
+  }
+
+  py::array process(const py::array& events) {
+    const EventSpan span = event_span(events);
+    std::vector<LabelledEvent> labelled;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
+      last_t_ = check_events(span, geometry_, last_t_, "Pipeline.process");
+      pipeline_->process(span, labelled);
+    }
+    return owning_array(std::move(labelled), labelled_dtype());
+  }
+
+  void finish() {
+    const std::lock_guard lock(mutex_);
+    pipeline_->finish();
+  }
+
+  py::dict statistics() const {
+    const PipelineStatistics& s = pipeline_->statistics();
+    py::dict d;
+    d["events"] = s.events;
+    d["corner_events"] = s.corner_events;
+    d["flow_events"] = s.flow_events;
+    d["independent_events"] = s.independent_events;
+    d["velocity_samples"] = s.velocity_samples;
+    d["corner_seconds"] = s.corner_seconds;
+    d["tracking_seconds"] = s.tracking_seconds;
+    d["classification_seconds"] = s.classification_seconds;
+    return d;
+  }
+
+  py::dict backend() const {
+    py::dict d;
+    d["name"] = backend_.name;
+    d["device"] = backend_.device;
+    d["threads"] = backend_.threads;
+    d["reason"] = backend_.reason;
+    d["fallback_reason"] = backend_.fallback_reason;
+    return d;
+  }
+
+ private:
+  void check_width(std::size_t width, const char* what) const {
+    if (static_cast<int>(width) != pipeline_->input_dimensions())
+      throw std::invalid_argument(std::string(what) + ": " + std::to_string(width) + " velocity values, the model takes " +
+                                  std::to_string(pipeline_->input_dimensions()));
+  }
+  SensorGeometry geometry_;
+  vk::CornerBackend backend_;  // its detector moved into the pipeline
+  std::unique_ptr<IndependentMotionPipeline> pipeline_;
+  std::mutex mutex_;
+  std::int64_t last_t_ = INT64_MIN;
+};
+
+}  // namespace
+
+void bind_pipeline(py::module_& m) {
+  py::class_<PyPipeline>(m, "_Pipeline")
+      .def(py::init<std::shared_ptr<Model>, std::uint32_t, std::uint32_t, const std::string&, std::optional<unsigned>, std::optional<bool>,
+                    const std::string&, const py::kwargs&>(),
+           py::arg("model"), py::arg("width"), py::arg("height"), py::arg("backend") = "auto", py::arg("threads") = py::none(),
+           py::arg("overlap") = py::none(), py::arg("preset") = "imd")
+      .def("push_velocity", &PyPipeline::push_velocity, py::arg("t"), py::arg("v"))
+      .def("push_velocities", &PyPipeline::push_velocities, py::arg("t"), py::arg("v"))
+      .def("process", &PyPipeline::process, py::arg("events"))
+      .def("finish", &PyPipeline::finish)
+      .def_property_readonly("statistics", &PyPipeline::statistics)
+      .def_property_readonly("backend", &PyPipeline::backend);
+}
+
+}  // namespace imd::python
