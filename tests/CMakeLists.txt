@@ -54,3 +54,12 @@ add_dependencies(imd_tests imd)
 target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan GTest::gtest_main ${HDF5_C_LIBRARIES}
   PkgConfig::LZ4 PkgConfig::ZSTD nlohmann_json::nlohmann_json)
 gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The Python package's tests (pytest), one ctest entry per file so that they run in parallel;
+# checked against the imd command line, which they find through IMD_BIN.
+foreach(python_test io stages refusals)
+  add_test(NAME python.${python_test}
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${python_test}.py)
+  set_tests_properties(python.${python_test} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${IMD_PYTHON_DIR};IMD_BIN=$<TARGET_FILE:imd>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()

@@ -11,6 +11,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
+#include "keywords.hpp"
 #include "events/stream_slicer.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
@@ -21,13 +22,31 @@ namespace imd::python {
 
 namespace {
 
-ReadOptions read_options(const std::optional<std::string>& format, const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry) {
+// format, geometry and the command line's reader options: text_time ("auto", "us", "s"),
+// yarp_layout ("2017", "24bit"), yarp_channel, yarp_tick_ns, yarp_timestamp_bits.
+ReadOptions read_options(const std::optional<std::string>& format, const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry,
+                         const py::kwargs& kwargs) {
   ReadOptions o;
   if (format) o.format = parse_format_name(*format);
   if (geometry) {
     o.geometry = SensorGeometry{geometry->first, geometry->second};
     if (!o.geometry->valid()) throw std::invalid_argument("geometry " + o.geometry->to_string() + ": each side must be 1 to 65536");
   }
+  Keywords k(kwargs);
+  std::string text_time = "auto", layout = "2017";
+  unsigned bits = 0;
+  k.take("text_time", text_time);
+  k.take("yarp_layout", layout);
+  k.take("yarp_channel", o.yarp.channel);
+  k.take("yarp_tick_ns", o.yarp.tick_ns);
+  k.take("yarp_timestamp_bits", bits);
+  k.finish("read");
+  if (text_time != "auto" && text_time != "us" && text_time != "s")
+    throw std::invalid_argument("text_time \"" + text_time + "\": expected auto, us or s");
+  o.text_time = text_time == "us" ? TextTimeUnit::microseconds : text_time == "s" ? TextTimeUnit::seconds : TextTimeUnit::automatic;
+  if (layout != "2017" && layout != "24bit") throw std::invalid_argument("yarp_layout \"" + layout + "\": expected 2017 or 24bit");
+  o.yarp.layout = layout == "24bit" ? YarpLayout::bits24 : YarpLayout::codec2017;
+  o.yarp.timestamp_bits = bits != 0 ? bits : (o.yarp.layout == YarpLayout::bits24 ? 30 : 24);
   return o;
 }
 
@@ -127,16 +146,18 @@ py::array read_array(const std::string& path) {
 
 void bind_io(py::module_& m) {
   m.def("_read", [](const std::string& path, const std::optional<std::string>& format,
-                    const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry) {
-          EventReader reader = with_files([&] { return EventReader(path, read_options(format, geometry)); });
+                    const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry, const py::kwargs& options) {
+          const ReadOptions o = read_options(format, geometry, options);
+          EventReader reader = with_files([&] { return EventReader(path, o); });
           py::array events = reader.read_all();
           return py::make_tuple(events, info_dict(reader.info()));
         }, py::arg("path"), py::arg("format") = py::none(), py::arg("geometry") = py::none());
 
   py::class_<EventReader>(m, "_EventReader")
       .def(py::init([](const std::string& path, const std::optional<std::string>& format,
-                       const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry) {
-             return with_files([&] { return std::make_unique<EventReader>(path, read_options(format, geometry)); });
+                       const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry, const py::kwargs& options) {
+             const ReadOptions o = read_options(format, geometry, options);
+             return with_files([&] { return std::make_unique<EventReader>(path, o); });
            }), py::arg("path"), py::arg("format") = py::none(), py::arg("geometry") = py::none())
       .def_property_readonly("info", [](const EventReader& r) { return info_dict(r.info()); })
       .def_property_readonly("fraction_done", &EventReader::fraction_done)

@@ -22,18 +22,14 @@ for files (naming the file and byte or line), ValueError for bad arrays or param
 import numpy as np
 
 from . import _imd
-from ._events import EVENT_DTYPE, FLOW_DTYPE, LABELLED_DTYPE, as_events, empty_events
+from ._events import EVENT_DTYPE, FLOW_DTYPE, LABELLED_DTYPE, as_events, concatenate, empty_events
 from ._reader import Reader, duration_us, open, read, write
 
 __version__ = _imd.__version__
-read_array = _imd.read_array
-read_joints = _imd.read_joints
-read_imu = _imd.read_imu
-recording_velocities = _imd.recording_velocities
 
 __all__ = [
     "EVENT_DTYPE", "FLOW_DTYPE", "LABELLED_DTYPE", "CornerDetector", "Model", "Pipeline", "Reader", "Tracker",
-    "as_events", "duration_us", "empty_events", "evaluate", "open", "read", "read_array", "read_imu",
+    "as_events", "concatenate", "duration_us", "empty_events", "evaluate", "open", "read", "read_array", "read_imu",
     "read_joints", "recording_velocities", "simulate", "simulation_presets", "write",
 ]
 
@@ -196,6 +192,34 @@ class Pipeline:
     def backend(self):
         """dict: the corner stage's name, device, threads, reason, fallback_reason."""
         return self._stage.backend
+
+
+def read_array(path):
+    """An imd per-event array as numpy: labels.imdarr (uint8), velocity.imdarr (vx, vy px/s),
+    corner scores (int64), flow events (.imdflow, FLOW_DTYPE) or labelled flow events
+    (labelled.imdlab, what `imd run` writes, LABELLED_DTYPE)."""
+    return _imd.read_array(str(path))
+
+
+def read_joints(path):
+    """A joint encoder log (joints.txt) as (t int64 µs, q float64 (N, joints) degrees)."""
+    return _imd.read_joints(str(path))
+
+
+def read_imu(path):
+    """An IMU log (imu.txt) as (t int64 µs, gyroscope float32 (N, 3) °/s, accelerometer float32 (N, 3) g)."""
+    return _imd.read_imu(str(path))
+
+
+def recording_velocities(recording, source="auto", window=20, noise_bound=0.02, velocity_fit=2):
+    """The robot's velocity over a recording folder, as `imd train` and `imd run` see it.
+
+    Returns (t int64 µs, v float64 (N, dims), source): joints.txt differentiated by the
+    adaptive-window estimator (°/s; window, noise_bound, velocity_fit are its options), or
+    imu.txt / gyro.txt's gyroscope. source: "auto" (encoders where the folder has them),
+    "encoders" or "gyro".
+    """
+    return _imd.recording_velocities(str(recording), source, int(window), float(noise_bound), int(velocity_fit))
 
 
 def simulation_presets():

@@ -49,3 +49,25 @@ def as_events(events, what="events"):
 def empty_events(n=0):
     """An array of n zeroed events of EVENT_DTYPE."""
     return np.zeros(n, EVENT_DTYPE)
+
+
+def concatenate(arrays):
+    """Arrays of one of imd's dtypes joined into one of the same dtype, padding bytes zero.
+
+    np.concatenate packs the fields of structured arrays (and with dtype= leaves the padding
+    undefined), so its result is no longer imd's layout; this keeps it, byte for byte.
+    """
+    arrays = list(arrays)
+    if not arrays:
+        return np.zeros(0, EVENT_DTYPE)
+    dtype = arrays[0].dtype
+    if any(a.dtype != dtype for a in arrays):
+        raise ValueError("concatenate: the arrays' dtypes differ")
+    out = np.zeros(sum(len(a) for a in arrays), dtype)
+    raw = out.view(np.uint8).reshape(len(out), dtype.itemsize) if len(out) else None
+    start = 0
+    for a in arrays:
+        if len(a):
+            raw[start:start + len(a)] = np.ascontiguousarray(a).view(np.uint8).reshape(len(a), dtype.itemsize)
+        start += len(a)
+    return out

@@ -27,25 +27,27 @@ def _geometry(geometry):
     return None if geometry is None else (int(geometry[0]), int(geometry[1]))
 
 
-def read(path, format=None, geometry=None):
+def read(path, format=None, geometry=None, **options):
     """Every event of a file, and what the file says of itself.
 
     path: any format imd reads (native .imdev, text, EVT 2.0/3.0 .raw, .dat, AEDAT 4, DSEC HDF5,
     YARP logs), detected by its magic bytes, else its extension. format: a name to skip the
     detection ("native", "text", "evt2", "evt3", "dat", "aedat4", "hdf5", "yarp"). geometry:
-    (width, height) for files that lack or misstate it.
+    (width, height) for files that lack or misstate it. options: the command line's reader
+    options, text_time ("auto", "us", "s"), yarp_layout ("2017", "24bit"), yarp_channel,
+    yarp_tick_ns, yarp_timestamp_bits.
 
     Returns (events, info): an array of EVENT_DTYPE, and a dict with path, format, width, height.
     Raises OSError naming the file and the byte or line for a missing, truncated or corrupt file.
     """
-    return _imd._read(str(path), format, _geometry(geometry))
+    return _imd._read(str(path), format, _geometry(geometry), **options)
 
 
 class Reader:
     """A recording opened for streaming; made by imd.open(). Iterating gives chunks of 65,536 events."""
 
-    def __init__(self, path, format=None, geometry=None):
-        self._reader = _imd._EventReader(str(path), format, _geometry(geometry))
+    def __init__(self, path, format=None, geometry=None, **options):
+        self._reader = _imd._EventReader(str(path), format, _geometry(geometry), **options)
 
     @property
     def info(self):
@@ -102,12 +104,12 @@ class Reader:
         self.close()
 
 
-def open(path, format=None, geometry=None):  # noqa: A001 (the name the API promises)
+def open(path, format=None, geometry=None, **options):  # noqa: A001 (the name the API promises)
     """A recording opened for streaming: `for chunk in imd.open(path).chunks(duration="10ms")`.
 
     Arguments as imd.read(); memory stays bounded whatever the file's size.
     """
-    return Reader(path, format, geometry)
+    return Reader(path, format, geometry, **options)
 
 
 def write(path, events, format=None, geometry=None):

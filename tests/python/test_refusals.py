@@ -1,0 +1,105 @@
+"""Inputs the package refuses, with messages that say what is wrong; and arrays that cross
+into C++ without a copy when their layout is imd's."""
+
+import numpy as np
+import pytest
+
+import imd
+
+
+def events_of(n=10, width=64, height=48):
+    e = np.zeros(n, imd.EVENT_DTYPE)
+    e["t"] = np.arange(n) * 10
+    e["x"] = np.arange(n) % width
+    e["y"] = np.arange(n) % height
+    e["p"] = np.arange(n) % 2
+    return e
+
+
+def test_an_array_of_imds_layout_is_not_copied():
+    events = events_of(1000)
+    assert imd._imd._event_address(imd.as_events(events)) == events.ctypes.data
+    assert imd.as_events(events) is events
+
+
+def test_other_integer_types_and_orders_are_converted():
+    events = events_of(100)
+    other = np.zeros(100, [("p", "?"), ("y", "<i4"), ("x", "<i8"), ("t", "<u8")])
+    for f in ("t", "x", "y"):
+        other[f] = events[f]
+    other["p"] = events["p"].astype(bool)
+    converted = imd.as_events(other)
+    assert converted.dtype == imd.EVENT_DTYPE and converted.tobytes() == events.tobytes()
+    assert imd._imd._event_address(converted) != other.ctypes.data
+    s1, _ = imd.CornerDetector(64, 48).process(events)
+    s2, _ = imd.CornerDetector(64, 48).process(other)
+    assert np.array_equal(s1, s2)
+
+
+@pytest.mark.parametrize("array,message", [
+    (np.zeros(4, [("t", "<f8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1")]), "field 't' is float64, expected an integer type"),
+    (np.zeros(4, [("ts", "<i8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1")]), "no field 't'"),
+    (np.zeros((4, 4), np.int64), "structured array with fields t, x, y, p"),
+    (np.array([(0, -1, 0, 0)], [("t", "<i8"), ("x", "<i4"), ("y", "<u2"), ("p", "u1")]), r"field 'x' has -1 at index 0"),
+    (np.array([(0, 1, 1, 2)], [("t", "<i8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1")]), r"field 'p' has 2 at index 0"),
+])
+def test_wrong_arrays_raise_valueerror_naming_the_field(array, message):
+    with pytest.raises(ValueError, match=message):
+        imd.CornerDetector(64, 48).process(array)
+
+
+def test_unsorted_t_is_refused_within_and_across_calls():
+    detector = imd.CornerDetector(64, 48)
+    events = events_of(10)
+    events["t"][5] = 1
+    with pytest.raises(ValueError, match=r"t goes back in time at index 5 \(1 µs after 40 µs\)"):
+        detector.process(events)
+    detector = imd.CornerDetector(64, 48)
+    detector.process(events_of(10)[5:])
+    with pytest.raises(ValueError, match="t goes back in time at index 0"):
+        detector.process(events_of(10)[:5])
+
+
+def test_coordinates_outside_the_sensor_are_refused(cli_model):
+    events = events_of(10)
+    events["x"][3] = 64
+    with pytest.raises(ValueError, match=r"event 3 at \(64, 3\) lies outside the 64x48 sensor"):
+        imd.CornerDetector(64, 48).process(events)
+    with pytest.raises(ValueError, match="outside the 64x48 sensor"):
+        imd.Pipeline(imd.Model.load(cli_model), 64, 48).process(events)
+
+
+def test_a_velocity_of_the_wrong_width_is_refused(cli_model):
+    model = imd.Model.load(cli_model)
+    pipeline = imd.Pipeline(model, 304, 240)
+    with pytest.raises(ValueError, match="push_velocity: 3 velocity values, the model takes 6"):
+        pipeline.push_velocity(0, [1, 2, 3])
+    with pytest.raises(ValueError, match="push_velocities: 2 velocity values, the model takes 6"):
+        pipeline.push_velocities([0, 1], np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"velocities: shape \(N, 6\) expected"):
+        model.predict(np.zeros((3, 4)))
+
+
+def test_impossible_parameters_and_unknown_keywords():
+    with pytest.raises(ValueError, match="Sobel size must be 3 or 5"):
+        imd.CornerDetector(64, 48, sobel=4)
+    with pytest.raises(ValueError, match='preset "papr"'):
+        imd.CornerDetector(64, 48, preset="papr")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'corner_treshold'"):
+        imd.CornerDetector(64, 48, corner_treshold=3)
+    with pytest.raises(ValueError, match="sensor 0x48"):
+        imd.Tracker(0, 48)
+    with pytest.raises(OSError, match="/nonexistent/model: not a model folder"):
+        imd.Model.load("/nonexistent/model")
+
+
+def test_help_reads_well():
+    text = imd.Pipeline.__doc__
+    assert "push_velocity" in text and "LABELLED_DTYPE" in text
+    assert "process" in imd.CornerDetector.__doc__
+
+
+def test_concatenate_keeps_the_layout_byte_for_byte():
+    a, b = events_of(5), events_of(7)
+    joined = imd.concatenate([a, b])
+    assert joined.dtype == imd.EVENT_DTYPE and joined.tobytes() == a.tobytes() + b.tobytes()

@@ -1,0 +1,136 @@
+"""The stages from Python against the command line on the same files: the corner detector's
+exact scores (one chunk and many), the tracker's flow, the model trained in Python against the
+one `imd train` writes, the pipeline's labels byte for byte against `imd run`, and the
+evaluation's figures against `imd eval`."""
+
+import json
+
+import numpy as np
+import pytest
+
+import imd
+from conftest import read_imd_array
+
+
+@pytest.fixture(scope="module")
+def events_and_scores(imd_cli, test_recording, tmp_path_factory):
+    out = tmp_path_factory.mktemp("corners")
+    imd_cli("corners", test_recording / "events.imdev", "--out", out / "corners.imdev", "--scores", out / "scores.imdarr",
+            "--quiet")
+    events, info = imd.read(test_recording / "events.imdev")
+    return events, info, read_imd_array(out / "scores.imdarr", "<i8")
+
+
+def test_corner_scores_equal_imd_corners_in_one_chunk(events_and_scores):
+    events, info, expected = events_and_scores
+    scores, corner = imd.CornerDetector(info["width"], info["height"]).process(events)
+    assert np.array_equal(scores, expected)
+    assert corner.dtype == np.bool_ and corner.any()
+
+
+@pytest.mark.parametrize("backend", ["cpu", "vulkan"])
+def test_corner_scores_equal_imd_corners_in_many_chunks(events_and_scores, backend):
+    events, info, expected = events_and_scores
+    detector = imd.CornerDetector(info["width"], info["height"], backend=backend, threads=2)
+    cuts = [0, 1, 7, 4096, 70_000, 200_001, len(events)]
+    scores = np.concatenate([detector.process(events[a:b])[0] for a, b in zip(cuts, cuts[1:])])
+    assert np.array_equal(scores, expected)
+
+
+def test_corner_parameters_are_the_command_lines(imd_cli, test_recording, tmp_path):
+    imd_cli("corners", test_recording / "events.imdev", "--preset", "paper", "--corner-threshold", 4, "--out",
+            tmp_path / "c.imdev", "--scores", tmp_path / "s.imdarr", "--quiet")
+    events, info = imd.read(test_recording / "events.imdev")
+    scores, corner = imd.CornerDetector(info["width"], info["height"], preset="paper", corner_threshold=4).process(events)
+    assert np.array_equal(scores, read_imd_array(tmp_path / "s.imdarr", "<i8"))
+    corners, _ = imd.read(tmp_path / "c.imdev")
+    assert np.array_equal(corners["t"], events["t"][corner]) and np.array_equal(corners["x"], events["x"][corner])
+
+
+def test_tracker_flow_equals_imd_track(imd_cli, test_recording, tmp_path):
+    imd_cli("track", test_recording, "--out", tmp_path / "flow.imdflow", "--quiet")
+    expected = read_imd_array(tmp_path / "flow.imdflow", imd.FLOW_DTYPE)
+    events, info = imd.read(test_recording / "events.imdev")
+    _, corner = imd.CornerDetector(info["width"], info["height"]).process(events)
+    tracker = imd.Tracker(info["width"], info["height"])
+    half = len(events) // 2
+    flow = imd.concatenate([tracker.process(events[:half], corner[:half]), tracker.process(events[half:], corner[half:])])
+    assert flow.tobytes() == expected.tobytes()
+
+
+def model_files(folder):
+    files = {p.name: p.read_bytes() for p in folder.iterdir()}
+    files["model.json"] = json.loads(files["model.json"])
+    return files
+
+
+@pytest.mark.parametrize("kind,options,cli_options", [
+    (None, {}, []),
+    ("svr", {"cv": 2, "c_grid": [1, 10], "gamma_grid": [0.3], "nu_grid": [0.5], "max_samples": 300},
+     ["--model", "svr", "--cv", 2, "--c-grid", "1,10", "--gamma-grid", "0.3", "--nu-grid", "0.5", "--max-samples", 300]),
+])
+def test_model_trained_in_python_equals_imd_train(kind, options, cli_options, imd_cli, train_recording, workdir, tmp_path):
+    imd_cli("train", train_recording, "--out", tmp_path / "cli", "--quiet", *cli_options)
+    model = imd.Model.train([train_recording], kind=kind, **options)
+    model.save(tmp_path / "python")
+    assert model_files(tmp_path / "python") == model_files(tmp_path / "cli")
+    assert model.report["velocity_source"] == "encoders"
+    loaded = imd.Model.load(tmp_path / "cli")
+    v = np.random.default_rng(3).normal(0, 20, (50, loaded.input_dimensions))
+    for a, b in zip(loaded.predict(v), model.predict(v)):
+        assert np.array_equal(a, b)
+
+
+def test_prediction_is_symmetric_positive_definite(cli_model):
+    model = imd.Model.load(cli_model)
+    means, covariances = model.predict(np.zeros((4, model.input_dimensions)), x=[0, 100, 200, 303], y=[0, 50, 100, 239])
+    assert means.shape == (4, 2) and covariances.shape == (4, 2, 2)
+    assert np.allclose(covariances, covariances.transpose(0, 2, 1))
+    assert np.all(np.linalg.eigvalsh(covariances) > 0)
+
+
+def run_pipeline(model_folder, recording, chunks, **options):
+    events, info = imd.read(recording / "events.imdev")
+    pipeline = imd.Pipeline(imd.Model.load(model_folder), info["width"], info["height"], **options)
+    t, v, _ = imd.recording_velocities(recording)
+    pipeline.push_velocities(t, v)
+    cuts = np.linspace(0, len(events), chunks + 1).astype(int)
+    labelled = imd.concatenate([pipeline.process(events[a:b]) for a, b in zip(cuts, cuts[1:])])
+    pipeline.finish()
+    return labelled, pipeline
+
+
+@pytest.mark.parametrize("chunks", [1, 13])
+def test_pipeline_labels_equal_imd_run_byte_for_byte(chunks, imd_cli, cli_model, test_recording, tmp_path):
+    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--quiet")
+    expected = (tmp_path / "labelled.imdlab").read_bytes()[24:]
+    labelled, pipeline = run_pipeline(cli_model, test_recording, chunks)
+    assert labelled.dtype == imd.LABELLED_DTYPE
+    assert labelled.tobytes() == expected
+    run = json.loads((tmp_path / "run.json").read_text())
+    assert pipeline.statistics["independent_events"] == run["independent_events"] > 0
+
+
+def test_pipeline_with_the_papers_preset_equals_imd_run(imd_cli, cli_model, test_recording, tmp_path):
+    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--preset", "paper", "--threshold", 3, "--quiet")
+    labelled, _ = run_pipeline(cli_model, test_recording, 3, preset="paper", threshold=3, overlap=True)
+    assert labelled.tobytes() == (tmp_path / "labelled.imdlab").read_bytes()[24:]
+
+
+def test_evaluation_equals_imd_eval(imd_cli, cli_model, test_recording, tmp_path):
+    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--quiet")
+    expected = json.loads(imd_cli("eval", tmp_path / "labelled.imdlab", "--truth", test_recording, "--out", tmp_path / "eval",
+                                  "--json"))
+    labelled = imd.read_array(tmp_path / "labelled.imdlab")
+    for figures in (imd.evaluate(labelled, test_recording), imd.evaluate(str(tmp_path / "labelled.imdlab"), test_recording)):
+        for key in ("flow_events", "positives", "average_precision", "precision_at_recall", "interpolated_precision",
+                    "windows", "ground_truth"):
+            assert figures[key] == expected[key], key
+
+
+def test_simulate_writes_what_imd_simulate_writes(imd_cli, tmp_path):
+    summary = imd.simulate("test-head-5", seed=4, duration=0.3, out=tmp_path / "py")
+    imd_cli("simulate", "--preset", "test-head-5", "--seed", 4, "--duration", 0.3, "--out", tmp_path / "cli", "--quiet")
+    for name in ("events.imdev", "labels.imdarr", "velocity.imdarr", "joints.txt", "roi.txt"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert summary["events"] == len(imd.read(tmp_path / "py" / "events.imdev")[0])
