@@ -16,3 +16,6 @@ target_link_libraries(bench_latency PRIVATE imd_sim imd_pipeline imd_vulkan CLI1
 
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE imd_sim imd_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(bench_pipeline_memory bench_pipeline_memory.cpp)
+target_link_libraries(bench_pipeline_memory PRIVATE imd_pipeline imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)

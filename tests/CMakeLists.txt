@@ -57,7 +57,7 @@ gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The Python package's tests (pytest), one ctest entry per file so that they run in parallel;
 # checked against the imd command line, which they find through IMD_BIN.
-foreach(python_test io stages refusals)
+foreach(python_test io stages refusals examples)
   add_test(NAME python.${python_test}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${python_test}.py)
   set_tests_properties(python.${python_test} PROPERTIES TIMEOUT 600

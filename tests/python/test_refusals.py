@@ -103,3 +103,27 @@ def test_concatenate_keeps_the_layout_byte_for_byte():
     a, b = events_of(5), events_of(7)
     joined = imd.concatenate([a, b])
     assert joined.dtype == imd.EVENT_DTYPE and joined.tobytes() == a.tobytes() + b.tobytes()
+
+
+def test_the_gil_is_released_while_cpp_works(test_recording):
+    # Held, the main thread could not run a single bytecode until process() returned.
+    import threading
+
+    events, info = imd.read(test_recording / "events.imdev")
+    events = imd.concatenate([events] * 3)
+    events["t"] = np.arange(len(events))
+    detector = imd.CornerDetector(info["width"], info["height"], backend="cpu", threads=1)
+    started = threading.Event()
+
+    def work():
+        started.set()
+        detector.process(events)
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    started.wait()
+    spins = 0
+    while worker.is_alive():
+        spins += 1
+    worker.join()
+    assert spins > 1000
