@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   EventBuffer events, block(1 << 16);
   while (const std::size_t n = reader->read(block)) events.insert(events.end(), block.begin(), block.begin() + static_cast<long>(n));
   const std::vector<VelocitySample> velocities = recording_velocities(paths, VelocitySourceKind::automatic, {}).samples;
-  nlohmann::json seconds = nlohmann::json::array();
+  nlohmann::json seconds = nlohmann::json::array(), stages = nlohmann::json::array();
   std::uint64_t labelled_events = 0;
   for (int r = 0; r < rounds; ++r) {
     vk::CornerBackend backend = vk::open_corner_backend(vk::CornerBackendKind::cpu, g, HarrisParameters{}, 65536, threads);
@@ -55,7 +55,10 @@ int main(int argc, char** argv) {
     }
     pipeline.finish();
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    const PipelineStatistics& s = pipeline.statistics();
+    stages.push_back({{"corner_seconds", s.corner_seconds}, {"tracking_seconds", s.tracking_seconds},
+                      {"classification_seconds", s.classification_seconds}});
   }
-  std::printf("%s\n", nlohmann::json{{"events", events.size()}, {"labelled", labelled_events}, {"seconds", seconds}}.dump().c_str());
+  std::printf("%s\n", nlohmann::json{{"events", events.size()}, {"labelled", labelled_events}, {"seconds", seconds}, {"stages", stages}}.dump().c_str());
   return 0;
 }

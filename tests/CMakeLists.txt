@@ -56,10 +56,18 @@ target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking 
 gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The Python package's tests (pytest), one ctest entry per file so that they run in parallel;
-# checked against the imd command line, which they find through IMD_BIN.
+# checked against the imd command line, which they find through IMD_BIN. In the sanitizer build
+# the module is instrumented, so python3 (which is not) starts with the sanitizers' runtimes
+# preloaded; their leak check stays off there, since the interpreter keeps its own allocations
+# until exit by design.
+set(IMD_PYTHON_TEST_ENV "PYTHONPATH=${IMD_PYTHON_DIR}" "IMD_BIN=$<TARGET_FILE:imd>" "PYTHONDONTWRITEBYTECODE=1")
+if(IMD_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE IMD_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE IMD_LIBUBSAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND IMD_PYTHON_TEST_ENV "LD_PRELOAD=${IMD_LIBASAN} ${IMD_LIBUBSAN}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 foreach(python_test io stages refusals examples)
   add_test(NAME python.${python_test}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${python_test}.py)
-  set_tests_properties(python.${python_test} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${IMD_PYTHON_DIR};IMD_BIN=$<TARGET_FILE:imd>;PYTHONDONTWRITEBYTECODE=1")
+  set_tests_properties(python.${python_test} PROPERTIES TIMEOUT 600 ENVIRONMENT "${IMD_PYTHON_TEST_ENV}")
 endforeach()

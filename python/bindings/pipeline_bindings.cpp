@@ -63,7 +63,10 @@ class PyPipeline {
       py::gil_scoped_release release;
       const std::lock_guard lock(mutex_);
       last_t_ = check_events(span, geometry_, last_t_, "Pipeline.process");
+      // Room for about as many labels as the last packet gave, so the vector seldom regrows.
+      labelled.reserve(last_labelled_ + last_labelled_ / 2);
       pipeline_->process(span, labelled);
+      last_labelled_ = labelled.size();
     }
     return owning_array(std::move(labelled), labelled_dtype());
   }
@@ -108,6 +111,7 @@ class PyPipeline {
   std::unique_ptr<IndependentMotionPipeline> pipeline_;
   std::mutex mutex_;
   std::int64_t last_t_ = INT64_MIN;
+  std::size_t last_labelled_ = 0;
 };
 
 }  // namespace
