@@ -4,6 +4,7 @@
 
 add_library(imd_python_bindings OBJECT
   bindings/arrays.cpp
+  bindings/conversions.cpp
   bindings/io_bindings.cpp
   bindings/keywords.cpp
   bindings/model_bindings.cpp

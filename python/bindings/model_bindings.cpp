@@ -5,17 +5,12 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "errors.hpp"
 #include "keywords.hpp"
 #include "model.hpp"
 
 namespace imd::python {
-
-namespace {
-
-py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
-
-}  // namespace
 
 void bind_model(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "_Model")

@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "corner_backend.hpp"
 #include "keywords.hpp"
 #include "model.hpp"
@@ -20,8 +21,7 @@ class PyPipeline {
  public:
   PyPipeline(std::shared_ptr<Model> model, std::uint32_t width, std::uint32_t height, const std::string& backend,
              std::optional<unsigned> threads, std::optional<bool> overlap, const std::string& preset, const py::kwargs& kwargs)
-      : geometry_{width, height} {
-    if (!geometry_.valid()) throw std::invalid_argument("sensor " + geometry_.to_string() + ": each side must be 1 to 65536");
+      : geometry_(sensor(width, height)) {
     const bool paper = is_paper_preset(preset);
     Keywords k(kwargs);
     const HarrisParameters harris = harris_from(k, paper);
@@ -90,15 +90,7 @@ class PyPipeline {
     return d;
   }
 
-  py::dict backend() const {
-    py::dict d;
-    d["name"] = backend_.name;
-    d["device"] = backend_.device;
-    d["threads"] = backend_.threads;
-    d["reason"] = backend_.reason;
-    d["fallback_reason"] = backend_.fallback_reason;
-    return d;
-  }
+  py::dict backend() const { return backend_dict(backend_); }
 
  private:
   void check_width(std::size_t width, const char* what) const {

@@ -4,6 +4,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "corner_backend.hpp"
 #include "keywords.hpp"
 #include "tracking/corner_tracker.hpp"
@@ -11,22 +12,6 @@
 namespace imd::python {
 
 namespace {
-
-SensorGeometry sensor(std::uint32_t width, std::uint32_t height) {
-  const SensorGeometry g{width, height};
-  if (!g.valid()) throw std::invalid_argument("sensor " + g.to_string() + ": each side must be 1 to 65536");
-  return g;
-}
-
-py::dict backend_dict(const vk::CornerBackend& b) {
-  py::dict d;
-  d["name"] = b.name;
-  d["device"] = b.device;
-  d["threads"] = b.threads;
-  d["reason"] = b.reason;
-  d["fallback_reason"] = b.fallback_reason;
-  return d;
-}
 
 class PyCornerDetector {
  public:

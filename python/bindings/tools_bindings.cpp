@@ -5,6 +5,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "errors.hpp"
 #include "eval/label_evaluation.hpp"
 #include "events/labelled_event.hpp"
@@ -14,8 +15,6 @@
 namespace imd::python {
 
 namespace {
-
-py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 py::dict simulate(const std::string& preset, std::uint64_t seed, std::optional<double> duration, const std::string& out,
                   const std::optional<std::pair<int, int>>& geometry, const std::optional<py::dict>& config) {

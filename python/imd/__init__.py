@@ -181,6 +181,7 @@ class Pipeline:
         return self._stage.process(as_events(events))
 
     def finish(self):
+        """At the end of a recording: hands out the velocity samples after its last event."""
         self._stage.finish()
 
     @property
