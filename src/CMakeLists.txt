@@ -20,6 +20,7 @@ add_library(imd_io STATIC
   io/proprioception_logs.cpp
   io/read_ahead_stream.cpp
   io/recording.cpp
+  io/temporary_files.cpp
   io/text_format.cpp
   io/yarp_log_format.cpp)
 add_dependencies(imd_io imd_flatbuffers)
@@ -73,7 +74,7 @@ add_library(imd_egomotion STATIC
   egomotion/velocity_history.cpp
   egomotion/velocity_source.cpp)
 target_include_directories(imd_egomotion PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE svm Threads::Threads)
+target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE imd_io svm Threads::Threads)
 
 add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
 target_link_libraries(imd_classify PUBLIC imd_egomotion)
@@ -108,6 +109,7 @@ add_executable(imd
   cli/eval_command.cpp
   cli/harris_options.cpp
   cli/info_command.cpp
+  cli/interruption.cpp
   cli/progress.cpp
   cli/read_options.cpp
   cli/render_command.cpp

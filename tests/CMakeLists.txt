@@ -44,6 +44,7 @@ add_executable(imd_tests
   cli/corner_quality_cli_test.cpp
   cli/corners_cli_test.cpp
   cli/imd_cli_test.cpp
+  cli/interruption_cli_test.cpp
   cli/track_cli_test.cpp
   cli/train_run_cli_test.cpp)
 set_target_properties(imd_tests PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)

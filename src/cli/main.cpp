@@ -6,8 +6,10 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/interruption.hpp"
 
 int main(int argc, char** argv) {
+  imd::cli::handle_interruptions();
   CLI::App app{"imd: finds independently moving objects in the events of a camera on a moving robot\n"
                "(Vasco et al., ICAR 2017). Run `imd SUBCOMMAND --help` for each one's options."};
   app.require_subcommand(1);
@@ -25,7 +27,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a "parse error" that exits 0; every other one is a usage error: status 2.
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "imd: error: %s\n", e.what());
     return 1;

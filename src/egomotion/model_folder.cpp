@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/temporary_files.hpp"
+
 namespace imd {
 
 namespace fs = std::filesystem;
@@ -15,12 +17,15 @@ void write_model_folder(const std::string& folder, const std::function<void(cons
   if (final_path.has_parent_path()) fs::create_directories(final_path.parent_path());
   std::string temporary = folder + ".partial-XXXXXX";
   if (!mkdtemp(temporary.data())) throw std::runtime_error(folder + ": cannot make a temporary folder beside it");
+  TemporaryPath registered(temporary);
   try {
     write(temporary);
     fs::permissions(temporary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
                                    fs::perms::others_exec);
-    if (fs::exists(final_path)) fs::remove_all(final_path);
-    fs::rename(temporary, final_path);
+    registered.commit([&] {
+      if (fs::exists(final_path)) fs::remove_all(final_path);
+      fs::rename(temporary, final_path);
+    });
   } catch (...) {
     fs::remove_all(temporary);
     throw;

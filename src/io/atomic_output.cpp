@@ -14,7 +14,7 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   std::string pattern = path_ + ".partial-XXXXXX";
   const int fd = mkstemp(pattern.data());
   if (fd < 0) throw FormatError::in_file(path_, std::string("cannot create: ") + std::strerror(errno));
-  temp_path_ = pattern;
+  temp_ = std::make_unique<TemporaryPath>(pattern);
   // mkstemp creates the file 0600; give it the permissions an ordinary open would (0666 & ~umask).
   const mode_t mask = ::umask(0);
   ::umask(mask);
@@ -22,7 +22,7 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   file_ = fdopen(fd, "wb");
   if (!file_) {
     ::close(fd);
-    std::remove(temp_path_.c_str());
+    std::remove(temp_->path().c_str());
     throw FormatError::in_file(path_, std::string("cannot open for writing: ") + std::strerror(errno));
   }
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
@@ -30,7 +30,7 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
 
 AtomicOutput::~AtomicOutput() {
   if (file_) std::fclose(file_);
-  if (!committed_) std::remove(temp_path_.c_str());
+  if (!committed_) std::remove(temp_->path().c_str());
 }
 
 void AtomicOutput::fail(const std::string& what) {
@@ -58,7 +58,9 @@ void AtomicOutput::commit() {
   const int rc = std::fclose(file_);
   file_ = nullptr;
   if (rc != 0) fail("close failed");
-  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) fail("cannot rename into place");
+  temp_->commit([&] {
+    if (std::rename(temp_->path().c_str(), path_.c_str()) != 0) fail("cannot rename into place");
+  });
   committed_ = true;
 }
 

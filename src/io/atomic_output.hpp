@@ -4,8 +4,11 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <span>
 #include <string>
+
+#include "io/temporary_files.hpp"
 
 namespace imd {
 
@@ -26,7 +29,7 @@ class AtomicOutput {
  private:
   [[noreturn]] void fail(const std::string& what);
   std::string path_;
-  std::string temp_path_;
+  std::unique_ptr<TemporaryPath> temp_;  // registered, so that an interruption removes it
   std::FILE* file_ = nullptr;
   bool committed_ = false;
 };
