@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
@@ -97,7 +98,7 @@ void add_corner_quality_command(CLI::App& app) {
   sub->add_option("REC", args->recording, "a recording folder made by imd simulate")->required()->check(CLI::ExistingDirectory);
   add_harris_options(*sub, args->harris);
   add_threads_option(*sub, args->threads);
-  sub->add_option("--near", args->radius_px, "how near a true corner counts, px")->check(CLI::PositiveNumber);
+  sub->add_option("--near", args->radius_px, "how near a true corner counts, px")->check(positive_number());
   sub->add_option("--frame-ms", args->frame_ms, "time step of the true corners")->check(CLI::Range(0.1, 10.0));
   sub->add_option("--min-visible-ms", args->min_visible_ms, "shortest visible life of a counted track")->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", args->json, "print the result as JSON");

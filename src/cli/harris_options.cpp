@@ -1,4 +1,5 @@
 #include "cli/harris_options.hpp"
+#include "cli/positive_number.hpp"
 
 #include "cli/given_option.hpp"
 
@@ -24,7 +25,7 @@ void add_harris_options(CLI::App& sub, HarrisArgs& a) {
   sub.add_option("--radius", a.parameters.radius, "l: window (2l+1)^2")->check(CLI::Range(1, 15));
   sub.add_option("--window-events", a.parameters.window_events, "q: newest pixels of the window forming the patch");
   sub.add_option("--sobel", a.parameters.sobel_size, "Sobel size n: 3 or 5");
-  sub.add_option("--sigma", a.parameters.sigma, "Gaussian weights' sigma")->check(CLI::PositiveNumber);
+  sub.add_option("--sigma", a.parameters.sigma, "Gaussian weights' sigma")->check(positive_number());
   sub.add_option("--k", a.parameters.k, "Harris k")->check(CLI::Range(0.0, 1.0));
   sub.add_option("--corner-threshold", a.parameters.threshold, "Harris score above which an event is a corner (normalised units)");
   sub.add_flag("--split-polarity", a.parameters.split_polarity, "one surface per polarity");

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +14,10 @@ int main(int argc, char** argv) {
   CLI::App app{"imd: finds independently moving objects in the events of a camera on a moving robot\n"
                "(Vasco et al., ICAR 2017). Run `imd SUBCOMMAND --help` for each one's options."};
   app.require_subcommand(1);
+  // One line, like every other error: what was wrong and where to look.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("imd: usage error: ") + e.what() + " (--help lists the options)\n";
+  });
   imd::cli::add_info_command(app);
   imd::cli::add_convert_command(app);
   imd::cli::add_devices_command(app);
@@ -24,6 +29,19 @@ int main(int argc, char** argv) {
   imd::cli::add_train_command(app);
   imd::cli::add_run_command(app);
   imd::cli::add_eval_command(app);
+  // CLI11 would only say that a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) {
+      std::fprintf(stderr, "imd: usage error: unknown subcommand \"%s\" (subcommands: %s)\n", argv[1], names.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

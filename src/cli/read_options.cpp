@@ -1,4 +1,5 @@
 #include "cli/read_options.hpp"
+#include "cli/positive_number.hpp"
 
 #include <cmath>
 #include <regex>
@@ -15,7 +16,7 @@ void add_read_options(CLI::App& app, ReadArgs& a) {
       ->check(CLI::IsMember({"2017", "24bit"}));
   app.add_option("--yarp-channel", a.yarp_channel, "YARP camera channel: 0 left, 1 right")->check(CLI::Range(0, 1));
   app.add_option("--yarp-tick-ns", a.yarp_tick_ns, "YARP timestamp tick in ns (80 ATIS, 128 DVS)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   app.add_option("--yarp-timestamp-bits", a.yarp_timestamp_bits, "YARP timestamp width before it wraps (default 24 for 2017, 30 for 24bit)")
       ->check(CLI::Range(8, 31));
 }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
@@ -148,9 +149,9 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--out", args->out, "folder for frame_NNNNN.png and frames.json")->required();
   sub->add_option("--labelled", args->labelled, "labelled flow events of this recording (from imd run) drawn over the events")
       ->check(CLI::ExistingFile);
-  sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time")->check(CLI::PositiveNumber);
+  sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time")->check(positive_number());
   sub->add_option("--window", args->window, "time per frame (10ms, 350ms, 2000us)");
-  sub->add_option("--every", args->every, "write every Nth frame only")->check(CLI::PositiveNumber);
+  sub->add_option("--every", args->every, "write every Nth frame only")->check(positive_number());
   sub->add_option("--max-frames", args->max_frames, "stop after this many frames (0: all)");
   sub->add_option("--scale", args->scale, "pixels per sensor pixel")->check(CLI::Range(1, 8));
   sub->add_flag("--quiet", args->quiet, "no progress display");

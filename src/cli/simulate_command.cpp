@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "io/event_files.hpp"
@@ -83,7 +84,7 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--config", args->config, "JSON file of parameters (see meta.json of any recording for every key)");
   sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes");
   sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");
-  sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(CLI::PositiveNumber);
+  sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(positive_number());
   sub->add_option("--out", args->out, "recording folder to write")->required();
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");

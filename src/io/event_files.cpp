@@ -85,6 +85,10 @@ EventFormat detect_format(const std::string& path) {
 }
 
 std::unique_ptr<EventStream> open_event_reader(const std::string& path, const ReadOptions& o) {
+  // Every format has something in a file without events (a header, a comment naming the
+  // sensor), so an empty file is a mistake: a copy that failed, a recording never written.
+  if (std::error_code ec; std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw FormatError::in_file(path, "empty file (0 bytes): not an event file in any format");
   const EventFormat f = o.format ? *o.format : detect_format(path);
   switch (f) {
     case EventFormat::native: {

@@ -1,5 +1,6 @@
 #include "io/proprioception_logs.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "io/atomic_output.hpp"
@@ -20,9 +21,13 @@ std::size_t parse_row(LineReader& lines, std::string_view line, std::int64_t& t,
     throw FormatError::at_line(lines.path(), lines.line_number(), "expected `t_us value...` with 1 to 63 values");
   if (!parse_int(f[0], t))
     throw FormatError::at_line(lines.path(), lines.line_number(), "time \"" + std::string(f[0]) + "\" is not integer microseconds");
-  for (std::size_t i = 1; i < n; ++i)
+  for (std::size_t i = 1; i < n; ++i) {
     if (!parse_double(f[i], values[i - 1]))
       throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " \"" + std::string(f[i]) + "\" is not a number");
+    // A NaN or an infinity would pass through the velocity estimate into every prediction.
+    if (!std::isfinite(values[i - 1]))
+      throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " \"" + std::string(f[i]) + "\" is not a finite number");
+  }
   return n - 1;
 }
 

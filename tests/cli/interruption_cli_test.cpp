@@ -108,49 +108,59 @@ class Interruption : public ::testing::Test {
     }
     return all;
   }
+
+  static void simulate_leaves_the_earlier_recording() {
+    const std::string out = file("sim");
+    ASSERT_EQ(run_command(test::imd_binary() + " simulate --quiet --preset train --duration 0.2 --out " + out).exit_code, 0);
+    expect_clean_interruption({"simulate", "--quiet", "--preset", "train", "--duration", "30", "--out", out}, out, SIGTERM, out);
+  }
+
+  static void convert_and_corners_by_ctrl_c() {
+    const std::string out = file("convert");
+    fs::create_directories(out);
+    expect_clean_interruption({"convert", "--quiet", rec() + "/events.imdev", out + "/events.txt"}, out, SIGINT);
+    expect_clean_interruption({"corners", "--quiet", "--backend", "cpu", rec() + "/events.imdev", "--out", out + "/corners.imdev",
+                               "--scores", out + "/scores.imdarr"},
+                              out, SIGINT);
+    EXPECT_TRUE(fs::is_empty(out));
+  }
+
+  static void track_and_run_leave_the_earlier_run() {
+    const std::string out = file("track");
+    fs::create_directories(out);
+    expect_clean_interruption({"track", "--quiet", rec(), "--out", out + "/flow.imdflow"}, out, SIGTERM);
+    expect_clean_interruption({"run", "--quiet", rec(), "--model", model(), "--out", file("run")}, file("run"), SIGTERM, file("run"));
+  }
+
+  static void train_leaves_the_earlier_model() {
+    // Training makes its temporary folder only at the end, so it is signalled partway instead.
+    expect_clean_interruption({"train", "--quiet", rec(), "--out", model()}, file("."), SIGTERM, model(), std::chrono::milliseconds(300));
+  }
+
+  static void eval_and_render_stop_their_figures() {
+    const std::string eval = file("eval"), frames = file("frames");
+    expect_clean_interruption({"eval", file("run") + "/labelled.imdlab", "--truth", rec(), "--out", eval}, eval, SIGTERM);
+    expect_clean_interruption({"render", rec(), "--labelled", file("run") + "/labelled.imdlab", "--out", frames, "--window", "5ms"},
+                              frames, SIGINT);
+  }
+
   static test::TempDir* dir_;
 };
 
 test::TempDir* Interruption::dir_ = nullptr;
 
-TEST_F(Interruption, SimulateLeavesTheEarlierRecording) {
-  const std::string out = file("sim");
-  ASSERT_EQ(run_command(test::imd_binary() + " simulate --quiet --preset train --duration 0.2 --out " + out).exit_code, 0);
-  expect_clean_interruption({"simulate", "--quiet", "--preset", "train", "--duration", "30", "--out", out}, out, SIGTERM, out);
-}
-
-TEST_F(Interruption, ConvertAndCornersByCtrlC) {
-  const std::string out = file("convert");
-  fs::create_directories(out);
-  expect_clean_interruption({"convert", "--quiet", rec() + "/events.imdev", out + "/events.txt"}, out, SIGINT);
-  expect_clean_interruption({"corners", "--quiet", "--backend", "cpu", rec() + "/events.imdev", "--out", out + "/corners.imdev",
-                             "--scores", out + "/scores.imdarr"},
-                            out, SIGINT);
-  EXPECT_TRUE(fs::is_empty(out));
-}
-
-TEST_F(Interruption, TrackAndRunLeaveTheEarlierRun) {
-  const std::string out = file("track");
-  fs::create_directories(out);
-  expect_clean_interruption({"track", "--quiet", rec(), "--out", out + "/flow.imdflow"}, out, SIGTERM);
-  expect_clean_interruption({"run", "--quiet", rec(), "--model", model(), "--out", file("run")}, file("run"), SIGTERM, file("run"));
-}
-
-TEST_F(Interruption, TrainLeavesTheEarlierModel) {
-  // Training makes its temporary folder only at the end, so it is signalled partway instead.
-  expect_clean_interruption({"train", "--quiet", rec(), "--out", model()}, file("."), SIGTERM, model(), std::chrono::milliseconds(300));
-}
-
-TEST_F(Interruption, EvalAndRenderStopTheirFigures) {
-  const std::string eval = file("eval"), frames = file("frames");
-  expect_clean_interruption({"eval", file("run") + "/labelled.imdlab", "--truth", rec(), "--out", eval}, eval, SIGTERM);
-  expect_clean_interruption({"render", rec(), "--labelled", file("run") + "/labelled.imdlab", "--out", frames, "--window", "5ms"},
-                            frames, SIGINT);
+// One test (one process) for every command, so that the recording, model and run are made once.
+TEST_F(Interruption, EveryCommandRemovesItsTemporaries) {
+  simulate_leaves_the_earlier_recording();
+  convert_and_corners_by_ctrl_c();
+  track_and_run_leave_the_earlier_run();
+  train_leaves_the_earlier_model();
+  eval_and_render_stop_their_figures();
 }
 
 TEST(FullDisk, AWriteBeyondTheLimitFailsClearlyAndLeavesNothing) {
   test::TempDir dir;
-  const std::string in = dir.file("in.imdev"), out = dir.file("out.txt");
+  const std::string out = dir.file("out.txt");
   ASSERT_EQ(run_command(test::imd_binary() + " simulate --quiet --preset train --duration 0.3 --out " + dir.file("rec")).exit_code, 0);
   // ulimit -f counts 1024-byte blocks: 2 MB, well short of the text file.
   const auto r = run_command("ulimit -f 2048; " + test::imd_binary() + " convert --quiet " + dir.file("rec") + "/events.imdev " + out);
