@@ -28,6 +28,7 @@ add_executable(imd_tests
   io/text_format_test.cpp
   io/yarp_log_test.cpp
   pipeline/independent_motion_pipeline_test.cpp
+  pipeline/time_base_test.cpp
   pipeline/recording_velocities_test.cpp
   pipeline/source_events_test.cpp
   pipeline/velocity_schedule_test.cpp

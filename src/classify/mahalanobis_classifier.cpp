@@ -31,6 +31,7 @@ MahalanobisClassifier::MahalanobisClassifier(const FlowPredictor& model, const C
 }
 
 void MahalanobisClassifier::push_velocity(const VelocitySample& v) {
+  if (history_.empty()) grid_origin_ = v.t;
   history_.push(v);
   if (options_.time_aligned) cached_step_ = INT64_MIN;  // the span averages around now changed
   else latest_ = model_.field(v.v);
@@ -38,14 +39,15 @@ void MahalanobisClassifier::push_velocity(const VelocitySample& v) {
 
 const FlowField& MahalanobisClassifier::field_for(const FlowEvent& f) {
   if (!options_.time_aligned) return latest_;
-  const std::int64_t end = floor_div(f.event.t, step_us_);
-  const std::int64_t begin = floor_div(f.event.t - std::llround(static_cast<double>(f.span_s) * 1e6), step_us_);
+  const std::int64_t t = f.event.t - grid_origin_;
+  const std::int64_t end = floor_div(t, step_us_);
+  const std::int64_t begin = floor_div(t - std::llround(static_cast<double>(f.span_s) * 1e6), step_us_);
   if (end != cached_step_) {
     cache_.clear();
     cached_step_ = end;
   }
   auto it = cache_.find(end - begin);
-  if (it == cache_.end()) it = cache_.emplace(end - begin, model_.field(history_.average(begin * step_us_, end * step_us_))).first;
+  if (it == cache_.end()) it = cache_.emplace(end - begin, model_.field(history_.average(grid_origin_ + begin * step_us_, grid_origin_ + end * step_us_))).first;
   return it->second;
 }
 

@@ -54,6 +54,9 @@ class MahalanobisClassifier {
   const FlowPredictor& model_;
   ClassifierOptions options_;
   std::int64_t step_us_;
+  // The grid starts at the first velocity sample, so that the labels do not depend on where
+  // the clock's zero is.
+  std::int64_t grid_origin_ = 0;
   VelocityHistory history_;
   FlowField latest_;  // the latest sample's field (the paper's rule, without time alignment)
   // Time-aligned fields of the current step, by the span's length in steps.

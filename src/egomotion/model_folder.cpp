@@ -15,9 +15,12 @@ namespace fs = std::filesystem;
 void write_model_folder(const std::string& folder, const std::function<void(const std::string&)>& write) {
   const fs::path final_path(folder);
   if (final_path.has_parent_path()) fs::create_directories(final_path.parent_path());
-  std::string temporary = folder + ".partial-XXXXXX";
-  if (!mkdtemp(temporary.data())) throw std::runtime_error(folder + ": cannot make a temporary folder beside it");
-  TemporaryPath registered(temporary);
+  TemporaryPath registered([&] {
+    std::string pattern = folder + ".partial-XXXXXX";
+    if (!mkdtemp(pattern.data())) throw std::runtime_error(folder + ": cannot make a temporary folder beside it");
+    return pattern;
+  });
+  const std::string& temporary = registered.path();
   try {
     write(temporary);
     fs::permissions(temporary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |

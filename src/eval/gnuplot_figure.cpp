@@ -35,14 +35,15 @@ int run_gnuplot(const std::string& script_path, const std::string& log) {
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   std::string program = "gnuplot", script = script_path;
   char* argv[] = {program.data(), script.data(), nullptr};
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, "gnuplot", &files, &attributes, argv, environ);
+  const ChildProcess child([&] {
+    pid_t pid = 0;
+    return posix_spawnp(&pid, "gnuplot", &files, &attributes, argv, environ) == 0 ? pid : -1;
+  });
   posix_spawn_file_actions_destroy(&files);
   posix_spawnattr_destroy(&attributes);
-  if (spawned != 0) return 127 << 8;
-  const ChildProcess child(pid);
+  if (child.pid() <= 0) return 127 << 8;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (waitpid(child.pid(), &status, 0) < 0 && errno == EINTR) {
   }
   return status;
 }
@@ -51,13 +52,18 @@ int run_gnuplot(const std::string& script_path, const std::string& log) {
 
 void render_gnuplot_png(const std::string& script, const std::string& png_path) {
   const std::string partial = png_path + ".partial.png", script_path = png_path + ".partial.gp", log = png_path + ".partial.log";
-  const TemporaryPath registered_script(script_path), registered_log(log);
-  TemporaryPath registered_png(partial);
-  {
+  // Each made (the figure only named: gnuplot makes it) as it is registered.
+  const TemporaryPath registered_script([&] {
     std::ofstream s(script_path);
     s << "out = '" << partial << "'\n" << script;
     if (!s) throw std::runtime_error(script_path + ": cannot write the plot script");
-  }
+    return script_path;
+  });
+  const TemporaryPath registered_log([&] {
+    if (!std::ofstream(log)) throw std::runtime_error(log + ": cannot write gnuplot's log");
+    return log;
+  });
+  TemporaryPath registered_png([&] { return partial; });
   const int status = run_gnuplot(script_path, log);
   std::string message;
   if (std::ifstream l(log); l) message.assign(std::istreambuf_iterator<char>(l), {});

@@ -11,10 +11,13 @@
 namespace imd {
 
 AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
-  std::string pattern = path_ + ".partial-XXXXXX";
-  const int fd = mkstemp(pattern.data());
-  if (fd < 0) throw FormatError::in_file(path_, std::string("cannot create: ") + std::strerror(errno));
-  temp_ = std::make_unique<TemporaryPath>(pattern);
+  int fd = -1;
+  temp_ = std::make_unique<TemporaryPath>([&] {
+    std::string pattern = path_ + ".partial-XXXXXX";
+    fd = mkstemp(pattern.data());
+    if (fd < 0) throw FormatError::in_file(path_, std::string("cannot create: ") + std::strerror(errno));
+    return pattern;
+  });
   // mkstemp creates the file 0600; give it the permissions an ordinary open would (0666 & ~umask).
   const mode_t mask = ::umask(0);
   ::umask(mask);

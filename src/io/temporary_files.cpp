@@ -33,9 +33,10 @@ void forget(Registry& r, const std::string& path) {
 
 }  // namespace
 
-TemporaryPath::TemporaryPath(std::string path) : path_(std::move(path)) {
+TemporaryPath::TemporaryPath(const std::function<std::string()>& make) {
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
+  path_ = make();
   r.paths.push_back(path_);
 }
 
@@ -54,13 +55,15 @@ void TemporaryPath::commit(const std::function<void()>& into_place) {
   registered_ = false;
 }
 
-ChildProcess::ChildProcess(int pid) : pid_(pid) {
+ChildProcess::ChildProcess(const std::function<int()>& spawn) {
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
-  r.children.push_back(pid_);
+  pid_ = spawn();
+  if (pid_ > 0) r.children.push_back(pid_);
 }
 
 ChildProcess::~ChildProcess() {
+  if (pid_ <= 0) return;
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
   r.children.erase(std::remove(r.children.begin(), r.children.end(), pid_), r.children.end());
@@ -68,7 +71,7 @@ ChildProcess::~ChildProcess() {
 
 int remove_all_temporaries() {
   Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
+  r.mutex.lock();  // never unlocked: the process exits next
   for (const int pid : r.children) {
     ::kill(pid, SIGTERM);
     ::waitpid(pid, nullptr, 0);

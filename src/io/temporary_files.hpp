@@ -12,7 +12,10 @@ namespace imd {
 // A temporary file or folder, registered for its lifetime.
 class TemporaryPath {
  public:
-  explicit TemporaryPath(std::string path);
+  // make() creates the temporary (or, for one a child process will write, only names it) and
+  // returns its path; it runs with the registry locked, so that no interruption falls between
+  // the temporary's making and its registration.
+  explicit TemporaryPath(const std::function<std::string()>& make);
   ~TemporaryPath();
   TemporaryPath(const TemporaryPath&) = delete;
   TemporaryPath& operator=(const TemporaryPath&) = delete;
@@ -30,7 +33,9 @@ class TemporaryPath {
 // it runs, so that an interruption stops it before removing what it writes.
 class ChildProcess {
  public:
-  explicit ChildProcess(int pid);
+  // spawn() starts it and returns its pid, with the registry locked as for TemporaryPath.
+  explicit ChildProcess(const std::function<int()>& spawn);
+  int pid() const { return pid_; }
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -40,8 +45,9 @@ class ChildProcess {
 };
 
 // Stops every registered child, then removes every registered temporary (files and whole
-// folders); returns how many temporaries there were. For the interruption handler: it takes
-// the registry's lock, so it waits out a commit.
+// folders); returns how many temporaries there were. For the interruption handler, just before
+// the process exits: it waits out a commit under way, and leaves the registry locked, so that
+// no thread makes or commits a temporary after it.
 int remove_all_temporaries();
 
 }  // namespace imd

@@ -58,7 +58,7 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
         if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
         double px = c.x, py = c.y;
         if (parameters_.predict_position && c.velocity) {
-          const auto [lx, ly] = c.line_at(static_cast<double>(t));
+          const auto [lx, ly] = c.line_at(t);
           px = lx, py = ly;
           if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) continue;  // beyond the cells searched
         }
@@ -75,7 +75,7 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
 bool CornerTracker::off_line(const Slot& slot, const Event& e) const {
   const Cluster& c = slot.state;
   if (parameters_.outlier_px <= 0 || !c.velocity) return false;
-  const auto [lx, ly] = c.line_at(static_cast<double>(e.t));
+  const auto [lx, ly] = c.line_at(e.t);
   const double dx = e.x - lx, dy = e.y - ly;
   return dx * dx + dy * dy > parameters_.outlier_px * parameters_.outlier_px;
 }
@@ -232,7 +232,7 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
   if (parameters_.predict_position && c.velocity) {
     // Where the line puts it now: positions jitter, the line does not, and a prediction from here
     // moves only by the velocity since this event.
-    const auto [lx, ly] = c.line_at(static_cast<double>(e.t));
+    const auto [lx, ly] = c.line_at(e.t);
     px = lx, py = ly;
   }
   // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.

@@ -40,8 +40,8 @@ class CornerTracker {
     LineFit::Centroid anchor;               // where its line passes (with a velocity)
     LineFit::VelocityCovariance covariance; // of the velocity (with a velocity; zero if unknown)
     // Where its line puts it at time t (with a velocity).
-    std::array<double, 2> line_at(double t_us) const {
-      const double dt = (t_us - anchor.t_us) * 1e-6;
+    std::array<double, 2> line_at(std::int64_t t_us) const {
+      const double dt = anchor.seconds_to(t_us);
       return {anchor.x + velocity->vx * dt, anchor.y + velocity->vy * dt};
     }
   };

@@ -68,7 +68,7 @@ std::optional<LineFit::VelocityCovariance> LineFit::velocity_covariance() const 
 LineFit::Centroid LineFit::centroid() const {
   if (n_ == 0) return {};
   const double n = n_;
-  return {x0_ + sx_ / n, y0_ + sy_ / n, static_cast<double>(t0_) + st_ / n / scale_ * 1e6};
+  return {x0_ + sx_ / n, y0_ + sy_ / n, t0_, st_ / n / scale_ * 1e6};
 }
 
 }  // namespace imd

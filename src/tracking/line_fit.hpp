@@ -28,9 +28,15 @@ class LineFit {
     double var_vx = 0, cov_vxvy = 0, var_vy = 0;
   };
   std::optional<VelocityCovariance> velocity_covariance() const;
-  // The events' centroid: where the fitted line passes at the mean time (µs, absolute).
+  // The events' centroid: where the fitted line passes at the mean time, origin_us +
+  // offset_us. The time stays split so that a clock far from zero (2^62 µs) loses nothing: a
+  // double there resolves only 1024 µs.
   struct Centroid {
-    double x = 0, y = 0, t_us = 0;
+    double x = 0, y = 0;
+    std::int64_t origin_us = 0;
+    double offset_us = 0;
+    // Seconds from the mean time to t.
+    double seconds_to(std::int64_t t_us) const { return (static_cast<double>(t_us - origin_us) - offset_us) * 1e-6; }
   };
   Centroid centroid() const;
 

@@ -88,7 +88,7 @@ TEST(LineFit, VelocityCovarianceIsTheLeastSquaresSlopeCovariance) {
   const auto centroid = fit.centroid();
   EXPECT_NEAR(centroid.x, mx, 1e-9);
   EXPECT_NEAR(centroid.y, my, 1e-9);
-  EXPECT_NEAR(centroid.t_us, mt * 1e6, 1e-3);
+  EXPECT_NEAR(static_cast<double>(centroid.origin_us) + centroid.offset_us, mt * 1e6, 1e-3);
 }
 
 TEST(LineFit, VelocityCovarianceOfExactPointsIsThePixelQuantisationFloor) {
