@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 # 40 % less compile time than -O2 -g, most of that build's cost.
 ASAN_OPT_FLAGS ?= -O1 -g1 -DNDEBUG
 
-.PHONY: all deps build demo test test-release test-sanitize bench install-python clean
+.PHONY: all deps build demo test test-release test-sanitize bench install-python fuzz clean
 
 all: build
 
@@ -41,8 +41,18 @@ demo: build
 install-python: build
 	cmake --install $(BUILD) --component python
 
+# The parsers under libFuzzer (clang, ASan, UBSan), FUZZ_SECONDS each; prints a table per target.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz:
+	@bash scripts/install-deps.sh fuzz
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+		-DIMD_FUZZ=ON -DIMD_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets imd
+	bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 bench: build
 	$(BUILD)/bin/bench_readers
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages imd builds, tests and runs with, when any is missing.
+# Installs the Debian packages imd builds, tests and runs with, when any is missing; with the
+# argument `fuzz`, also clang and libFuzzer for make fuzz.
 # Idempotent: a machine that has them all is left alone (no apt-get call at all).
 set -euo pipefail
 
@@ -13,6 +14,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
 )
+[ "${1:-}" = fuzz ] && packages+=(clang libfuzzer-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

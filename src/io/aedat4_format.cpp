@@ -75,6 +75,9 @@ Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry
     throw FormatError::at_byte(path, 14, "IOHeader size " + std::to_string(header_size) + " does not fit the file");
   std::vector<std::uint8_t> header(static_cast<std::size_t>(header_size));
   input_.read_exact(std::as_writable_bytes(std::span(header)), "the IOHeader");
+  // A flatbuffer's size is a multiple of its 4-byte offsets (else its root offset is misaligned).
+  if (header.size() % 4 != 0)
+    throw FormatError::at_byte(path, 14, "IOHeader size " + std::to_string(header.size()) + " is not a multiple of 4 (not a flatbuffer)");
   std::vector<std::uint64_t> aligned;
   const std::uint8_t* data = end_aligned(aligned, header.data(), header.size());
   auto verifier = make_verifier(data, header.size());
@@ -179,6 +182,7 @@ bool Aedat4Reader::decode_more(EventBuffer& out) {
 }
 
 void Aedat4Reader::decode_events(std::uint64_t offset, const std::vector<std::uint8_t>& buffer, EventBuffer& out) {
+  if (buffer.size() % 4 != 0) throw FormatError::at_byte(input_.path(), offset, "EVTS packet size is not a multiple of 4 (not a flatbuffer)");
   const std::uint8_t* data = end_aligned(aligned_, buffer.data(), buffer.size());
   auto verifier = make_verifier(data, buffer.size());
   if (!aedat4::VerifySizePrefixedEventPacketBuffer(verifier))
@@ -197,6 +201,7 @@ void Aedat4Reader::decode_events(std::uint64_t offset, const std::vector<std::ui
 }
 
 void Aedat4Reader::decode_imu(std::uint64_t offset, const std::vector<std::uint8_t>& buffer) {
+  if (buffer.size() % 4 != 0) throw FormatError::at_byte(input_.path(), offset, "IMUS packet size is not a multiple of 4 (not a flatbuffer)");
   const std::uint8_t* data = end_aligned(aligned_, buffer.data(), buffer.size());
   auto verifier = make_verifier(data, buffer.size());
   if (!aedat4::VerifySizePrefixedIMUPacketBuffer(verifier))

@@ -35,10 +35,19 @@ struct Interrupted {
   bool saw_temporary = false;
 };
 
-// Starts `imd ARGS` (output to /dev/null), waits until a temporary appears under `watch` (or
-// `after` has passed, for a command that makes none until its end), sends `signal`, and waits.
-Interrupted interrupt(const std::vector<std::string>& args, const fs::path& watch, int signal,
-                      std::chrono::milliseconds after = std::chrono::milliseconds(20000)) {
+// Whether process `pid` has `file` open.
+bool has_open(pid_t pid, const fs::path& file) {
+  std::error_code ec;
+  for (const auto& fd : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec))
+    if (fs::read_symlink(fd.path(), ec) == file) return true;
+  return false;
+}
+
+// Starts `imd ARGS` (output to /dev/null), waits until a temporary appears under `watch` (or,
+// for a command that makes none until its end, until it has `reading` open), sends `signal`,
+// and waits for it to end.
+Interrupted interrupt(const std::vector<std::string>& args, const fs::path& watch, int signal, const fs::path& reading = {}) {
+  const auto after = std::chrono::milliseconds(20000);
   std::vector<std::string> words = {test::imd_binary()};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -59,8 +68,8 @@ Interrupted interrupt(const std::vector<std::string>& args, const fs::path& watc
       result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       return result;
     }
-    if (fs::exists(watch) && !temporaries_in(watch).empty()) {
-      result.saw_temporary = true;
+    if (reading.empty() ? fs::exists(watch) && !temporaries_in(watch).empty() : has_open(pid, reading)) {
+      result.saw_temporary = reading.empty();
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -89,11 +98,10 @@ class Interruption : public ::testing::Test {
   // The command interrupted, and nothing of it left: `out` has no temporary, and what `out` held
   // from an earlier complete run (`earlier`, a file or folder) is byte for byte as it was.
   static void expect_clean_interruption(const std::vector<std::string>& args, const fs::path& out, int signal,
-                                        const std::string& earlier = "",
-                                        std::chrono::milliseconds after = std::chrono::milliseconds(20000)) {
+                                        const std::string& earlier = "", const fs::path& reading = {}) {
     std::string before;
     if (!earlier.empty()) before = snapshot(earlier);
-    const Interrupted r = interrupt(args, out, signal, after);
+    const Interrupted r = interrupt(args, out, signal, reading);
     EXPECT_EQ(r.exit_code, 128 + signal) << args[0] << (r.exit_code == 0 ? ": ended before the signal; make its input larger" : "");
     EXPECT_TRUE(temporaries_in(fs::is_directory(out) ? out : out.parent_path()).empty()) << args[0];
     if (!earlier.empty()) {
@@ -133,8 +141,9 @@ class Interruption : public ::testing::Test {
   }
 
   static void train_leaves_the_earlier_model() {
-    // Training makes its temporary folder only at the end, so it is signalled partway instead.
-    expect_clean_interruption({"train", "--quiet", rec(), "--out", model()}, file("."), SIGTERM, model(), std::chrono::milliseconds(300));
+    // Training makes its temporary folder only at the end, so it is signalled once it reads the events.
+    expect_clean_interruption({"train", "--quiet", rec(), "--out", model()}, file("."), SIGTERM, model(),
+                              fs::canonical(rec() + "/events.imdev"));
   }
 
   static void eval_and_render_stop_their_figures() {

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The fuzz targets' seed corpora: small files of every format, made by the imd command line (and
+# h5py for HDF5), plus the real recordings of IMD_DATA_DIR when it is set. One folder per target.
+#   scripts/fuzz-corpus.sh IMD_BINARY OUT
+set -euo pipefail
+imd=$1
+out=$2
+rm -rf "$out"
+mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,event_array,model_folder,simulation_config}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+"$imd" simulate --quiet --preset test-hand-130 --duration 0.05 --out "$work/rec"
+"$imd" simulate --quiet --preset train --duration 0.6 --out "$work/train"
+"$imd" convert --quiet --end 2ms "$work/rec/events.imdev" "$out/native/small.imdev"
+"$imd" convert --quiet --end 2ms "$work/rec/events.imdev" "$out/text/small.txt"
+"$imd" convert --quiet --end 2ms "$work/rec/events.imdev" "$out/evt2/small.raw"
+printf '0 1000.0 AE (100 2050 200 3075 4000000 1)\n1 1000.1 AE (16777215 5 3 7)\n' > "$out/yarp/data.log"
+/usr/bin/python3 - "$out/hdf5/small.h5" <<'PY'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "w") as f:
+    g = f.create_group("events")
+    g["x"] = np.array([1, 5, 600], np.uint16); g["y"] = np.array([2, 3, 400], np.uint16)
+    g["t"] = np.array([0, 10, 20], np.uint32); g["p"] = np.array([1, 0, 1], np.uint8)
+    f["t_offset"] = np.int64(1000)
+PY
+head -c 2000 "$work/rec/joints.txt" > "$out/motion_log/joints.txt"
+printf '# t_us gx gy gz\n0 1.5 2.5 3.5\n1000 1.0 2.0 3.0\n' > "$out/motion_log/imu.txt"
+head -c 4000 "$work/rec/labels.imdarr" > "$out/event_array/labels.imdarr"
+head -c 4000 "$work/rec/velocity.imdarr" > "$out/event_array/velocity.imdarr"
+cp "$work/rec/meta.json" "$out/simulation_config/meta.json"
+# Model folders as the target reads them: model.json NUL inputs.range NUL one libsvm model.
+"$imd" train --quiet "$work/train" --out "$work/field" --min-clusters 3
+cp "$work/field/model.json" "$out/model_folder/flow-field"
+"$imd" train --quiet "$work/train" --out "$work/svr" --model svr --cv 2 --c-grid 1 --gamma-grid 1 --nu-grid 0.5 --max-samples 40 --min-clusters 3
+{ cat "$work/svr/model.json"; printf '\0'; cat "$work/svr/inputs.range"; printf '\0'; head -c 3000 "$work/svr/mu_vx.svm"; } > "$out/model_folder/svr"
+"$imd" run --quiet "$work/rec" --model "$work/field" --out "$work/run"
+head -c 4000 "$work/run/labelled.imdlab" > "$out/event_array/labelled.imdlab"
+
+# The real recordings, cut to their first 64 KiB (the fuzzer mutates small inputs best).
+data=${IMD_DATA_DIR:-}
+if [ -n "$data" ] && [ -d "$data" ]; then
+  cut() { head -c 65536 "$data/$1" > "$out/$2/$(basename "$1")"; }
+  cut prophesee_raw/expelliarmus_evt2_sample.raw evt2
+  cut prophesee_raw/expelliarmus_evt3_sample.raw evt3
+  cut aedat4_dvxplorer_static/sample_ncars.dat dat
+  cut aedat4_davis346_handheld/davis.aedat4 aedat4
+  cut aedat4_dvxplorer_static/sample.aedat4 aedat4
+  cut uzh_event_camera_dataset/shapes_rotation/events.txt text
+  cut jstr_davis346_rotation_ball/gyro.txt motion_log
+  cut aedat4_davis346_handheld/davis_imu.txt motion_log
+fi
+echo "fuzz-corpus: $(find "$out" -type f | wc -l) seeds in $out"
