@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_scene.hpp"
 #include "corner_backend.hpp"
 #include "eval/quantile.hpp"
 #include "io/native_format.hpp"
@@ -44,14 +45,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   // A model from 5 s of the static scene (a small grid: the model's quality does not change the latency).
-  std::filesystem::create_directories(dir);
-  sim::SimulationConfig train = sim::preset_config("train"), test = sim::preset_config("test-hand-130");
-  train.duration_s = 5, test.duration_s = seconds;
-  sim::simulate(train, dir + "/train");
-  sim::simulate(test, dir + "/test");
-  const auto velocities_of = [](const std::string& rec) {
-    return recording_velocities(RecordingPaths{rec}, VelocitySourceKind::encoders, {}).samples;
-  };
+  bench::simulate_scene(dir, seconds);
+  const auto velocities_of = bench::encoder_velocities_of;
   NativeReader train_events(dir + "/train/events.imdev");
   TrainingRunSummary summary;
   TrainingOptions options;

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_harness.hpp"
+#include "bench_scene.hpp"
 #include "corners/cpu_detector.hpp"
 #include "egomotion/flow_field_model.hpp"
 #include "io/native_format.hpp"
@@ -34,23 +35,10 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "write the results as JSON here");
   CLI11_PARSE(app, argc, argv);
 
-  // The default model (flow-field) from 5 s of the static scene.
-  std::filesystem::create_directories(dir);
-  sim::SimulationConfig train = sim::preset_config("train"), test = sim::preset_config("test-hand-130");
-  train.duration_s = 5, test.duration_s = seconds;
-  sim::simulate(train, dir + "/train");
-  sim::simulate(test, dir + "/test");
-  const auto velocities_of = [](const std::string& rec) {
-    return recording_velocities(RecordingPaths{rec}, VelocitySourceKind::encoders, {}).samples;
-  };
-  {
-    NativeReader train_events(dir + "/train/events.imdev");
-    TrainingRunSummary summary;
-    const auto samples = collect_training_samples(train_events, velocities_of(dir + "/train"), {}, summary);
-    FlowFieldModel::train(samples, train_events.info().geometry, {}).save(dir + "/model");
-  }
+  simulate_scene(dir, seconds);
+  train_default_model(dir);
   const std::string events_path = dir + "/test/events.imdev";
-  const std::vector<VelocitySample> velocities = velocities_of(dir + "/test");
+  const std::vector<VelocitySample> velocities = encoder_velocities_of(dir + "/test");
   const SensorGeometry g = NativeReader(events_path).info().geometry;
 
   struct Configuration {

@@ -27,6 +27,7 @@
 #include "io/proprioception_logs.hpp"
 #include "io/recording.hpp"
 #include "parallel/worker_pool.hpp"
+#include "bench_scene.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
 #include "pipeline/recording_velocities.hpp"
 #include "pipeline/training_samples.hpp"
@@ -97,27 +98,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto target = static_cast<std::uint64_t>(total);
 
-  std::filesystem::create_directories(dir);
-  sim::SimulationConfig train = sim::preset_config("train"), test = sim::preset_config("test-hand-130");
-  train.duration_s = 5;
-  test.duration_s = 3;
-  sim::simulate(train, dir + "/train");
-  sim::simulate(test, dir + "/test");
-  const auto velocities_of = [](const std::string& rec) {
-    return recording_velocities(RecordingPaths{rec}, VelocitySourceKind::encoders, {}).samples;
-  };
-  {
-    NativeReader events(dir + "/train/events.imdev");
-    TrainingRunSummary s;
-    FlowFieldModel::train(collect_training_samples(events, velocities_of(dir + "/train"), {}, s), events.info().geometry, {})
-        .save(dir + "/model");
-  }
+  const double test_seconds = 3;
+  bench::simulate_scene(dir, test_seconds);
+  bench::train_default_model(dir);
+  const auto velocities_of = bench::encoder_velocities_of;
   NativeReader test_reader(dir + "/test/events.imdev");
   const SensorGeometry g = test_reader.info().geometry;
   EventBuffer copy, block(1 << 16);
   while (const std::size_t n = test_reader.read(block)) copy.insert(copy.end(), block.begin(), block.begin() + static_cast<long>(n));
   const std::vector<JointSample> joints = read_joint_log(dir + "/test/joints.txt");
-  const std::int64_t period = static_cast<std::int64_t>(test.duration_s * 1e6) + 10000;  // each copy's shift
+  const std::int64_t period = static_cast<std::int64_t>(test_seconds * 1e6) + 10000;  // each copy's shift
   const std::uint64_t copies = (target + copy.size() - 1) / copy.size();
   std::fprintf(stderr, "bench_soak: %llu copies of %zu events: %llu events\n", static_cast<unsigned long long>(copies), copy.size(),
                static_cast<unsigned long long>(copies * copy.size()));
