@@ -97,6 +97,10 @@ int main(int argc, char** argv) {
   app.add_option("--png", png_path, "draw RSS against events here");
   CLI11_PARSE(app, argc, argv);
   const auto target = static_cast<std::uint64_t>(total);
+  if (target < 20'000'000) {
+    std::fprintf(stderr, "bench_soak: --events must be at least 20e6 (RSS is compared from 10 M events on)\n");
+    return 2;
+  }
 
   const double test_seconds = 3;
   bench::simulate_scene(dir, test_seconds);
