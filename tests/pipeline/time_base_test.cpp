@@ -1,10 +1,12 @@
 // Time bases far from zero: the same events and velocity samples shifted to start near 2^62 µs
-// give the same labels (every field but t) as they do starting at zero; and a YARP log whose
+// give the same labels (every field but t) as they do starting at zero, and the Vulkan corner
+// stage the CPU's scores there; and a YARP log whose
 // clock wraps hundreds of times decodes to the events it was written from, so its labels are
 // those of the original too.
 
 #include <gtest/gtest.h>
 
+#include "corner_backend.hpp"
 #include "corners/cpu_detector.hpp"
 #include "egomotion/flow_field_model.hpp"
 #include "io/event_files.hpp"
@@ -89,6 +91,22 @@ TEST_F(FarTimeBase, NearTwoToTheSixtySecondGivesTheLabelsOfZero) {
   const auto zero = labelled(at_zero, dir_->file("model"));
   EXPECT_GT(zero.size(), 1000u);
   expect_same_labels_shifted(zero, labelled(at_far, dir_->file("model")), far + start);
+}
+
+TEST_F(FarTimeBase, TheVulkanCornerStageScoresAsTheCpuNearTwoToTheSixtySecond) {
+  IMD_REQUIRE_VULKAN();
+  const std::int64_t far = (std::int64_t{1} << 62) - recording_->events.front().t;
+  const Recording at_far = shifted(*recording_, far);
+  const EventSpan events = EventSpan(at_far.events).first(200000);
+  std::vector<CornerEvent> cpu, gpu;
+  make_cpu_detector(at_far.geometry, {}).detector->process(events, cpu);
+  vk::CornerBackend vulkan = vk::open_corner_backend(vk::CornerBackendKind::vulkan, at_far.geometry, {}, 65536, 1);
+  ASSERT_EQ(vulkan.name, "vulkan") << vulkan.fallback_reason;
+  vulkan.detector->process(events, gpu);
+  ASSERT_EQ(cpu.size(), gpu.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) differ += !(cpu[i] == gpu[i]);
+  EXPECT_EQ(differ, 0u) << "of " << cpu.size();
 }
 
 TEST_F(FarTimeBase, AYarpClockWrappingHundredsOfTimesGivesTheLabelsOfTheOriginal) {
