@@ -43,10 +43,7 @@ py::array owning_array(std::vector<T>&& records, const py::dtype& dtype) {
 // A plain 1-D array of numbers that takes over `values`.
 template <typename T>
 py::array_t<T> owning_vector(std::vector<T>&& values) {
-  auto* owner = new std::vector<T>(std::move(values));
-  py::capsule free_when_done(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({static_cast<py::ssize_t>(owner->size())}, {static_cast<py::ssize_t>(sizeof(T))}, owner->data(),
-                        free_when_done);
+  return owning_array(std::move(values), py::dtype::of<T>());
 }
 
 }  // namespace imd::python

@@ -41,12 +41,9 @@ ReadOptions read_options(const std::optional<std::string>& format, const std::op
   k.take("yarp_tick_ns", o.yarp.tick_ns);
   k.take("yarp_timestamp_bits", bits);
   k.finish("read");
-  if (text_time != "auto" && text_time != "us" && text_time != "s")
-    throw std::invalid_argument("text_time \"" + text_time + "\": expected auto, us or s");
-  o.text_time = text_time == "us" ? TextTimeUnit::microseconds : text_time == "s" ? TextTimeUnit::seconds : TextTimeUnit::automatic;
-  if (layout != "2017" && layout != "24bit") throw std::invalid_argument("yarp_layout \"" + layout + "\": expected 2017 or 24bit");
-  o.yarp.layout = layout == "24bit" ? YarpLayout::bits24 : YarpLayout::codec2017;
-  o.yarp.timestamp_bits = bits != 0 ? bits : (o.yarp.layout == YarpLayout::bits24 ? 30 : 24);
+  o.text_time = parse_text_time_unit(text_time);
+  o.yarp.layout = parse_yarp_layout(layout);
+  o.yarp.timestamp_bits = yarp_timestamp_bits(o.yarp.layout, bits);
   return o;
 }
 

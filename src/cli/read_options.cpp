@@ -25,11 +25,11 @@ ReadOptions ReadArgs::to_options() const {
   ReadOptions o;
   if (!from.empty()) o.format = parse_format_name(from);
   if (!geometry.empty()) o.geometry = parse_geometry(geometry);
-  o.text_time = text_time == "us" ? TextTimeUnit::microseconds : text_time == "s" ? TextTimeUnit::seconds : TextTimeUnit::automatic;
-  o.yarp.layout = yarp_layout == "24bit" ? YarpLayout::bits24 : YarpLayout::codec2017;
+  o.text_time = parse_text_time_unit(text_time);
+  o.yarp.layout = parse_yarp_layout(yarp_layout);
   o.yarp.channel = yarp_channel;
   o.yarp.tick_ns = yarp_tick_ns;
-  o.yarp.timestamp_bits = yarp_timestamp_bits != 0 ? yarp_timestamp_bits : (o.yarp.layout == YarpLayout::bits24 ? 30 : 24);
+  o.yarp.timestamp_bits = imd::yarp_timestamp_bits(o.yarp.layout, yarp_timestamp_bits);
   return o;
 }
 

@@ -124,6 +124,23 @@ std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGe
   }
 }
 
+TextTimeUnit parse_text_time_unit(const std::string& name) {
+  if (name == "auto") return TextTimeUnit::automatic;
+  if (name == "us") return TextTimeUnit::microseconds;
+  if (name == "s") return TextTimeUnit::seconds;
+  throw std::invalid_argument("text time unit \"" + name + "\": expected auto, us or s");
+}
+
+YarpLayout parse_yarp_layout(const std::string& name) {
+  if (name == "2017") return YarpLayout::codec2017;
+  if (name == "24bit") return YarpLayout::bits24;
+  throw std::invalid_argument("YARP layout \"" + name + "\": expected 2017 or 24bit");
+}
+
+unsigned yarp_timestamp_bits(YarpLayout layout, unsigned bits) {
+  return bits != 0 ? bits : layout == YarpLayout::bits24 ? 30 : 24;
+}
+
 SensorGeometry parse_geometry(const std::string& text) {
   static const std::regex form(R"(([0-9]{1,5})[xX]([0-9]{1,5}))");
   std::smatch m;

@@ -38,6 +38,13 @@ std::unique_ptr<EventStream> open_event_reader(const std::string& path, const Re
 std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGeometry geometry,
                                                std::optional<EventFormat> format = std::nullopt);
 
+// The reader options by the names the command line and the Python package give them: text
+// time "auto", "us" or "s"; YARP layout "2017" or "24bit"; YARP timestamp bits, 0 for the
+// layout's own (24 for 2017, 30 for 24bit). Throw std::invalid_argument naming the value.
+TextTimeUnit parse_text_time_unit(const std::string& name);
+YarpLayout parse_yarp_layout(const std::string& name);
+unsigned yarp_timestamp_bits(YarpLayout layout, unsigned bits);
+
 // "240x180" → {240, 180}; throws std::invalid_argument on anything else.
 SensorGeometry parse_geometry(const std::string& text);
 
