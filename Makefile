@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 # 40 % less compile time than -O2 -g, most of that build's cost.
 ASAN_OPT_FLAGS ?= -O1 -g1 -DNDEBUG
 
-.PHONY: all deps build demo test test-release test-sanitize bench install-python fuzz clean
+.PHONY: all deps build demo test test-release test-sanitize bench docs install-python fuzz clean
 
 all: build
 
@@ -36,6 +36,10 @@ test: test-release test-sanitize
 # The paper's protocol on built-in simulated data; results in demo/.
 demo: build
 	bash scripts/demo.sh demo
+
+# The C++ API reference (Doxygen, the public headers) into $(BUILD)/docs/html.
+docs: build
+	cmake --build $(BUILD) --target docs
 
 # The Python package (built with the rest) into Debian's python3 (/usr/local/lib/python3.*/dist-packages).
 install-python: build

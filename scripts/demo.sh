@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-demo}"
-imd=build/bin/imd
+imd="${IMD_DEMO_BUILD:-build}/bin/imd"   # IMD_DEMO_BUILD: another build folder
 train_seconds="${IMD_DEMO_TRAIN_S:-20}"
 test_seconds="${IMD_DEMO_TEST_S:-5}"
 presets=(test-hand-120 test-hand-130 test-hand-140 test-hand-150 test-head-3 test-head-5 test-head-10)

@@ -13,6 +13,7 @@ packages=(
   liblz4-dev libzstd-dev libflatbuffers-dev flatbuffers-compiler libhdf5-dev hdf5-filter-plugin-blosc-serial
   libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
+  doxygen graphviz
 )
 [ "${1:-}" = fuzz ] && packages+=(clang libfuzzer-14-dev)
 

@@ -74,3 +74,15 @@ foreach(python_test io stages refusals examples)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${python_test}.py)
   set_tests_properties(python.${python_test} PROPERTIES TIMEOUT 600 ENVIRONMENT "${IMD_PYTHON_TEST_ENV}")
 endforeach()
+
+# The documentation's checks (docs/development.md): the generated part of docs/cli.md against
+# `imd --help`, every link between the README and docs/, the README's runnable blocks and its
+# excerpt of examples/, and the API reference without a Doxygen warning. They test the text,
+# not the code, so the Release build runs them and the sanitizer build does not.
+if(NOT IMD_SANITIZE)
+  add_test(NAME docs.cli COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cli-doc.sh --check $<TARGET_FILE:imd>)
+  add_test(NAME docs.links COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs.readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${Python_EXECUTABLE})
+  add_test(NAME docs.api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/api_test.sh ${CMAKE_BINARY_DIR}/docs/Doxyfile)
+  set_tests_properties(docs.readme docs.api PROPERTIES TIMEOUT 600)
+endif()

@@ -78,7 +78,7 @@ void run_train(const TrainArgs& a) {
 
 void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* sub = app.add_subcommand("train", "learn the ego-motion model (five nu-SVR regressors) from recordings of a static scene");
+  CLI::App* sub = app.add_subcommand("train", "learn the ego-motion model (a flow field by default; --model svr: the paper's five nu-SVR regressors) from recordings of a static scene");
   sub->add_option("REC", args->recordings, "recording folders: events plus joints.txt (encoders) or imu.txt (gyro)")
       ->required()
       ->check(CLI::ExistingDirectory);
