@@ -15,6 +15,7 @@
 
 namespace imd::vk {
 
+// Which corner stage: auto (Vulkan on a GPU, else the CPU), Vulkan, or the CPU path.
 enum class CornerBackendKind { automatic, vulkan, cpu };
 
 CornerBackendKind parse_corner_backend(const std::string& name);  // "auto", "vulkan" or "cpu"
@@ -23,13 +24,14 @@ CornerBackendKind parse_corner_backend(const std::string& name);  // "auto", "vu
 // device whose type is not "cpu"), the CPU path where there is none or all are CPU
 // implementations such as lavapipe, which run the corner stage slower than the CPU path itself.
 struct BackendChoice {
-  CornerBackendKind kind;
+  CornerBackendKind kind;  // vulkan or cpu
   std::string reason;  // one clause, for the commands' line and JSON
 };
-BackendChoice choose_corner_backend(const std::vector<DeviceDescription>& devices);
+BackendChoice choose_corner_backend(const std::vector<DeviceDescription>& devices);  // for these devices
 // The same for this machine's devices (none where the loader or driver is missing).
 BackendChoice choose_corner_backend();
 
+// An opened corner stage, and what it is (for the commands' summary line and JSON).
 struct CornerBackend {
   std::unique_ptr<CornerDetector> detector;  // owns its Vulkan context, if any
   std::string name;                          // "vulkan", "avx-512" or "portable"

@@ -11,13 +11,15 @@
 
 namespace imd::vk {
 
+// A Vulkan device as imd reports it.
 struct DeviceDescription {
-  std::string name;
+  std::string name;  // the device's name
   std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
-  std::uint32_t api_version = 0;
-  std::string driver;
+  std::uint32_t api_version = 0;  // VK_MAKE_API_VERSION encoding
+  std::string driver;             // the driver's name
 };
 
+// How a VulkanContext of imd's own picks and sets up its device.
 struct ContextOptions {
   bool validation = false;  // enable VK_LAYER_KHRONOS_validation; messages are collected
   std::optional<std::uint32_t> device_index;  // force a device; else the best one
@@ -28,13 +30,14 @@ struct ContextOptions {
 // until the stages that use it are destroyed, and does not use the queue from another thread
 // while a stage submits to it.
 struct BorrowedDevice {
-  VkInstance instance = VK_NULL_HANDLE;
-  VkPhysicalDevice physical_device = VK_NULL_HANDLE;
-  VkDevice device = VK_NULL_HANDLE;
+  VkInstance instance = VK_NULL_HANDLE;              // the caller's instance
+  VkPhysicalDevice physical_device = VK_NULL_HANDLE;  // the device's physical device
+  VkDevice device = VK_NULL_HANDLE;                  // the device (shaderInt64 enabled)
   VkQueue queue = VK_NULL_HANDLE;  // of a family with compute
-  std::uint32_t queue_family = 0;
+  std::uint32_t queue_family = 0;  // the queue's family
 };
 
+// A Vulkan instance, device and compute queue: imd's own, or borrowed from the caller.
 class VulkanContext {
  public:
   // Throws std::runtime_error with a message saying what is missing (loader, driver, device).
@@ -46,12 +49,12 @@ class VulkanContext {
   VulkanContext(const VulkanContext&) = delete;
   VulkanContext& operator=(const VulkanContext&) = delete;
 
-  VkInstance instance() const { return instance_; }
-  VkPhysicalDevice physical_device() const { return physical_; }
-  VkDevice device() const { return device_; }
-  VkQueue queue() const { return queue_; }
-  std::uint32_t queue_family() const { return queue_family_; }
-  const DeviceDescription& description() const { return description_; }
+  VkInstance instance() const { return instance_; }                   // the instance in use
+  VkPhysicalDevice physical_device() const { return physical_; }      // the device's physical device
+  VkDevice device() const { return device_; }                         // the device in use
+  VkQueue queue() const { return queue_; }                            // the compute queue stages submit to
+  std::uint32_t queue_family() const { return queue_family_; }        // that queue's family
+  const DeviceDescription& description() const { return description_; }  // the device, as reported
   // Validation messages (warnings and errors) received so far.
   const std::vector<std::string>& validation_messages() const { return messages_; }
 

@@ -31,11 +31,12 @@ enum class ShaderWork : std::uint32_t { score = 0, none = 1, window = 2 };
 // The largest limit lies below the never-fired mark; only tests lower it, to exercise that path.
 inline constexpr std::uint32_t kLargestAgeLimit = 0xFFFFFFFEu;
 
+// How the Vulkan corner stage batches its work (none of it changes a score).
 struct VulkanCornerOptions {
   std::size_t batch_size = 65536;  // events per upload: a transport unit, results do not depend on it
   std::size_t step_size = 0;       // events per surface update; 0: default_step_size
-  std::uint32_t age_limit = kLargestAgeLimit;
-  ShaderWork work = ShaderWork::score;
+  std::uint32_t age_limit = kLargestAgeLimit;  // ages saturate here (tests lower it)
+  ShaderWork work = ShaderWork::score;         // the floors are for bench_corners only
 };
 
 // The device-side interface's buffers, which the caller owns (as a GPU event-vision system's own
@@ -46,6 +47,7 @@ struct CallerBuffers {
   VkBuffer corners = VK_NULL_HANDLE;  // one uint32 per event, written: 1 for a corner, else 0
 };
 
+// The corner stage on a Vulkan device: the same scores as the CPU reference, event for event.
 class VulkanCornerDetector : public CornerDetector {
  public:
   // The host interface: process() takes events from the host and returns their scores.
@@ -58,7 +60,7 @@ class VulkanCornerDetector : public CornerDetector {
                        const CallerBuffers& buffers, const VulkanCornerOptions& options = {});
   // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
   static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
-  std::size_t step_size() const { return step_size_; }
+  std::size_t step_size() const { return step_size_; }  // events per surface update, as chosen
   ~VulkanCornerDetector() override;
   VulkanCornerDetector(const VulkanCornerDetector&) = delete;
   VulkanCornerDetector& operator=(const VulkanCornerDetector&) = delete;

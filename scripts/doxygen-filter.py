@@ -5,15 +5,15 @@ The headers keep the house style (brief `//` comments saying what and why); this
 Doxygen's forms on the fly, so the reference is built from the same words the code is read by:
 - the comment block that opens a header (after `#pragma once`) documents the file (`/// @file`);
 - a `//` block on its own lines documents the declaration after it (`///`);
-- a `//` comment after a member or parameter declaration (`;` or `,` before it) documents that
-  declaration (`///<`).
+- a `//` comment after a declaration (`;` or `,` before it) or after a one-line definition
+  (`{ ... }`) documents it (`///<`).
 Doxygen reads the filtered text; the line count is unchanged, so its warnings name real lines.
 """
 import re
 import sys
 
 OWN_LINE = re.compile(r"^(\s*)//(?!/)( ?)(.*)$")
-TRAILING = re.compile(r"^(.*[;,])(\s+)//(?!/) ?(.*)$")
+TRAILING = re.compile(r"^(.*[;,]|\s*[^}\s].*\{.*\})(\s+)//(?!/) ?(.*)$")
 
 
 def filtered(lines):
@@ -35,7 +35,7 @@ def filtered(lines):
             out[number] = f"{own.group(1)}///{own.group(2)}{own.group(3)}\n"
             continue
         trailing = TRAILING.match(line)
-        if trailing and '"' not in trailing.group(1):
+        if trailing and trailing.group(1).count('"') % 2 == 0:  # the // is not inside a string
             out[number] = f"{trailing.group(1)}{trailing.group(2)}///< {trailing.group(3)}\n"
     return out
 

@@ -23,8 +23,10 @@
 
 namespace imd {
 
+// sqrt((v − mu)ᵀ S⁻¹ (v − mu)) for v = (vx, vy) and the prediction's mean mu and covariance S.
 double mahalanobis_distance(double vx, double vy, const FlowPrediction& p);
 
+// The classification stage's options (paper, Section III-D), with imd's defaults.
 struct ClassifierOptions {
   double threshold = 4;        // T
   bool time_aligned = true;    // predict from the velocity averaged over each event's fit span
@@ -32,13 +34,16 @@ struct ClassifierOptions {
   // Span ends are rounded down to this grid, so that events share predictions (a model's
   // prediction costs far more than a distance).
   double step_s = 0.005;
+  // The paper: the latest sample's prediction alone, T = 4.
   static ClassifierOptions paper() { return {4, false, false, 0.005}; }
   // Throws std::invalid_argument naming the first impossible option.
   void validate() const;
 };
 
+// Labels flow events ego-motion or independent motion against an ego-motion model.
 class MahalanobisClassifier {
  public:
+  // `model` must outlive the classifier. Throws std::invalid_argument for impossible options.
   MahalanobisClassifier(const FlowPredictor& model, const ClassifierOptions& options);
   // The robot's velocity from now on (until the next call), in time order.
   void push_velocity(const VelocitySample& v);
@@ -47,7 +52,7 @@ class MahalanobisClassifier {
   void process(std::span<const FlowEvent> flow, std::vector<LabelledEvent>& out);
   // The prediction for a flow event as the classifier makes it (none before any velocity).
   std::optional<FlowPrediction> prediction(const FlowEvent& f);
-  const ClassifierOptions& options() const { return options_; }
+  const ClassifierOptions& options() const { return options_; }  // as given
 
  private:
   const FlowField& field_for(const FlowEvent& f);

@@ -11,6 +11,7 @@
 
 namespace imd {
 
+// A corner stage backend: the CPU reference, the fast CPU paths, the strips, or Vulkan.
 class CornerDetector {
  public:
   virtual ~CornerDetector() = default;

@@ -10,6 +10,7 @@
 
 namespace imd {
 
+// A one-thread CPU backend that can also score a chosen subset of its events (what the strips use).
 class CpuCornerDetector : public CornerDetector {
  public:
   // Every event updates the surface, in order; the score of each event i whose scored[i] is

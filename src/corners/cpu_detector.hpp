@@ -14,8 +14,9 @@
 
 namespace imd {
 
+// The fastest exact CPU corner stage for this machine, and what it is.
 struct CpuDetector {
-  std::unique_ptr<CornerDetector> detector;
+  std::unique_ptr<CornerDetector> detector;  // one path, or strips of it on several threads
   std::string path;      // "avx-512" or "portable"
   unsigned threads = 1;  // as many as were asked for, at most one per sensor column
 };

@@ -15,10 +15,13 @@
 
 namespace imd {
 
+// The corner stage's specification: plain, slow, and what every other backend is checked against.
 class CpuReferenceDetector : public CornerDetector {
  public:
+  // Throws std::invalid_argument for impossible parameters.
   CpuReferenceDetector(SensorGeometry geometry, const HarrisParameters& parameters);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
+  // The integer kernels and weights the scores are computed with.
   const HarrisTables& tables() const { return tables_; }
 
  private:

@@ -16,6 +16,7 @@
 
 namespace imd {
 
+// The corner stage's parameters (paper, Section III-A), with imd's defaults.
 struct HarrisParameters {
   int radius = 5;             // l: the window is (2l+1) x (2l+1) pixels
   int window_events = 36;     // q: the newest pixels of the window that form the patch
@@ -29,23 +30,28 @@ struct HarrisParameters {
   static HarrisParameters paper();
   // Throws std::invalid_argument naming the first impossible parameter.
   void validate() const;
+  // 2l + 1: the window's side, pixels.
   int window_side() const { return 2 * radius + 1; }
+  // The side of the grid of Sobel responses inside the window.
   int response_side() const { return 2 * radius + 2 - sobel_size; }
 };
 
-inline constexpr std::int64_t kWeightScale = 1024;
-inline constexpr std::int64_t kKDenominator = 10000;
+inline constexpr std::int64_t kWeightScale = 1024;    // the Gaussian weights' fixed-point unit
+inline constexpr std::int64_t kKDenominator = 10000;  // k is held as an integer over this
 
 // The integer tables every backend uses, derived once from the parameters.
 struct HarrisTables {
-  int window_side = 0, response_side = 0, sobel_size = 0;
+  int window_side = 0;    // as HarrisParameters::window_side()
+  int response_side = 0;  // as HarrisParameters::response_side()
+  int sobel_size = 0;     // n
   std::vector<std::int32_t> kernel_x;  // sobel_size², row-major: smoothing down the rows, derivative across
   std::vector<std::int32_t> kernel_y;  // its transpose
   std::vector<std::int32_t> weights;   // response_side², fixed point, sum ≈ kWeightScale
   std::int64_t k_numerator = 0;        // k = k_numerator / kKDenominator
   std::int64_t threshold = 0;          // corner iff S > threshold
-  std::int32_t kernel_max = 0;
+  std::int32_t kernel_max = 0;         // the largest kernel entry's magnitude
 
+  // Throws std::invalid_argument for impossible parameters.
   static HarrisTables from(const HarrisParameters& p);
 };
 

@@ -18,13 +18,15 @@
 
 namespace imd {
 
+// The CPU corner stage on several threads, one vertical strip of the sensor each; the scores are
+// the one-thread path's.
 class StripThreadedDetector : public CornerDetector {
  public:
   // threads >= 1; a sensor narrower than that gets one strip per column.
   StripThreadedDetector(SensorGeometry geometry, const HarrisParameters& parameters, unsigned threads);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
 
-  unsigned threads() const { return pool_.size(); }
+  unsigned threads() const { return pool_.size(); }  // the strips' threads, the caller's included
   // The strips' first columns, and the width last; empty until the first events arrive.
   std::vector<int> boundaries() const;
 

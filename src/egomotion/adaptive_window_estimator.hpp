@@ -16,6 +16,7 @@
 
 namespace imd {
 
+// The encoder velocity estimator's parameters (after Janabi-Sharifi et al. 2000).
 struct AdaptiveWindowParameters {
   int max_window = 20;        // samples
   double noise_bound = 0.02;  // in position units: the encoders' quantisation plus noise
@@ -24,8 +25,11 @@ struct AdaptiveWindowParameters {
   void validate() const;  // throws std::invalid_argument naming the impossible value
 };
 
+// Velocities from encoder positions: per channel, the longest window of recent samples whose fit
+// stays within the noise bound of every sample in it, and that fit's slope at the newest.
 class AdaptiveWindowEstimator {
  public:
+  // For `channels` joints; throws std::invalid_argument for impossible parameters.
   AdaptiveWindowEstimator(int channels, const AdaptiveWindowParameters& parameters);
   // The velocity of every channel (position units per second) after this sample; zero until
   // two samples have been seen. Times must increase.

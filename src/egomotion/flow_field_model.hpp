@@ -20,16 +20,20 @@
 
 namespace imd {
 
+// How the flow-field model is fitted: robust least squares with Huber weights.
 struct FlowFieldOptions {
-  int reweighting_rounds = 4;
+  int reweighting_rounds = 4;   // rounds of reweighting after the first fit
   double huber_k = 1.345;       // in robust standard deviations (MAD)
   double variance_floor = 1.0;  // (px/s)²
 };
 
+// imd's default model (kind "flow-field"): the mean flow a quadratic field in the position whose
+// coefficients are linear in the robot's velocity, and a covariance that grows with the speed.
 class FlowFieldModel final : public FlowPredictor {
  public:
   // From the samples' cluster observations; throws std::invalid_argument if there are too few.
   static FlowFieldModel train(const std::vector<TrainingSample>& samples, SensorGeometry geometry, const FlowFieldOptions& options);
+  // Throws std::runtime_error naming model.json when it is missing or wrong.
   static FlowFieldModel load(const std::string& folder);
   void save(const std::string& folder) const override;
 

@@ -17,11 +17,16 @@
 
 namespace imd {
 
+// An ego-motion model, whatever its kind: what the classifier asks of it.
 class FlowPredictor {
  public:
   virtual ~FlowPredictor() = default;
+  // The flow expected everywhere in the image while the robot moves at `velocity` (°/s, one
+  // value per input dimension): its mean and covariance at any pixel.
   virtual FlowField field(const std::vector<double>& velocity) const = 0;
+  // How many velocity values the model takes (joints, or gyro axes).
   virtual int input_dimensions() const = 0;
+  // "flow-field", "svr" or "svr-position", as model.json says.
   virtual std::string kind() const = 0;
   // What training chose and measured (model.json).
   virtual const nlohmann::json& report() const = 0;

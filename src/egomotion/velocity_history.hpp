@@ -13,13 +13,16 @@
 
 namespace imd {
 
+// The robot's velocity over the recent past, a step function of its samples, so that a
+// prediction can use the velocity averaged over a flow event's fit span.
 class VelocityHistory {
  public:
+  // Keeps the samples of the last horizon_s seconds (before the newest).
   explicit VelocityHistory(double horizon_s = 2.0);
   // Samples in time order; one at the newest sample's time replaces it.
   void push(const VelocitySample& s);
-  bool empty() const { return samples_.empty(); }
-  std::size_t size() const { return samples_.size(); }
+  bool empty() const { return samples_.empty(); }          // no sample yet
+  std::size_t size() const { return samples_.size(); }     // samples kept
   // The mean velocity over [t0, t1] (t0 <= t1). Before the first sample the first holds; a
   // span of zero length (or one wholly after the newest sample) gives the sample in effect.
   // Spans reaching behind the horizon see the oldest sample kept. Requires !empty().

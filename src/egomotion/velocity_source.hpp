@@ -12,12 +12,15 @@
 
 namespace imd {
 
+// The robot's velocity at one time: the ego-motion model's input.
 struct VelocitySample {
   std::int64_t t = 0;     // µs, the events' clock
   std::vector<double> v;  // °/s per joint, or per gyro axis
 };
 
+// Joint velocities from encoder positions, by the adaptive-window estimator, one per sample.
 std::vector<VelocitySample> encoder_velocities(const std::vector<JointSample>& joints, const AdaptiveWindowParameters& parameters);
+// The gyroscope's angular velocities as they are, one per sample.
 std::vector<VelocitySample> gyro_velocities(const std::vector<ImuSample>& imu);
 
 }  // namespace imd

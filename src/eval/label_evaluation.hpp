@@ -26,6 +26,7 @@
 
 namespace imd {
 
+// What imd eval measures over (its --window, --bin and --roi).
 struct LabelEvaluationOptions {
   std::int64_t window_us = 10000;  // of the IoU and detection rate
   std::int64_t bin_us = 50000;     // of the distance over time
@@ -34,25 +35,28 @@ struct LabelEvaluationOptions {
   void validate() const;
 };
 
+// An event labelled independent, for Fig. 7 (its x over time).
 struct IndependentPoint {
-  std::int64_t t;
-  int x;
-  bool object;
+  std::int64_t t;  // µs
+  int x;           // its column
+  bool object;     // truly the object's (a true positive)
 };
 
+// An evaluation's results: the figures of eval.json and the data behind its plots.
 struct LabelEvaluation {
-  PrCurve curve;
-  WindowDetectionSummary window_summary;
-  std::vector<DetectionWindow> windows;
-  std::vector<DistanceBin> bins;
+  PrCurve curve;                           // precision against recall as T sweeps
+  WindowDetectionSummary window_summary;   // mean IoU, detection rate, false alarms
+  std::vector<DetectionWindow> windows;    // per window: the boxes and their IoU
+  std::vector<DistanceBin> bins;           // mean distance over time (Fig. 4)
   std::vector<IndependentPoint> independent;  // evenly thinned to 20,000
-  SensorGeometry geometry;
-  LabelEvaluationOptions options;
+  SensorGeometry geometry;                 // the recording's sensor
+  LabelEvaluationOptions options;          // as given
   // flow_events, positives, average_precision, precision_at_recall, interpolated_precision
   // and windows: the figures of eval.json.
   nlohmann::json summary() const;
 };
 
+// Scores a run's labelled events against a recording's truth, fed in pieces (what imd eval does).
 class LabelEvaluator {
  public:
   // Throws std::runtime_error naming the recording's file that is missing.
@@ -61,6 +65,7 @@ class LabelEvaluator {
   // The labelled events, in order, of a run on the recording's events (`source` names them in
   // messages). Throws std::runtime_error if one is not among the recording's events.
   void add(std::span<const LabelledEvent> labelled, const std::string& source);
+  // The results, once every labelled event has been added.
   LabelEvaluation finish();
 
  private:

@@ -8,21 +8,27 @@
 
 namespace imd {
 
+// One point of a precision–recall curve.
 struct PrPoint {
   double threshold = 0;  // T: events with distance > T are labelled independent
-  double precision = 0, recall = 0;
-  std::uint64_t labelled = 0, true_positives = 0;
+  double precision = 0;  // of the events labelled independent, the share that truly are
+  double recall = 0;     // of the truly independent events, the share labelled so
+  std::uint64_t labelled = 0;        // events labelled independent at T
+  std::uint64_t true_positives = 0;  // of those, truly independent
 };
 
+// Precision against recall as T sweeps over every distance.
 struct PrCurve {
   std::vector<PrPoint> points;  // for plots: from the highest T (nothing labelled) down to the lowest
   std::vector<std::pair<double, double>> steps;  // every distinct T's (precision, recall), in the same order
-  std::uint64_t positives = 0, events = 0;
+  std::uint64_t positives = 0;   // events truly independent
+  std::uint64_t events = 0;      // events with a finite distance
   double average_precision = 0;  // the area under the curve, as the sum of precision x recall steps
   // The best precision at any T whose recall is at least `recall` (0 when none reaches it).
   double precision_at_recall(double recall) const;
 };
 
+// Collects (distance, truth) pairs and makes their precision–recall curve.
 class PrecisionRecall {
  public:
   // Events without a finite distance (no velocity sample yet) are left out.

@@ -11,15 +11,18 @@
 
 namespace imd {
 
+// What a stream is: where from, in which format, on which sensor.
 struct StreamInfo {
   std::string path;    // where the events come from (for messages)
   std::string format;  // format name, as `imd info` prints it
-  SensorGeometry geometry;
+  SensorGeometry geometry;  // the sensor's size: from the file, the caller, or the format's default
 };
 
+// A source of events in time order (every reader is one): read() fills a span at a time.
 class EventStream {
  public:
   virtual ~EventStream() = default;
+  // Known once the stream is open, before any read.
   virtual const StreamInfo& info() const = 0;
   // Fills the front of `out` with the next events in time order and returns how many; 0 means
   // the stream has ended. Corrupt input throws FormatError; it never yields a partial event.

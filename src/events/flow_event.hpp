@@ -9,19 +9,23 @@
 
 namespace imd {
 
+// The tracking stage's output: a corner event of an informative cluster, with the velocity of
+// the line fitted to the cluster's recent events.
 struct FlowEvent {
-  Event event;
-  float vx = 0;                     // px/s
-  float vy = 0;
+  Event event;                      // the corner event
+  float vx = 0;                     // px/s, along x
+  float vy = 0;                     // px/s, along y
   std::uint32_t cluster = 0;        // the cluster's id (ids are never reused)
   std::uint32_t cluster_events = 0; // events in the cluster's FIFO, this one included
   float span_s = 0;                 // the fit's events lie within [t - span_s, t]
   // The fitted velocity's covariance, (px/s)², from the fit's residuals and event count
   // (least-squares slope variance); 0 where fewer than three events make it unknown.
-  float var_vx = 0, cov_vxvy = 0, var_vy = 0;
+  float var_vx = 0;
+  float cov_vxvy = 0;  // (px/s)², as var_vx
+  float var_vy = 0;    // (px/s)², as var_vx
   std::uint32_t reserved[2] = {0, 0};  // zero: the record is 56 bytes with no padding, so files are deterministic
 
-  friend bool operator==(const FlowEvent&, const FlowEvent&) = default;
+  friend bool operator==(const FlowEvent&, const FlowEvent&) = default;  // field by field
 };
 static_assert(sizeof(FlowEvent) == 56);
 

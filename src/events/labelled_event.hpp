@@ -8,12 +8,14 @@
 
 namespace imd {
 
+// The pipeline's output: a flow event, its distance to the ego-motion model's prediction and its
+// label.
 struct LabelledEvent {
-  FlowEvent flow;
+  FlowEvent flow;            // the flow event
   float distance = 0;        // Mahalanobis distance to the predicted flow; infinite before any velocity sample
   std::uint32_t independent = 0;  // 1: distance > T
 
-  friend bool operator==(const LabelledEvent&, const LabelledEvent&) = default;
+  friend bool operator==(const LabelledEvent&, const LabelledEvent&) = default;  // field by field
 };
 static_assert(sizeof(LabelledEvent) == 64);
 

@@ -11,8 +11,10 @@
 
 namespace imd {
 
+// Cuts a stream into slices by event count or by time (dv-processing's stream slicing).
 class StreamSlicer {
  public:
+  // Reads `stream` (which must outlive the slicer) `read_block` events at a time.
   explicit StreamSlicer(EventStream& stream, std::size_t read_block = 1 << 16);
 
   // The next `count` events (fewer only at the end). Returns false once the stream is exhausted.
@@ -23,6 +25,7 @@ class StreamSlicer {
   // stream are returned as empty slices so that time keeps its pace. False at the end.
   bool next_by_time(std::int64_t duration_us, EventBuffer& slice);
 
+  // Where the first time window starts, µs (default: the first event's time).
   void set_origin(std::int64_t origin_us) { window_start_ = origin_us; }
   // Start of the window the last next_by_time call returned.
   std::int64_t last_window_start() const { return last_window_start_; }

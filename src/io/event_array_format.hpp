@@ -32,55 +32,64 @@
 
 namespace imd {
 
-inline constexpr std::array<char, 8> kArrayMagic = {'\x89', 'I', 'M', 'D', 'A', 'R', 'R', '\n'};
-inline constexpr std::uint64_t kArrayHeaderSize = 24;
+inline constexpr std::array<char, 8> kArrayMagic = {'\x89', 'I', 'M', 'D', 'A', 'R', 'R', '\n'};  // the file's first 8 bytes
+inline constexpr std::uint64_t kArrayHeaderSize = 24;  // bytes before the first element
 
+// The header's element kind of each element type, and its name for messages.
 template <typename T>
 struct ArrayKind;
+// Labels: kind 1.
 template <>
 struct ArrayKind<EventLabel> {
-  static constexpr std::uint32_t code = 1;
-  static constexpr const char* name = "labels";
+  static constexpr std::uint32_t code = 1;  // the header's element kind
+  static constexpr const char* name = "labels";  // for messages
 };
+// True image velocities: kind 2.
 template <>
 struct ArrayKind<ImageVelocity> {
-  static constexpr std::uint32_t code = 2;
-  static constexpr const char* name = "image velocities";
+  static constexpr std::uint32_t code = 2;  // the header's element kind
+  static constexpr const char* name = "image velocities";  // for messages
 };
 
+// Corner scores: kind 3.
 template <>
 struct ArrayKind<std::int64_t> {
-  static constexpr std::uint32_t code = 3;
-  static constexpr const char* name = "corner scores";
+  static constexpr std::uint32_t code = 3;  // the header's element kind
+  static constexpr const char* name = "corner scores";  // for messages
 };
 
+// Flow events: kind 6.
 template <>
 struct ArrayKind<FlowEvent> {
-  static constexpr std::uint32_t code = 6;
-  static constexpr std::uint32_t old_code = 4;
-  static constexpr const char* name = "flow events";
+  static constexpr std::uint32_t code = 6;  // the header's element kind
+  static constexpr std::uint32_t old_code = 4;  // the 32-byte layout before the fit's span and covariance, refused by name
+  static constexpr const char* name = "flow events";  // for messages
 };
 
+// Labelled events: kind 7.
 template <>
 struct ArrayKind<LabelledEvent> {
-  static constexpr std::uint32_t code = 7;
-  static constexpr std::uint32_t old_code = 5;
-  static constexpr const char* name = "labelled events";
+  static constexpr std::uint32_t code = 7;  // the header's element kind
+  static constexpr std::uint32_t old_code = 5;  // the 40-byte layout before the fit's span and covariance, refused by name
+  static constexpr const char* name = "labelled events";  // for messages
 };
 
+// Writes a per-event array file of T under a temporary name; commit() puts it in place.
 template <typename T>
 class EventArrayWriter {
  public:
-  explicit EventArrayWriter(const std::string& path) : out_(path) { out_.write(header(0)); }
+  explicit EventArrayWriter(const std::string& path) : out_(path) { out_.write(header(0)); }  // nothing at `path` until commit()
+  // Appends elements, in event order.
   void write(std::span<const T> elements) {
     out_.write(std::as_bytes(elements));
     count_ += elements.size();
   }
+  // Writes the count into the header and renames the file into place.
   void commit() {
     out_.patch(0, header(count_));
     out_.commit();
   }
-  std::uint64_t count() const { return count_; }
+  std::uint64_t count() const { return count_; }  // elements written so far
 
  private:
   static std::array<std::byte, kArrayHeaderSize> header(std::uint64_t count) {
@@ -96,9 +105,11 @@ class EventArrayWriter {
   std::uint64_t count_ = 0;
 };
 
+// Reads a per-event array file of T in pieces, checking its header against T.
 template <typename T>
 class EventArrayReader {
  public:
+  // Throws FormatError naming the file and byte when the header is not T's or the size disagrees.
   explicit EventArrayReader(const std::string& path) : input_(path) {
     std::array<std::byte, kArrayHeaderSize> h;
     input_.read_exact(h, "the 24-byte array header");
@@ -119,7 +130,7 @@ class EventArrayReader {
       throw FormatError::at_byte(path, 16, "header says " + std::to_string(count_) + " elements but " +
                                                std::to_string(input_.remaining()) + " bytes follow");
   }
-  std::uint64_t count() const { return count_; }
+  std::uint64_t count() const { return count_; }  // the elements in the file
   // Fills the front of `out`; returns how many (0 at the end).
   std::size_t read(std::span<T> out) {
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(out.size(), count_ - done_));

@@ -13,24 +13,27 @@
 
 namespace imd {
 
+// The formats imd reads (docs/formats.md); native, text and evt2 it also writes.
 enum class EventFormat { native, text, evt2, evt3, dat, aedat4, hdf5, yarp };
 
-std::string format_name(EventFormat f);
+std::string format_name(EventFormat f);  // "native", "text", "evt2" ..., as --from and --to take them
 // Accepts the names format_name() gives; throws std::invalid_argument listing them otherwise.
 EventFormat parse_format_name(const std::string& name);
-const char* format_names_help();
+const char* format_names_help();  // the names, for help texts
 
 // Magic bytes first ("\x89IMDEVT", "#!AER-DAT4.0", HDF5's signature, a Prophesee '%' header and
 // its `evt` line, a YARP `N T AE (` line), then the extension; text otherwise.
 EventFormat detect_format(const std::string& path);
 
+// How to read a file, where detection or the file itself is not enough.
 struct ReadOptions {
   std::optional<EventFormat> format;          // skip detection
   std::optional<SensorGeometry> geometry;     // override what the file says (or lacks)
-  TextTimeUnit text_time = TextTimeUnit::automatic;
-  YarpOptions yarp;
+  TextTimeUnit text_time = TextTimeUnit::automatic;  // text: µs or seconds, or detected
+  YarpOptions yarp;                                   // YARP: tick, clock width, layout, channel
 };
 
+// A streaming reader of the file's format; throws FormatError naming the file when it cannot be read.
 std::unique_ptr<EventStream> open_event_reader(const std::string& path, const ReadOptions& options = {});
 
 // Writable formats: native, text, evt2. Without a name: `.txt`/`.csv` text, `.raw` EVT 2.0,
@@ -42,8 +45,8 @@ std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGe
 // time "auto", "us" or "s"; YARP layout "2017" or "24bit"; YARP timestamp bits, 0 for the
 // layout's own (24 for 2017, 30 for 24bit). Throw std::invalid_argument naming the value.
 TextTimeUnit parse_text_time_unit(const std::string& name);
-YarpLayout parse_yarp_layout(const std::string& name);
-unsigned yarp_timestamp_bits(YarpLayout layout, unsigned bits);
+YarpLayout parse_yarp_layout(const std::string& name);           // "2017" or "24bit"
+unsigned yarp_timestamp_bits(YarpLayout layout, unsigned bits);  // `bits`, or the layout's own for 0
 
 // "240x180" → {240, 180}; throws std::invalid_argument on anything else.
 SensorGeometry parse_geometry(const std::string& text);

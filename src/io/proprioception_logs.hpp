@@ -13,9 +13,13 @@
 
 namespace imd {
 
+// Throws FormatError naming the file and line (a field that is not a number, a NaN or an infinity).
 std::vector<JointSample> read_joint_log(const std::string& path);
+// Any of the IMU layouts above; throws FormatError naming the file and line.
 std::vector<ImuSample> read_imu_log(const std::string& path);
+// `t_us q0 ... qN` per line, written whole or not at all.
 void write_joint_log(const std::string& path, const std::vector<JointSample>& samples);
+// The full layout per line, written whole or not at all.
 void write_imu_log(const std::string& path, const std::vector<ImuSample>& samples);
 
 }  // namespace imd

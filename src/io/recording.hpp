@@ -10,7 +10,7 @@
 //   meta.json       sensor, intrinsics, how it was made
 //
 // A recording of one's own needs events plus joints.txt or imu.txt (`t_us gx gy gz`, or
-// gyro.txt). Its events may be in any format imd reads, named events.<ext>: events.imdev
+// gyro.txt). Its events may be in any format imd reads, named events.EXT: events.imdev
 // first, then events.txt, .raw, .aedat4, .dat, .h5, .hdf5.
 
 #include <string>
@@ -20,18 +20,21 @@
 
 namespace imd {
 
+// The files of a recording folder, by name.
 struct RecordingPaths {
-  std::string dir;
+  std::string dir;  // the folder
   std::string events() const;  // the first of the names above that exists; else events.imdev
-  std::string joints() const { return dir + "/joints.txt"; }
+  std::string joints() const { return dir + "/joints.txt"; }  // encoder positions
   std::string imu() const;  // imu.txt, else gyro.txt if that exists
-  std::string labels() const { return dir + "/labels.imdarr"; }
-  std::string velocity() const { return dir + "/velocity.imdarr"; }
-  std::string roi() const { return dir + "/roi.txt"; }
-  std::string meta() const { return dir + "/meta.json"; }
+  std::string labels() const { return dir + "/labels.imdarr"; }      // per-event truth
+  std::string velocity() const { return dir + "/velocity.imdarr"; }  // per-event true velocity
+  std::string roi() const { return dir + "/roi.txt"; }               // the object's box over time
+  std::string meta() const { return dir + "/meta.json"; }            // how a simulated recording was made
 };
 
+// roi.txt: `t_us x_min y_min x_max y_max` per line, written whole or not at all.
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi);
+// Throws FormatError naming the file and line.
 std::vector<RegionOfInterest> read_roi_log(const std::string& path);
 
 }  // namespace imd

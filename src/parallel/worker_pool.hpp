@@ -12,6 +12,7 @@
 
 namespace imd {
 
+// A fixed set of threads that run one task together and wait for each other (the strips').
 class WorkerPool {
  public:
   explicit WorkerPool(unsigned workers);  // workers - 1 threads are started
@@ -19,7 +20,7 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  unsigned size() const { return static_cast<unsigned>(threads_.size()) + 1; }
+  unsigned size() const { return static_cast<unsigned>(threads_.size()) + 1; }  // the workers, the caller's included
   // Runs task(k) for k = 0 .. size() - 1, task(0) on the calling thread. Rethrows the exception of
   // the lowest-numbered worker that threw, once all have finished.
   void run(const std::function<void(unsigned)>& task);

@@ -22,14 +22,24 @@
 
 namespace imd {
 
+// What a pipeline has done so far.
 struct PipelineStatistics {
-  std::uint64_t events = 0, corner_events = 0, flow_events = 0, independent_events = 0, velocity_samples = 0;
-  // Time spent in each stage, seconds of wall clock.
-  double corner_seconds = 0, tracking_seconds = 0, classification_seconds = 0;
+  std::uint64_t events = 0;              // events fed
+  std::uint64_t corner_events = 0;       // of those, corners
+  std::uint64_t flow_events = 0;         // corner events given a velocity (each labelled)
+  std::uint64_t independent_events = 0;  // flow events labelled independent motion
+  std::uint64_t velocity_samples = 0;    // velocity samples applied
+  // Time spent in the corner stage, seconds of wall clock.
+  double corner_seconds = 0;
+  double tracking_seconds = 0;        // in tracking, s
+  double classification_seconds = 0;  // in classification, s
 };
 
+// The whole method as one streaming stage: events and velocity samples in, labelled flow events out.
 class IndependentMotionPipeline {
  public:
+  // Takes the corner stage and the model; throws std::invalid_argument without either, or for
+  // impossible tracker or classifier parameters.
   IndependentMotionPipeline(std::unique_ptr<CornerDetector> corners, SensorGeometry geometry, const TrackerParameters& tracker,
                             std::unique_ptr<FlowPredictor> model, const ClassifierOptions& classifier);
   IndependentMotionPipeline(const IndependentMotionPipeline&) = delete;
@@ -52,8 +62,8 @@ class IndependentMotionPipeline {
   // The last packet's corner events, one per input event (to pair the labels with per-event truth);
   // inside the flow hook, those of the packet so far.
   std::span<const CornerEvent> corner_events() const { return corner_events_; }
-  const PipelineStatistics& statistics() const { return statistics_; }
-  int input_dimensions() const { return model_->input_dimensions(); }
+  const PipelineStatistics& statistics() const { return statistics_; }  // so far
+  int input_dimensions() const { return model_->input_dimensions(); }   // the model's: values per velocity sample
   // The flow events of a packet pass through this, if set, between tracking and classification
   // (an evaluation's oracle replaces their velocities with the truth).
   void set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) { flow_hook_ = std::move(hook); }

@@ -19,23 +19,25 @@
 
 namespace imd {
 
+// What imd train takes: the model's kind, how samples are taken, and each kind's fit.
 struct ModelTrainingOptions {
   std::string kind = "flow-field";  // "flow-field", "svr" (the paper's) or "svr-position"
   TrainingRunOptions run;           // corners, tracking and how samples are taken
-  VelocitySourceKind velocity = VelocitySourceKind::automatic;
-  AdaptiveWindowParameters estimator;
+  VelocitySourceKind velocity = VelocitySourceKind::automatic;  // encoders, gyro, or what the folder has
+  AdaptiveWindowParameters estimator;  // the encoder velocity estimator's
   TrainingOptions svr;      // the nu-SVR kinds' grid search
   FlowFieldOptions field;   // the flow-field kind's fit
   // Throws std::invalid_argument naming the first impossible option.
   void validate() const;
 };
 
+// A trained model and what training saw.
 struct TrainedModel {
-  std::unique_ptr<FlowPredictor> model;
+  std::unique_ptr<FlowPredictor> model;  // save() writes its folder
   // The model's report plus velocity_source, recordings (per recording: events, corner_events,
   // velocity_samples, training_samples) and training_seconds: what `imd train --json` prints.
   nlohmann::json report;
-  std::size_t samples = 0;
+  std::size_t samples = 0;  // training samples, all recordings together
   std::string velocity_source;  // "encoders" or "gyro"
 };
 

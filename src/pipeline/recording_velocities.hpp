@@ -10,12 +10,14 @@
 
 namespace imd {
 
+// Where a recording's velocities come from: joints.txt, imu.txt, or automatic (encoders if present).
 enum class VelocitySourceKind { automatic, encoders, gyro };
 
 VelocitySourceKind parse_velocity_source(const std::string& name);  // "auto", "encoders", "gyro"
 
+// A recording's velocity samples and their source.
 struct RecordingVelocities {
-  std::vector<VelocitySample> samples;
+  std::vector<VelocitySample> samples;  // in time order
   std::string source;  // "encoders" or "gyro"
 };
 

@@ -14,43 +14,47 @@
 
 namespace imd::sim {
 
+// How the head moves: minimum-jerk gaze shifts between targets (train), a constant-speed sweep
+// (the tests), or not at all.
 enum class HeadMode { point_to_point, constant_speed, still };
 
+// Everything a simulated recording depends on: with the same config, the same bytes.
 struct SimulationConfig {
-  std::string preset = "custom";
-  std::uint64_t seed = 1;
-  double duration_s = 10;
+  std::string preset = "custom";  // the preset it started from
+  std::uint64_t seed = 1;         // of every random draw
+  double duration_s = 10;         // simulated seconds
 
   int width = 304;  // the iCub's ATIS
-  int height = 240;
-  double fov_deg = 60;
+  int height = 240;               // pixels
+  double fov_deg = 60;            // horizontal field of view
 
   int supersampling = 2;        // samples per pixel side
   int threads = 2;              // rendering threads
   double max_step_us = 20000;   // longest time between two rendered frames
   double max_shift_px = 0.5;    // no edge moves further than this between frames
 
-  SceneParameters scene;
+  SceneParameters scene;                // the room
   HandObject hand{{0.0, 0.04, 0.4}};  // the box 6 cm below the eyes, 40 cm ahead
-  PixelParameters pixels;
+  PixelParameters pixels;               // how a pixel fires
 
-  HeadMode head_mode = HeadMode::constant_speed;
+  HeadMode head_mode = HeadMode::constant_speed;  // how the head moves
   double head_speed_deg_s = 5;            // constant_speed
   std::vector<double> movement_durations_s = {0.5, 1.0, 1.5, 2.0};  // point_to_point
   double fixation_s = 0.3;                // point_to_point
-  GazeTargets gaze;
-  HandMotion hand_motion;
+  GazeTargets gaze;                     // point_to_point's targets
+  HandMotion hand_motion;               // how the hand turns the box
 
-  double encoder_rate_hz = 100;
+  double encoder_rate_hz = 100;         // joints.txt's sample rate
   double encoder_resolution_deg = 0.01;   // quantisation step
   double encoder_noise_deg = 0.005;       // standard deviation
-  double roi_period_us = 10000;
+  double roi_period_us = 10000;         // roi.txt's period
 };
 
 // "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10".
 SimulationConfig preset_config(const std::string& name);
-std::vector<std::string> preset_names();
+std::vector<std::string> preset_names();  // as preset_config takes them
 
+// Every parameter, as meta.json and --config hold them.
 nlohmann::json to_json(const SimulationConfig& config);
 // Starts from `base` and applies the keys of `j`; an unknown key or a bad value throws
 // std::invalid_argument naming it.

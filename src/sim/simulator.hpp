@@ -12,13 +12,14 @@
 
 namespace imd::sim {
 
+// What a simulation wrote.
 struct SimulationSummary {
-  std::uint64_t events = 0;
-  std::uint64_t object_events = 0;
-  std::uint64_t noise_events = 0;
-  std::uint64_t frames = 0;
-  double duration_s = 0;
-  double wall_s = 0;
+  std::uint64_t events = 0;         // all events
+  std::uint64_t object_events = 0;  // of those, the box's
+  std::uint64_t noise_events = 0;   // of those, background activity
+  std::uint64_t frames = 0;         // frames rendered
+  double duration_s = 0;            // simulated seconds
+  double wall_s = 0;                // seconds it took
 };
 
 // Called now and then with the simulated seconds done.

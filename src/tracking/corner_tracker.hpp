@@ -26,15 +26,20 @@
 
 namespace imd {
 
+// The tracking stage (paper, Algorithm 1): greedy corner clusters whose line fits give each corner
+// event of an informative cluster a velocity.
 class CornerTracker {
  public:
+  // A live cluster as active_clusters() reports it.
   struct Cluster {
-    std::uint32_t id = 0;
+    std::uint32_t id = 0;                   // never reused
     int events = 0;                         // in its FIFO
     bool informative = false;               // events >= m
     std::optional<ImageVelocity> velocity;  // of the line through its events, if not degenerate
-    double x = 0, y = 0;                    // its position: the most recent event, the centroid, or (predicted
-                                            // positions) where its line was at its most recent event
+    // Its position: the most recent event, the centroid, or (predicted positions) where its line
+    // was at its most recent event.
+    double x = 0;
+    double y = 0;                           // as x
     std::int64_t last_t = 0;                // when it was last updated, µs
     std::int64_t fit_start_t = 0;           // the oldest event in its fit, µs
     LineFit::Centroid anchor;               // where its line passes (with a velocity)
@@ -45,12 +50,17 @@ class CornerTracker {
       return {anchor.x + velocity->vx * dt, anchor.y + velocity->vy * dt};
     }
   };
+  // What the tracker has done so far.
   struct Statistics {
-    std::uint64_t corner_events = 0, flow_events = 0, clusters_created = 0, clusters_expired = 0;
+    std::uint64_t corner_events = 0;     // corner events fed
+    std::uint64_t flow_events = 0;       // flow events given out
+    std::uint64_t clusters_created = 0;  // clusters started
+    std::uint64_t clusters_expired = 0;  // clusters deleted after t_refresh idle
     std::uint64_t border_events = 0;  // corner events left untracked near the sensor's edge
     double active_sum = 0;  // active clusters summed over corner events: the mean is active_sum / corner_events
   };
 
+  // Throws std::invalid_argument naming the first impossible parameter.
   CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters);
 
   // Feeds events in time order; those not flagged as corners are skipped. Appends a FlowEvent
@@ -60,8 +70,8 @@ class CornerTracker {
   void advance_to(std::int64_t t_us);
   // The clusters alive now, in no particular order.
   std::vector<Cluster> active_clusters() const;
-  std::size_t active_count() const { return active_; }
-  const Statistics& statistics() const { return statistics_; }
+  std::size_t active_count() const { return active_; }          // the clusters alive now
+  const Statistics& statistics() const { return statistics_; }  // so far
 
  private:
   static constexpr std::uint32_t kNone = ~0u;

@@ -5,6 +5,7 @@
 
 namespace imd {
 
+// The tracking stage's parameters (paper, Algorithm 1), with imd's defaults.
 struct TrackerParameters {
   double max_distance_px = 5;   // D: a corner event joins the nearest cluster nearer than this
   int fifo_events = 50;         // S: events a cluster keeps, the oldest dropped first
@@ -35,12 +36,12 @@ struct TrackerParameters {
   // The line is fitted to the cluster's events of the last fit_span_s only, keeping at least
   // fit_min_events (0: the whole FIFO); the cluster still becomes informative by its FIFO (m).
   double fit_span_s = 0.2;
-  int fit_min_events = 8;
+  int fit_min_events = 8;  // see fit_span_s
   // An event farther than outlier_px from the line's position at its time stays out of the fit
   // and gives no flow event (0: every event joins the fit); break_events such events in a row
   // mean the velocity changed, and the fit restarts from them.
   double outlier_px = 2.0;
-  int break_events = 4;
+  int break_events = 4;  // see outlier_px
 
   // The paper's rule (Algorithm 1; D = 5, S = 50, m = 15, t_refresh = 1 s), nothing added.
   static TrackerParameters paper() {
