@@ -12,6 +12,7 @@ TrackerParameters TrackerArgs::resolved(bool paper) const {
     if (!given(app, "--fit-span")) p.fit_span_s = rule.fit_span_s;
     if (!given(app, "--outlier")) p.outlier_px = rule.outlier_px;
     if (!given(app, "--border")) p.border_px = rule.border_px;
+    if (!given(app, "--span-events")) p.span_events = rule.span_events;
   }
   p.validate();
   return p;
@@ -33,6 +34,8 @@ void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
                "match informative clusters where their line puts them at the event's time (default; paper: off)");
   sub.add_option("--fit-span", p.fit_span_s, "fit the line to the cluster's events of the last S seconds (0: the whole FIFO, paper)");
   sub.add_option("--fit-min", p.fit_min_events, "events the fit keeps at least, whatever its span");
+  sub.add_option("--span-events", p.span_events,
+                 "flow only from clusters with at least this many fit events within --fit-span (default 20; 0: always, paper)");
   sub.add_option("--outlier", p.outlier_px,
                  "events farther than this from the line stay out of the fit and give no flow, px (0: none, paper)");
   sub.add_option("--break-events", p.break_events, "that many outliers in a row restart the fit (a change of velocity)");

@@ -10,7 +10,8 @@ void FlowOracle::begin_packet(std::span<const ImageVelocity> velocities) {
 }
 
 void FlowOracle::apply(std::span<const CornerEvent> corners, std::span<FlowEvent> flow) {
-  if (velocities_.size() != corners.size()) throw std::logic_error("oracle: the packet's truth does not match its events");
+  // The overlapped pipeline hands over the packet so far: its corner events are a prefix of the packet's.
+  if (corners.size() > velocities_.size()) throw std::logic_error("oracle: the packet's truth does not match its events");
   for (FlowEvent& f : flow) {
     std::size_t i = next_;
     while (i < corners.size() && !(corners[i].corner && corners[i].event == f.event)) ++i;

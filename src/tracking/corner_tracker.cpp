@@ -23,6 +23,7 @@ void TrackerParameters::validate() const {
   require(fit_min_events >= 3 && fit_min_events <= fifo_events, "the fit keeps 3..S events");
   require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
   require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
+  require(span_events >= 0 && span_events <= fifo_events, "the flow's events within the fit span must be 0 (no rule) to S");
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
@@ -171,6 +172,20 @@ void CornerTracker::drop_oldest(std::uint32_t s) {
   --slot.state.events;
 }
 
+bool CornerTracker::dense_enough(std::uint32_t s, std::int64_t t) const {
+  if (parameters_.span_events == 0 || fit_span_us_ == 0) return true;
+  // The fit's events older than the span are at its front (kept to reach the fit's minimum):
+  // counted from the oldest until the first within the span.
+  const Slot& slot = slots_[s];
+  int older = 0;
+  for (int i = slot.fit_skip; i < slot.state.events; ++i) {
+    const std::size_t k = fifo_index(s, i);
+    if (t - fifo_[k].t <= fit_span_us_) break;
+    older += in_fit_[k];
+  }
+  return slot.fit.count() - older >= parameters_.span_events;
+}
+
 void CornerTracker::refit(std::uint32_t s) {
   // With its oldest event as origin, so rounding in the running sums cannot build up and the
   // sums stay small as the corner travels.
@@ -264,7 +279,7 @@ void CornerTracker::process(std::span<const CornerEvent> events, std::vector<Flo
     const bool joined = append(s, e);
     statistics_.active_sum += static_cast<double>(active_);
     const Cluster& c = slots_[s].state;
-    if (c.velocity && joined) {
+    if (c.velocity && joined && dense_enough(s, e.t)) {
       out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events),
                      static_cast<float>(static_cast<double>(e.t - c.fit_start_t) * 1e-6), static_cast<float>(c.covariance.var_vx),
                      static_cast<float>(c.covariance.cov_vxvy), static_cast<float>(c.covariance.var_vy)});

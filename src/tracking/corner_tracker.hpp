@@ -97,6 +97,8 @@ class CornerTracker {
   std::size_t fifo_index(std::uint32_t slot, int i) const;
   void drop_oldest(std::uint32_t slot);
   void refit(std::uint32_t slot);  // the fit again from its window's events that are in it
+  // Whether at least span_events of the slot's fit events lie within the fit span before t.
+  bool dense_enough(std::uint32_t slot, std::int64_t t) const;
   std::uint32_t create(std::int64_t t);
   void expire(std::uint32_t slot);
   // Adds e to the cluster; returns whether it joined the fit.

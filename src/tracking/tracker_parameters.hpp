@@ -37,6 +37,12 @@ struct TrackerParameters {
   // fit_min_events (0: the whole FIFO); the cluster still becomes informative by its FIFO (m).
   double fit_span_s = 0.2;
   int fit_min_events = 8;  // see fit_span_s
+  // A cluster gives flow events only while at least this many of its fit's events lie within the
+  // fit span (0: always). A sparse corner's fit reaches back to older events, of an older
+  // velocity, and such corners carried most of the background labelled independent (chosen on
+  // the accuracy benchmark; 0 in the paper's rule, which has no fit span). The cluster still
+  // tracks and trains as before.
+  int span_events = 20;
   // An event farther than outlier_px from the line's position at its time stays out of the fit
   // and gives no flow event (0: every event joins the fit); break_events such events in a row
   // mean the velocity changed, and the fit restarts from them.
@@ -50,6 +56,7 @@ struct TrackerParameters {
     p.fit_span_s = 0;
     p.outlier_px = 0;
     p.border_px = 0;
+    p.span_events = 0;
     return p;
   }
 

@@ -134,7 +134,7 @@ TEST(TrainRunCli, ModelKindsPresetsAndTheFlowOracle) {
   EXPECT_GT(j["flow_events"].get<int>(), 100);
   // --preset paper is the paper's rule in every stage: the same as naming each addition off.
   const auto paper = run("--preset paper", "paper");
-  const auto spelled = run("--radius 5 --window-events 10 --no-predict-position --fit-span 0 --outlier 0 --border 0 --no-time-aligned --no-fit-covariance",
+  const auto spelled = run("--radius 5 --window-events 10 --no-predict-position --fit-span 0 --span-events 0 --outlier 0 --border 0 --no-time-aligned --no-fit-covariance",
                            "spelled");
   EXPECT_FALSE(paper["time_aligned"].get<bool>());
   EXPECT_TRUE(test::read_bytes(dir.file("paper/labelled.imdlab")) == test::read_bytes(dir.file("spelled/labelled.imdlab")));
@@ -143,6 +143,10 @@ TEST(TrainRunCli, ModelKindsPresetsAndTheFlowOracle) {
   EXPECT_EQ(oracle["flow_events"], j["flow_events"]);
   EXPECT_EQ(oracle["truth"]["flow_error"]["background_median"].get<double>(), 0.0);
   EXPECT_EQ(oracle["truth"]["flow_error"]["object_p90"].get<double>(), 0.0);
+  // The same where tracking overlaps the next chunk's corners (the hook sees the packet so far).
+  const auto overlapped = run("--oracle flow --threads 1 --overlap on", "oracle-overlapped");
+  EXPECT_TRUE(overlapped["overlap"].get<bool>());
+  EXPECT_TRUE(test::read_bytes(dir.file("oracle/labelled.imdlab")) == test::read_bytes(dir.file("oracle-overlapped/labelled.imdlab")));
   EXPECT_GT(j["truth"]["flow_error"]["background_median"].get<double>(), 0.0);
 }
 

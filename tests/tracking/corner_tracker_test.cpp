@@ -169,7 +169,8 @@ TEST(CornerTracker, InformativeClustersGiveFlowAndNonCornersAreSkipped) {
     in.push_back({make_event(i * 10000, static_cast<std::uint16_t>(10 + i / 4), 20, 1), 0, true});
     in.push_back({make_event(i * 10000 + 1, 50, 50, 0), 0, false});
   }
-  CornerTracker tracker(g, TrackerParameters{});
+  // Without the span's density rule, so that m alone decides when flow starts.
+  CornerTracker tracker(g, TrackerParameters{.span_events = 0});
   std::vector<FlowEvent> flow;
   tracker.process(in, flow);
   EXPECT_EQ(flow.size(), 20u - 14u);  // from the 15th event on
@@ -292,6 +293,49 @@ TEST(CornerTracker, FlowEventsCarryTheirFitSpanAndCovariance) {
     EXPECT_GT(f.var_vy, 0);
     EXPECT_LE(f.cov_vxvy * f.cov_vxvy, f.var_vx * f.var_vy * (1 + 1e-5));
   }
+}
+
+TEST(CornerTracker, ASparseClusterGivesNoFlowUntilItHasSpanEventsWithinTheFitSpan) {
+  // A corner moving at 100 px/s along x, exactly on the pixel grid (an event each time it enters
+  // a new pixel, so the line fits without residual). At `rate` events per second the fit span of
+  // 0.2 s holds 0.2 * rate + 1 events: a dense corner (100 Hz) gives flow from its 20th event on,
+  // when 20 lie within the span; a sparse one (50 Hz: 11 within the span) gives none, and
+  // without the rule (span_events 0) gives flow from its 15th event on (m), as the paper's rule.
+  const SensorGeometry g{400, 64};
+  const auto track = [](double rate_hz, int n) {
+    std::vector<CornerEvent> in;
+    for (int i = 0; i < n; ++i) {
+      const auto t = static_cast<std::int64_t>(std::llround(i * 1e6 / rate_hz));
+      in.push_back({make_event(t, static_cast<std::uint16_t>(20 + std::lround(100.0 * static_cast<double>(t) * 1e-6)), 30, 1), 0, true});
+    }
+    return in;
+  };
+  const auto flow_of = [&](const std::vector<CornerEvent>& in, int span_events) {
+    TrackerParameters p;
+    p.span_events = span_events;
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(in, flow);
+    return flow;
+  };
+  ASSERT_EQ(TrackerParameters{}.span_events, 20);
+  ASSERT_DOUBLE_EQ(TrackerParameters{}.fit_span_s, 0.2);
+  const std::vector<FlowEvent> dense = flow_of(track(100, 40), 20);
+  ASSERT_EQ(dense.size(), 40u - 19u);
+  EXPECT_EQ(dense.front().event.t, 190000);
+  for (const FlowEvent& f : dense) {
+    EXPECT_NEAR(f.vx, 100, 1);
+    EXPECT_NEAR(f.vy, 0, 1e-3);
+    EXPECT_LE(f.span_s, 0.2 + 1e-6);
+  }
+  EXPECT_TRUE(flow_of(track(50, 40), 20).empty());
+  EXPECT_EQ(flow_of(track(50, 40), 11).size(), 40u - 14u);  // 11 within the span: from the 15th event (m)
+  const std::vector<FlowEvent> sparse = flow_of(track(50, 40), 0);
+  ASSERT_EQ(sparse.size(), 40u - 14u);
+  for (const FlowEvent& f : sparse) EXPECT_NEAR(f.vx, 100, 1);
+  // The paper's rule has no fit span, and no such rule.
+  EXPECT_EQ(TrackerParameters::paper().span_events, 0);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.span_events = 51}), std::invalid_argument);
 }
 
 TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneCluster) {
