@@ -102,9 +102,10 @@ def run_pipeline(model_folder, recording, chunks, **options):
 
 @pytest.mark.parametrize("chunks", [1, 13])
 def test_pipeline_labels_equal_imd_run_byte_for_byte(chunks, imd_cli, cli_model, test_recording, tmp_path):
-    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--quiet")
+    # T = 2: this 1 s recording labels nothing independent at T = 4, and the labels should not all be 0.
+    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--threshold", 2, "--quiet")
     expected = (tmp_path / "labelled.imdlab").read_bytes()[24:]
-    labelled, pipeline = run_pipeline(cli_model, test_recording, chunks)
+    labelled, pipeline = run_pipeline(cli_model, test_recording, chunks, threshold=2.0)
     assert labelled.dtype == imd.LABELLED_DTYPE
     assert labelled.tobytes() == expected
     run = json.loads((tmp_path / "run.json").read_text())
