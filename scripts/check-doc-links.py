@@ -5,6 +5,7 @@ code are not links. Web links are not fetched (CI has no network). make test run
 
     scripts/check-doc-links.py [ROOT]
 """
+import functools
 import pathlib
 import re
 import sys
@@ -13,28 +14,30 @@ LINK = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)
 FENCE = re.compile(r"^\s*(```|~~~)")
 
 
-def prose_lines(text):
-    """The page's lines outside fenced code, with inline code spans blanked."""
+def outside_fences(text):
+    """(line number, line) of the page's lines outside fenced code."""
     inside = False
     for number, line in enumerate(text.split("\n"), 1):
         if FENCE.match(line):
             inside = not inside
-            continue
-        if not inside:
-            yield number, re.sub(r"`[^`]*`", lambda m: " " * len(m.group(0)), line)
+        elif not inside:
+            yield number, line
 
 
+def prose_lines(text):
+    """The page's lines outside fenced code, with inline code spans blanked."""
+    for number, line in outside_fences(text):
+        yield number, re.sub(r"`[^`]*`", lambda m: " " * len(m.group(0)), line)
+
+
+@functools.lru_cache(maxsize=None)
 def anchors(page):
     """GitHub's heading anchors: lower case, punctuation dropped, spaces to hyphens, -1, -2 ... for repeats."""
     seen = {}
     result = set()
-    inside = False
-    for line in page.read_text(encoding="utf-8").split("\n"):
-        if FENCE.match(line):
-            inside = not inside
-            continue
+    for _, line in outside_fences(page.read_text(encoding="utf-8")):
         heading = re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", line)
-        if inside or not heading:
+        if not heading:
             continue
         slug = re.sub(r"[^\w\- ]", "", heading.group(1).replace("`", "").lower()).replace(" ", "-")
         n = seen.get(slug, 0)
