@@ -44,6 +44,8 @@ TrackerParameters tracker_from(Keywords& k, bool paper) {
   k.take("predict_position", p.predict_position);
   k.take("fit_span", p.fit_span_s);
   k.take("fit_min", p.fit_min_events);
+  k.take("fit_travel", p.fit_travel_px);
+  k.take("fit_span_max", p.fit_span_max_s);
   k.take("span_events", p.span_events);
   k.take("outlier", p.outlier_px);
   k.take("break_events", p.break_events);

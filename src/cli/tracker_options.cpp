@@ -13,6 +13,7 @@ TrackerParameters TrackerArgs::resolved(bool paper) const {
     if (!given(app, "--outlier")) p.outlier_px = rule.outlier_px;
     if (!given(app, "--border")) p.border_px = rule.border_px;
     if (!given(app, "--span-events")) p.span_events = rule.span_events;
+    if (!given(app, "--fit-travel")) p.fit_travel_px = rule.fit_travel_px;
   }
   p.validate();
   return p;
@@ -33,6 +34,9 @@ void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
   sub.add_flag("--predict-position,!--no-predict-position", p.predict_position,
                "match informative clusters where their line puts them at the event's time (default; paper: off)");
   sub.add_option("--fit-span", p.fit_span_s, "fit the line to the cluster's events of the last S seconds (0: the whole FIFO, paper)");
+  sub.add_option("--fit-travel", p.fit_travel_px,
+                 "lengthen a slow cluster's fit span to the time it takes to travel this far, px (0: always --fit-span, paper)");
+  sub.add_option("--fit-span-max", p.fit_span_max_s, "the longest fit span a --fit-travel gives, s");
   sub.add_option("--fit-min", p.fit_min_events, "events the fit keeps at least, whatever its span");
   sub.add_option("--span-events", p.span_events,
                  "flow only from clusters with at least this many fit events within --fit-span (default 20; 0: always, paper)");

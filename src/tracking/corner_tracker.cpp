@@ -20,6 +20,9 @@ void TrackerParameters::validate() const {
   require(border_px >= 0 && border_px <= 1000, "the border must be within 0..1000 px");
   require(join_window_s >= 0 && std::isfinite(join_window_s), "the join window must be 0 (none) or positive seconds");
   require(fit_span_s >= 0 && std::isfinite(fit_span_s), "the fit's time span must be 0 (the whole FIFO) or positive seconds");
+  require(fit_travel_px >= 0 && std::isfinite(fit_travel_px), "the fit's travel must be 0 (none) or positive pixels");
+  require(fit_travel_px == 0 || (fit_span_s > 0 && fit_span_max_s >= fit_span_s && std::isfinite(fit_span_max_s)),
+          "a fit travel needs a fit span, and a longest fit span no shorter");
   require(fit_min_events >= 3 && fit_min_events <= fifo_events, "the fit keeps 3..S events");
   require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
   require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
@@ -130,6 +133,7 @@ std::uint32_t CornerTracker::create(std::int64_t t) {
   slot.state.last_t = t;
   slot.fit.clear();
   slot.head = slot.since_rebase = slot.fit_skip = slot.outlier_run = 0;
+  slot.span_us = fit_span_us_;
   slot.sum_x = slot.sum_y = 0;
   slot.older = slot.newer = kNone;
   ++active_;
@@ -172,15 +176,23 @@ void CornerTracker::drop_oldest(std::uint32_t s) {
   --slot.state.events;
 }
 
+std::int64_t CornerTracker::span_for(const Cluster& c) const {
+  if (parameters_.fit_travel_px <= 0 || !c.velocity) return fit_span_us_;
+  const double speed = std::hypot(c.velocity->vx, c.velocity->vy);
+  const double travel_us = std::min(parameters_.fit_travel_px / speed * 1e6, parameters_.fit_span_max_s * 1e6);
+  return travel_us > static_cast<double>(fit_span_us_) ? std::llround(travel_us) : fit_span_us_;
+}
+
 bool CornerTracker::dense_enough(std::uint32_t s, std::int64_t t) const {
   if (parameters_.span_events == 0 || fit_span_us_ == 0) return true;
+  const std::int64_t span = slots_[s].span_us;
   // The fit's events older than the span are at its front (kept to reach the fit's minimum):
   // counted from the oldest until the first within the span.
   const Slot& slot = slots_[s];
   int older = 0;
   for (int i = slot.fit_skip; i < slot.state.events; ++i) {
     const std::size_t k = fifo_index(s, i);
-    if (t - fifo_[k].t <= fit_span_us_) break;
+    if (t - fifo_[k].t <= span) break;
     older += in_fit_[k];
   }
   return slot.fit.count() - older >= parameters_.span_events;
@@ -225,15 +237,19 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     else slot.fit.add(e.x, e.y, e.t);
   }
   // The fit's window keeps the events of the last fit span, and at least the fit's minimum.
-  if (fit_span_us_ > 0)
+  if (fit_span_us_ > 0) {
+    // A span that lengthens (the corner slowed) fills with new events: taking back events it
+    // had left measured no better.
+    slot.span_us = span_for(c);
     while (slot.fit.count() > parameters_.fit_min_events && slot.fit_skip < c.events - 1) {
       const std::size_t k = at(slot.fit_skip);
       if (in_fit_[k]) {
-        if (e.t - fifo_[k].t <= fit_span_us_) break;
+        if (e.t - fifo_[k].t <= slot.span_us) break;
         slot.fit.remove(fifo_[k].x, fifo_[k].y, fifo_[k].t);
       }
       ++slot.fit_skip;
     }
+  }
   c.last_t = e.t;
   c.fit_start_t = fifo_[at(slot.fit_skip)].t;
   c.informative = c.events >= parameters_.informative_events;

@@ -82,6 +82,7 @@ class CornerTracker {
     LineFit fit;
     int head = 0;                 // FIFO index of the oldest event
     int fit_skip = 0;             // FIFO events before the fit's window (older than its span)
+    std::int64_t span_us = 0;     // the fit span now (shorter with a fit travel), µs
     int outlier_run = 0;          // events off the line in a row
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid
@@ -97,6 +98,9 @@ class CornerTracker {
   std::size_t fifo_index(std::uint32_t slot, int i) const;
   void drop_oldest(std::uint32_t slot);
   void refit(std::uint32_t slot);  // the fit again from its window's events that are in it
+  // The fit span for a cluster moving as c does: the time it takes to travel fit_travel_px,
+  // within fit_span_s..fit_span_max_s.
+  std::int64_t span_for(const Cluster& c) const;
   // Whether at least span_events of the slot's fit events lie within the fit span before t.
   bool dense_enough(std::uint32_t slot, std::int64_t t) const;
   std::uint32_t create(std::int64_t t);

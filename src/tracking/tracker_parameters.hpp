@@ -37,6 +37,12 @@ struct TrackerParameters {
   // fit_min_events (0: the whole FIFO); the cluster still becomes informative by its FIFO (m).
   double fit_span_s = 0.2;
   int fit_min_events = 8;  // see fit_span_s
+  // A slow cluster's fit span lengthens to the time it takes to travel this far at its fitted
+  // speed, up to fit_span_max_s (0: always fit_span_s). A line fit's velocity error is its
+  // position jitter over the distance it spans: a slow corner's fit over fit_span_s spans too
+  // little travel to tell its speed well.
+  double fit_travel_px = 0;
+  double fit_span_max_s = 0.5;  // see fit_travel_px
   // A cluster gives flow events only while at least this many of its fit's events lie within the
   // fit span (0: always). A sparse corner's fit reaches back to older events, of an older
   // velocity, and such corners carried most of the background labelled independent (chosen on

@@ -338,6 +338,53 @@ TEST(CornerTracker, ASparseClusterGivesNoFlowUntilItHasSpanEventsWithinTheFitSpa
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.span_events = 51}), std::invalid_argument);
 }
 
+TEST(CornerTracker, AFitTravelLengthensASlowClustersFitSpanToThatTravel) {
+  // Corners on the pixel grid (an event each time one enters a new pixel, so the line fits
+  // without residual) along x at 200, 100, 20 and 10 px/s, 40 px each. With a fit travel of
+  // 12 px, a fit span of 0.1 s and a longest of 0.8 s, the fit comes to span the last 12 px
+  // within those bounds: 0.1 s (the span; 12 px take 0.06 s), 0.12 s, 0.6 s and 0.8 s (the
+  // longest; 12 px take 1.2 s). Without it, the fit span, or the fit's minimum of 8 events
+  // where they take longer: 0.1, 0.1, 0.35 and 0.7 s.
+  const SensorGeometry g{400, 64};
+  const auto track = [](double speed_px_s) {
+    std::vector<CornerEvent> in;
+    for (int i = 0; i <= 40; ++i) in.push_back({make_event(std::llround(i * 1e6 / speed_px_s), static_cast<std::uint16_t>(20 + i), 30, 1), 0, true});
+    return in;
+  };
+  const auto flow_of = [&](double speed_px_s, double travel_px) {
+    TrackerParameters p;
+    p.fit_span_s = 0.1;
+    p.fit_travel_px = travel_px;
+    p.fit_span_max_s = 0.8;
+    p.span_events = 0;
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(track(speed_px_s), flow);
+    return flow;
+  };
+  const struct {
+    double speed, with_travel, without;
+  } cases[] = {{200, 0.1, 0.1}, {100, 0.12, 0.1}, {20, 0.6, 0.35}, {10, 0.8, 0.7}};
+  for (const auto& c : cases) {
+    for (const double travel : {12.0, 0.0}) {
+      const std::vector<FlowEvent> flow = flow_of(c.speed, travel);
+      const double span = travel > 0 ? c.with_travel : c.without;
+      ASSERT_FALSE(flow.empty()) << c.speed;
+      for (const FlowEvent& f : flow) {
+        EXPECT_NEAR(f.vx, c.speed, 1e-3 * c.speed);
+        // A span that lengthens fills with new events: never beyond its length, and there at the end.
+        EXPECT_LE(f.span_s, span + 1e-6) << c.speed << " px/s, travel " << travel << " at x = " << f.event.x;
+      }
+      EXPECT_NEAR(flow.back().span_s, span, 1e-6) << c.speed << " px/s, travel " << travel;
+    }
+  }
+  EXPECT_EQ(TrackerParameters::paper().fit_travel_px, 0);
+  EXPECT_EQ(TrackerParameters{}.fit_travel_px, 0);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_travel_px = -1}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0, .fit_travel_px = 6}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0.2, .fit_travel_px = 6, .fit_span_max_s = 0.1}), std::invalid_argument);
+}
+
 TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneCluster) {
   // An event every 16 ms of a corner accelerating from 200 to 400 px/s: from 3.2 to 6.4 px between
   // events, beyond D = 5 px once faster than 312 px/s.
