@@ -18,7 +18,7 @@
 # the authors' code's q = 36 corner patch, what imd ran before its tracking additions; the
 # paper's q = 2l = 10 yields no training sample in this scene) and imd (the defaults). A configuration's
 # train options pick its model (configurations with the same train options share it); run
-# options may add, e.g., "--oracle flow". Seeds: 201 was used for tuning; 301-303, fixed
+# options may add, e.g., "--oracle flow". Seeds: 201 (and 202, for the flow options) were used for tuning; 301-303, fixed
 # before any result on them was seen, are the reported ones (the default); the demo uses 1
 # (train) and 101-107 (tests).
 set -euo pipefail
