@@ -57,19 +57,18 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
   double best_d2 = limit;
   for (int gy = std::max(0, cy - r); gy <= std::min(rows_ - 1, cy + r); ++gy)
     for (int gx = std::max(0, cx - r); gx <= std::min(columns_ - 1, cx + r); ++gx)
-      for (const std::uint32_t s : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
-        const Cluster& c = slots_[s].state;
+      for (const Probe& c : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
         if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
         double px = c.x, py = c.y;
         if (parameters_.predict_position && c.velocity) {
-          const auto [lx, ly] = c.line_at(t);
+          const auto [lx, ly] = c.anchor.moved(*c.velocity, t);
           px = lx, py = ly;
           if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) continue;  // beyond the cells searched
         }
         const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
         // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
         if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < slots_[best].state.id)) {
-          best = s;
+          best = c.slot;
           best_d2 = d2;
         }
       }
@@ -84,12 +83,17 @@ bool CornerTracker::off_line(const Slot& slot, const Event& e) const {
   return dx * dx + dy * dy > parameters_.outlier_px * parameters_.outlier_px;
 }
 
+CornerTracker::Probe CornerTracker::probe_of(std::uint32_t s) const {
+  const Cluster& c = slots_[s].state;
+  return {c.anchor, c.velocity, c.x, c.y, c.last_t, c.id, s};
+}
+
 void CornerTracker::place(std::uint32_t s) {
   Slot& slot = slots_[s];
   slot.cell = cell_of(slot.state.x, slot.state.y);
   auto& cell = grid_[slot.cell];
   slot.cell_index = cell.size();
-  cell.push_back(s);
+  cell.push_back(probe_of(s));
   slot.placed = true;
 }
 
@@ -97,7 +101,7 @@ void CornerTracker::unplace(std::uint32_t s) {
   auto& cell = grid_[slots_[s].cell];
   const std::size_t i = slots_[s].cell_index;
   cell[i] = cell.back();
-  slots_[cell[i]].cell_index = i;
+  slots_[cell[i].slot].cell_index = i;
   cell.pop_back();
   slots_[s].placed = false;
 }
@@ -273,6 +277,7 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     place(s);
   } else {
     c.x = px, c.y = py;
+    grid_[slot.cell][slot.cell_index] = probe_of(s);
   }
   touch(s);
   return joined;

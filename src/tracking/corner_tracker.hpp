@@ -45,10 +45,7 @@ class CornerTracker {
     LineFit::Centroid anchor;               // where its line passes (with a velocity)
     LineFit::VelocityCovariance covariance; // of the velocity (with a velocity; zero if unknown)
     // Where its line puts it at time t (with a velocity).
-    std::array<double, 2> line_at(std::int64_t t_us) const {
-      const double dt = anchor.seconds_to(t_us);
-      return {anchor.x + velocity->vx * dt, anchor.y + velocity->vy * dt};
-    }
+    std::array<double, 2> line_at(std::int64_t t_us) const { return anchor.moved(*velocity, t_us); }
   };
   // What the tracker has done so far.
   struct Statistics {
@@ -75,6 +72,15 @@ class CornerTracker {
 
  private:
   static constexpr std::uint32_t kNone = ~0u;
+  // What the search for the nearest cluster reads of one, kept in its grid cell: a search then
+  // reads the cells' memory in order, not each candidate's slot (a cache miss each).
+  struct Probe {
+    LineFit::Centroid anchor;
+    std::optional<ImageVelocity> velocity;
+    double x = 0, y = 0;
+    std::int64_t last_t = 0;
+    std::uint32_t id = 0, slot = 0;
+  };
   // A pooled cluster: its state, fit, FIFO position, grid cell and idle-list links.
   struct Slot {
     explicit Slot(double time_scale) : fit(time_scale) {}
@@ -108,6 +114,7 @@ class CornerTracker {
   // Adds e to the cluster; returns whether it joined the fit.
   bool append(std::uint32_t slot, const Event& e);
   void place(std::uint32_t slot);  // into the grid cell of its position
+  Probe probe_of(std::uint32_t slot) const;
   void unplace(std::uint32_t slot);
   void touch(std::uint32_t slot);  // to the newest end of the idle list
   std::size_t cell_of(double x, double y) const;
@@ -117,7 +124,7 @@ class CornerTracker {
   double cell_size_;
   std::int64_t join_window_us_, max_span_us_;
   int columns_, rows_;
-  std::vector<std::vector<std::uint32_t>> grid_;
+  std::vector<std::vector<Probe>> grid_;
   std::vector<Slot> slots_;
   std::vector<Event> fifo_;  // slots_.size() x S ring buffers
   std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit

@@ -27,6 +27,30 @@ void LineFit::remove(double x, double y, std::int64_t t_us) {
 
 void LineFit::clear() { *this = LineFit(scale_); }
 
+namespace {
+
+// The eigenvector of the largest eigenvalue of a covariance c, unit length. The time scale makes
+// time's variance dominate, so power iteration from the least-squares slopes (x and y regressed
+// on t) converges at once: each step shrinks the error by λ2/λ1, and by Cauchy interlacing λ2 is
+// at most the trace left outside the start's Rayleigh quotient r, λ1 at least r. Four steps at a
+// ratio below 1e-4 leave an error under 1e-16 of the start's, below double rounding; a weaker
+// separation (a cluster spanning little time against its spread in space) takes the direct
+// eigen solver, which costs about ten times as much.
+Eigen::Vector3d principal_direction(const Eigen::Matrix3d& c) {
+  Eigen::Vector3d v(c(0, 2) / c(2, 2), c(1, 2) / c(2, 2), 1.0);
+  v.normalize();
+  const double r = v.dot(c * v);
+  if (std::isfinite(r) && c.trace() - r <= 1e-4 * r) {
+    for (int step = 0; step < 4; ++step) v = (c * v).normalized();
+    return v;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(c);
+  return solver.eigenvectors().col(2);  // the largest eigenvalue's
+}
+
+}  // namespace
+
 std::optional<ImageVelocity> LineFit::velocity() const {
   if (n_ < 2) return std::nullopt;
   const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
@@ -40,10 +64,8 @@ std::optional<ImageVelocity> LineFit::velocity() const {
   // Variances below these are rounding left over from the running sums: one pixel, one time.
   const double spatial = c(0, 0) + c(1, 1), temporal = c(2, 2);
   if (!(temporal > 1e-9) || !(spatial > 1e-9)) return std::nullopt;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(c);
-  const Eigen::Vector3d d = solver.eigenvectors().col(2);  // the largest eigenvalue's
-  if (!(std::abs(d.z()) > 1e-9)) return std::nullopt;        // a line within one instant
+  const Eigen::Vector3d d = principal_direction(c);
+  if (!(std::abs(d.z()) > 1e-9)) return std::nullopt;  // a line within one instant
   const double vx = d.x() / d.z() * scale_, vy = d.y() / d.z() * scale_;
   if (!std::isfinite(vx) || !std::isfinite(vy)) return std::nullopt;
   return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};

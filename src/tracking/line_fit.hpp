@@ -2,6 +2,7 @@
 // The velocity of a cluster: the principal direction of its events in (x, y, s·t), from running
 // sums that events enter and leave in O(1).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -37,6 +38,11 @@ class LineFit {
     double offset_us = 0;
     // Seconds from the mean time to t.
     double seconds_to(std::int64_t t_us) const { return (static_cast<double>(t_us - origin_us) - offset_us) * 1e-6; }
+    // Where a line through here with velocity v is at time t.
+    std::array<double, 2> moved(ImageVelocity v, std::int64_t t_us) const {
+      const double dt = seconds_to(t_us);
+      return {x + v.vx * dt, y + v.vy * dt};
+    }
   };
   Centroid centroid() const;
 

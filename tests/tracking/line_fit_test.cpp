@@ -2,9 +2,12 @@
 
 #include "tracking/line_fit.hpp"
 
+#include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 namespace imd {
@@ -89,6 +92,46 @@ TEST(LineFit, VelocityCovarianceIsTheLeastSquaresSlopeCovariance) {
   EXPECT_NEAR(centroid.x, mx, 1e-9);
   EXPECT_NEAR(centroid.y, my, 1e-9);
   EXPECT_NEAR(static_cast<double>(centroid.origin_us) + centroid.offset_us, mt * 1e6, 1e-3);
+}
+
+// The velocity of the principal axis of points (x, y, scale·t), from Eigen's iterative solver
+// on their covariance computed here: the total least-squares line the fit stands for.
+Eigen::Vector2d principal_axis_velocity(const std::vector<std::array<double, 3>>& points, double scale) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += Eigen::Vector3d(p[0], p[1], scale * p[2]) / static_cast<double>(points.size());
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], scale * p[2]) - mean;
+    c += d * d.transpose();
+  }
+  const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvectors().col(2);
+  return {axis.x() / axis.z() * scale, axis.y() / axis.z() * scale};
+}
+
+TEST(LineFit, VelocityIsThePrincipalAxisForLongAndForShortSpans) {
+  // Jittered points of a moving corner: over 0.2 s (time's variance dominates by far) and over
+  // 2 ms with 3 px of jitter (space's is no longer small against it: a line nearly within one
+  // instant), the fit's velocity against the principal axis of the same points.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-1.5, 1.5);
+  for (const double span_s : {0.2, 0.002}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      LineFit fit(1e4);
+      std::vector<std::array<double, 3>> points;
+      for (int i = 0; i < 25; ++i) {
+        const double t = span_s * i / 24;
+        const auto t_us = static_cast<std::int64_t>(std::llround(t * 1e6));
+        const double x = std::round(50 + 120 * t + jitter(rng)), y = std::round(60 - 40 * t + jitter(rng));
+        fit.add(x, y, t_us);
+        points.push_back({x, y, static_cast<double>(t_us) * 1e-6});
+      }
+      const auto v = fit.velocity();
+      ASSERT_TRUE(v) << span_s;
+      const Eigen::Vector2d expected = principal_axis_velocity(points, 1e4);
+      EXPECT_NEAR(v->vx, expected.x(), 3e-7 * std::max(1.0, std::abs(expected.x()))) << span_s << " s, trial " << trial;
+      EXPECT_NEAR(v->vy, expected.y(), 3e-7 * std::max(1.0, std::abs(expected.y()))) << span_s << " s, trial " << trial;
+    }
+  }
 }
 
 TEST(LineFit, VelocityCovarianceOfExactPointsIsThePixelQuantisationFloor) {
