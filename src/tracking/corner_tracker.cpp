@@ -30,9 +30,9 @@ void TrackerParameters::validate() const {
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
-    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px),
+    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px * (parameters.predict_position ? 3 : 1)),
       join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)),
-      search_cells_(parameters.predict_position ? 3 : 1), fit_span_us_(std::llround(parameters.fit_span_s * 1e6)),
+      fit_span_us_(std::llround(parameters.fit_span_s * 1e6)),
       tracks_flow_(parameters.fit_span_s > 0 || parameters.outlier_px > 0) {
   parameters.validate();
   if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
@@ -48,10 +48,11 @@ std::size_t CornerTracker::cell_of(double x, double y) const {
 }
 
 std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
-  // Cells are D wide, so every cluster nearer than D sits in the 3 x 3 cells around (x, y); a
-  // predicted position may lie up to 2D from where the grid holds the cluster (a corner moving
-  // up to 2D between its events), hence 7 x 7.
-  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_), r = search_cells_;
+  // A cell is as wide as a candidate can lie from (x, y) where the grid holds it: D, or 3D with
+  // predicted positions (a predicted position may lie up to 2D from there: a corner moving up to
+  // 2D between its events). So the 3 x 3 cells around (x, y) hold every candidate: fewer, wider
+  // cells measured faster than 7 x 7 cells D wide.
+  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_), r = 1;
   const double D = parameters_.max_distance_px, limit = D * D;
   std::uint32_t best = kNone;
   double best_d2 = limit;

@@ -6,8 +6,8 @@
 // their line puts them at the event's time, the fit covers a recent span of the FIFO, and
 // events off the line stay out of it, a run of them restarting the fit (a change of velocity).
 //
-// Clusters sit in a grid of D-pixel cells by their position, so finding the nearest looks at
-// nine cells (49 with predicted positions) whatever the number of clusters; an idle-ordered
+// Clusters sit in a grid of cells D wide (3D with predicted positions) by their position, so
+// finding the nearest looks at nine cells whatever the number of clusters; an idle-ordered
 // list makes expiry O(1) per cluster. Storage is pooled: nothing is allocated per event once
 // the pool has grown.
 
@@ -128,7 +128,6 @@ class CornerTracker {
   std::vector<Slot> slots_;
   std::vector<Event> fifo_;  // slots_.size() x S ring buffers
   std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit
-  int search_cells_;  // cells searched each way from the event's: 1, or 3 with predicted positions
   std::int64_t fit_span_us_;
   bool tracks_flow_;  // a fit span or a robust fit: the fit's own minimum of events applies
   std::vector<std::uint32_t> free_;
