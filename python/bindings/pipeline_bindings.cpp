@@ -31,8 +31,7 @@ class PyPipeline {
     backend_ = vk::open_corner_backend(vk::parse_corner_backend(backend), geometry_, harris, 65536, threads.value_or(all_cores()));
     pipeline_ = std::make_unique<IndependentMotionPipeline>(std::move(backend_.detector), geometry_, tracker,
                                                             std::make_unique<SharedPredictor>(std::shared_ptr<const Model>(std::move(model))), classifier);
-    // As `imd run --overlap auto`: on where the corner stage leaves cores free.
-    pipeline_->set_overlap(overlap.value_or(backend_.name == "vulkan" || backend_.threads < all_cores()));
+    pipeline_->set_overlap(overlap.value_or(true));  // as `imd run`
   }
 
   void push_velocity(std::int64_t t, const std::vector<double>& v) {

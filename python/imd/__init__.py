@@ -151,8 +151,8 @@ class Pipeline:
              preset="imd", **options)
     threshold: T on the Mahalanobis distance. options: every `imd run` option without dashes
     (corner, tracking and classification: time_aligned, fit_covariance, prediction_step).
-    overlap: find the next chunk's corners on a second thread while this one is tracked
-    (None: as `imd run --overlap auto`); the labels are the same either way.
+    overlap: find the next chunk's corners while this one is tracked (None: on, as `imd run`);
+    the labels are the same either way.
 
     push_velocity(t, v) / push_velocities(t, v): the robot's velocity from time t on, in time
     order (as many values as model.input_dimensions). process(events) -> labelled flow events

@@ -39,7 +39,7 @@ struct RunArgs {
   TrackerArgs tracker;
   ClassifierArgs classifier;
   AdaptiveWindowParameters estimator;
-  std::string overlap = "auto";
+  std::string overlap = "on";
   bool json = false, quiet = false;
 };
 
@@ -120,10 +120,10 @@ void run_pipeline(const RunArgs& a) {
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
-  // Overlapping pays where the corner stage leaves the CPU cores to tracking: on a GPU, or on
-  // fewer threads than cores. On all cores it only makes the threads take turns (measured:
-  // bench_pipeline). Reading ahead comes with it: reading is a stage too.
-  const bool overlap = a.overlap == "on" || (a.overlap == "auto" && (backend.name == "vulkan" || backend.threads < all_cores()));
+  // Overlapping pays everywhere: on a GPU or on fewer threads than cores tracking takes a free
+  // core, and with strips on all cores it runs beside the calling thread's strip (measured:
+  // imd run on test-head-10, 1.13x). Reading ahead comes with it: reading is a stage too.
+  const bool overlap = a.overlap != "off";
   pipeline.set_overlap(overlap);
   if (overlap) events = std::make_unique<ReadAheadStream>(std::move(events));
   // The readers give every sample of a log the same width, so the first tells.
@@ -223,9 +223,9 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "vulkan", "cpu"}));
   add_threads_option(*sub, args->threads);
   sub->add_option("--overlap", args->overlap,
-                  "on: read ahead, and find the next chunk's corners while this one is tracked and classified; off: one "
-                  "stage after the other; auto (default): on where the corner stage leaves cores free (Vulkan, or fewer "
-                  "--threads than cores). The same labels either way")
+                  "on (default; auto is the same): read ahead, and find the next chunk's corners while this one is tracked "
+                  "and classified (beside the calling thread's strip where the strips take every core); off: one stage "
+                  "after the other. The same labels either way")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "corners/cpu_detector.hpp"
 
@@ -97,7 +98,13 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
   }
 }
 
-void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) { run_strips(events, out, nullptr); }
+
+void StripThreadedDetector::process_beside(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>& beside) {
+  run_strips(events, out, &beside);
+}
+
+void StripThreadedDetector::run_strips(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>* beside) {
   // An event outside the sensor belongs to no strip: find the first one before any strip runs,
   // so that, as on one thread, the events before it are scored and then the call throws.
   const auto bad = std::find_if(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); });
@@ -111,13 +118,19 @@ void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& 
   while (!valid.empty()) {
     const EventSpan run = valid.first(std::min(valid.size(), kMostPerRun));
     if (run.size() < kThreadedPacketEvents) {
+      if (beside) std::exchange(beside, nullptr)->operator()();
       for (Strip& s : strips_) run_strip(s, run, written);
     } else {
-      pool_.run([&](unsigned k) { run_strip(strips_[k], run, written); });
+      pool_.run([&](unsigned k) {
+        if (k == 0 && beside) (*beside)();
+        run_strip(strips_[k], run, written);
+      });
+      beside = nullptr;
     }
     written += run.size();
     valid = valid.subspan(run.size());
   }
+  if (beside) (*beside)();  // no events to run beside
   if (bad != events.end()) throw std::invalid_argument("event outside the sensor");
 }
 

@@ -25,8 +25,10 @@ class StripThreadedDetector : public CornerDetector {
   // threads >= 1; a sensor narrower than that gets one strip per column.
   StripThreadedDetector(SensorGeometry geometry, const HarrisParameters& parameters, unsigned threads);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
+  // The calling thread runs beside(), then its strip, while the other strips run.
+  void process_beside(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>& beside) override;
 
-  unsigned threads() const { return pool_.size(); }  // the strips' threads, the caller's included
+  unsigned threads() const override { return pool_.size(); }  // the strips' threads, the caller's included
   // The strips' first columns, and the width last; empty until the first events arrive.
   std::vector<int> boundaries() const;
 
@@ -44,6 +46,7 @@ class StripThreadedDetector : public CornerDetector {
   };
   void cut_strips(EventSpan first_packet);
   void run_strip(Strip& s, EventSpan events, CornerEvent* out);
+  void run_strips(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>* beside);
 
   SensorGeometry geometry_;
   HarrisParameters parameters_;

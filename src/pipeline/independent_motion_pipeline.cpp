@@ -53,41 +53,53 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
   for (std::size_t i = first; i < out.size(); ++i) statistics_.independent_events += out[i].independent;
 }
 
-// Chunk k + 1's corners on the second worker while this thread runs chunk k downstream; the
-// corner stage sees the chunks in order, so its output is the whole packet's.
+// Chunk k + 1's corners are found while this thread runs chunk k downstream: beside the corner
+// stage's own threads where it has them (this thread's strip after the downstream), else on a
+// second worker. The corner stage sees the chunks in order, so its output is the whole packet's.
 void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector<LabelledEvent>& out) {
-  if (!overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
+  const bool beside = corners_->threads() > 1;
+  if (!beside && !overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
   const std::size_t chunks = (events.size() + kOverlapChunkEvents - 1) / kOverlapChunkEvents;
   const auto chunk = [&](std::size_t k) {
     return events.subspan(k * kOverlapChunkEvents, std::min(kOverlapChunkEvents, events.size() - k * kOverlapChunkEvents));
   };
   corner_events_.reserve(events.size());
-  const auto find_corners = [&](std::size_t k) {
+  // Chunk k's corners into its buffer while `downstream` runs on this thread.
+  const auto find_corners = [&](std::size_t k, const std::function<void()>& downstream) {
     std::vector<CornerEvent>& c = chunk_corners_[k % 2];
     c.clear();
-    const auto start = std::chrono::steady_clock::now();
-    corners_->process(chunk(k), c);
-    return seconds_since(start);
+    double corner_seconds = 0;
+    if (beside) {
+      double downstream_seconds = 0;
+      const auto start = std::chrono::steady_clock::now();
+      corners_->process_beside(chunk(k), c, [&] {
+        const auto downstream_start = std::chrono::steady_clock::now();
+        downstream();
+        downstream_seconds = seconds_since(downstream_start);
+      });
+      corner_seconds = seconds_since(start) - downstream_seconds;
+    } else {
+      // Every chunk's corners on the second worker, so the corner surface stays in its core's cache.
+      overlap_workers_->run([&](unsigned worker) {
+        if (worker == 1) {
+          const auto start = std::chrono::steady_clock::now();
+          corners_->process(chunk(k), c);
+          corner_seconds = seconds_since(start);
+        } else {
+          downstream();
+        }
+      });
+    }
+    statistics_.corner_seconds += corner_seconds;
   };
-  // Every chunk's corners on the second worker, so the corner surface stays in its core's cache.
-  double first_seconds = 0;
-  overlap_workers_->run([&](unsigned worker) {
-    if (worker == 1) first_seconds = find_corners(0);
-  });
-  statistics_.corner_seconds += first_seconds;
+  find_corners(0, [] {});
   for (std::size_t k = 0; k < chunks; ++k) {
     const std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
     const std::size_t from = corner_events_.size();
     corner_events_.insert(corner_events_.end(), ready.begin(), ready.end());
-    double corner_seconds = 0;
-    overlap_workers_->run([&](unsigned worker) {
-      if (worker == 1) {
-        if (k + 1 < chunks) corner_seconds = find_corners(k + 1);
-      } else {
-        run_downstream(std::span<const CornerEvent>(corner_events_).subspan(from), out);
-      }
-    });
-    statistics_.corner_seconds += corner_seconds;
+    const auto downstream = [&] { run_downstream(std::span<const CornerEvent>(corner_events_).subspan(from), out); };
+    if (k + 1 < chunks) find_corners(k + 1, downstream);
+    else downstream();
   }
 }
 

@@ -3,6 +3,8 @@
 
 #include "corners/strip_threaded_detector.hpp"
 
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "corners/cpu_avx512_detector.hpp"
@@ -83,6 +85,41 @@ TEST(StripThreadedDetector, IdenticalForOtherParametersAndNarrowSensors) {
   const EventBuffer few = test::synthetic_events(5000, narrow, 9);
   const auto want = one_thread(narrow, {}, few);
   expect_identical(in_strips(narrow, {}, few, 8, few.size()), want, "5 columns, 8 threads asked");
+}
+
+TEST(StripThreadedDetector, ProcessBesideRunsTheWorkOnceOnTheCallingThreadAndScoresAsProcess) {
+  // Packets large enough for the workers (16384), too small for them (1000), and empty: each
+  // call runs `beside` once, on the caller's thread, and the scores are the one-thread path's.
+  const EventBuffer events = test::simulated_events("test-hand-130", 0.1);
+  const SensorGeometry g{304, 240};
+  const HarrisParameters p;
+  const auto want = one_thread(g, p, events);
+  for (const std::size_t packet : {std::size_t{16384}, std::size_t{1000}}) {
+    StripThreadedDetector d(g, p, 2);
+    std::vector<CornerEvent> out;
+    int calls = 0, packets = 0;
+    bool on_caller = true;
+    const std::thread::id caller = std::this_thread::get_id();
+    for (std::size_t i = 0; i < events.size(); i += packet, ++packets)
+      d.process_beside(EventSpan(events).subspan(i, std::min(packet, events.size() - i)), out, [&] {
+        ++calls;
+        on_caller = on_caller && std::this_thread::get_id() == caller;
+      });
+    d.process_beside(EventSpan(), out, [&] { ++calls; });
+    EXPECT_EQ(calls, packets + 1) << packet;
+    EXPECT_TRUE(on_caller) << packet;
+    expect_identical(out, want, "beside, packets of " + std::to_string(packet));
+  }
+  // One thread runs the work, then the corners.
+  auto one = make_one_thread_cpu_detector(g, p);
+  std::vector<CornerEvent> out;
+  int calls = 0;
+  one->process_beside(events, out, [&] {
+    EXPECT_TRUE(out.empty());
+    ++calls;
+  });
+  EXPECT_EQ(calls, 1);
+  expect_identical(out, want, "one thread, beside");
 }
 
 TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
