@@ -115,22 +115,26 @@ void StripThreadedDetector::run_strips(EventSpan events, std::vector<CornerEvent
   CornerEvent* written = out.data() + first;
   // Strips number their events in 32 bits.
   constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
+  // The work beside the strips runs once, on this thread: before the strips of a run too small
+  // for the workers, with its own strip in the first threaded run, or alone without events.
+  const auto run_beside = [&] {
+    if (beside) std::exchange(beside, nullptr)->operator()();
+  };
   while (!valid.empty()) {
     const EventSpan run = valid.first(std::min(valid.size(), kMostPerRun));
     if (run.size() < kThreadedPacketEvents) {
-      if (beside) std::exchange(beside, nullptr)->operator()();
+      run_beside();
       for (Strip& s : strips_) run_strip(s, run, written);
     } else {
       pool_.run([&](unsigned k) {
-        if (k == 0 && beside) (*beside)();
+        if (k == 0) run_beside();
         run_strip(strips_[k], run, written);
       });
-      beside = nullptr;
     }
     written += run.size();
     valid = valid.subspan(run.size());
   }
-  if (beside) (*beside)();  // no events to run beside
+  run_beside();
   if (bad != events.end()) throw std::invalid_argument("event outside the sensor");
 }
 

@@ -21,8 +21,8 @@ void TrackerParameters::validate() const {
   require(join_window_s >= 0 && std::isfinite(join_window_s), "the join window must be 0 (none) or positive seconds");
   require(fit_span_s >= 0 && std::isfinite(fit_span_s), "the fit's time span must be 0 (the whole FIFO) or positive seconds");
   require(fit_travel_px >= 0 && std::isfinite(fit_travel_px), "the fit's travel must be 0 (none) or positive pixels");
-  require(fit_travel_px == 0 || (fit_span_s > 0 && fit_span_max_s >= fit_span_s && std::isfinite(fit_span_max_s)),
-          "a fit travel needs a fit span, and a longest fit span no shorter");
+  require(fit_span_max_s > 0 && std::isfinite(fit_span_max_s), "the longest fit span must be positive seconds");
+  require(fit_travel_px == 0 || (fit_span_s > 0 && fit_span_max_s >= fit_span_s), "a fit travel needs a fit span, and a longest fit span no shorter");
   require(fit_min_events >= 3 && fit_min_events <= fifo_events, "the fit keeps 3..S events");
   require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
   require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
@@ -54,7 +54,7 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
   // cells measured faster than 7 x 7 cells D wide.
   const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_), r = 1;
   const double D = parameters_.max_distance_px, limit = D * D;
-  std::uint32_t best = kNone;
+  std::uint32_t best = kNone, best_id = 0;
   double best_d2 = limit;
   for (int gy = std::max(0, cy - r); gy <= std::min(rows_ - 1, cy + r); ++gy)
     for (int gx = std::max(0, cx - r); gx <= std::min(columns_ - 1, cx + r); ++gx)
@@ -68,8 +68,9 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
         }
         const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
         // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
-        if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < slots_[best].state.id)) {
+        if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < best_id)) {
           best = c.slot;
+          best_id = c.id;
           best_d2 = d2;
         }
       }
@@ -190,14 +191,13 @@ std::int64_t CornerTracker::span_for(const Cluster& c) const {
 
 bool CornerTracker::dense_enough(std::uint32_t s, std::int64_t t) const {
   if (parameters_.span_events == 0 || fit_span_us_ == 0) return true;
-  const std::int64_t span = slots_[s].span_us;
   // The fit's events older than the span are at its front (kept to reach the fit's minimum):
   // counted from the oldest until the first within the span.
   const Slot& slot = slots_[s];
   int older = 0;
   for (int i = slot.fit_skip; i < slot.state.events; ++i) {
     const std::size_t k = fifo_index(s, i);
-    if (t - fifo_[k].t <= span) break;
+    if (t - fifo_[k].t <= slot.span_us) break;
     older += in_fit_[k];
   }
   return slot.fit.count() - older >= parameters_.span_events;
@@ -272,14 +272,11 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     px = lx, py = ly;
   }
   // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.
-  if (!slot.placed || cell_of(px, py) != slot.cell) {
-    if (slot.placed) unplace(s);
-    c.x = px, c.y = py;
-    place(s);
-  } else {
-    c.x = px, c.y = py;
-    grid_[slot.cell][slot.cell_index] = probe_of(s);
-  }
+  const bool moves = !slot.placed || cell_of(px, py) != slot.cell;
+  if (moves && slot.placed) unplace(s);
+  c.x = px, c.y = py;
+  if (moves) place(s);
+  else grid_[slot.cell][slot.cell_index] = probe_of(s);  // the search reads the cell's copy
   touch(s);
   return joined;
 }

@@ -88,7 +88,7 @@ class CornerTracker {
     LineFit fit;
     int head = 0;                 // FIFO index of the oldest event
     int fit_skip = 0;             // FIFO events before the fit's window (older than its span)
-    std::int64_t span_us = 0;     // the fit span now (shorter with a fit travel), µs
+    std::int64_t span_us = 0;     // the fit span now (longer with a fit travel), µs
     int outlier_run = 0;          // events off the line in a row
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid

@@ -383,6 +383,7 @@ TEST(CornerTracker, AFitTravelLengthensASlowClustersFitSpanToThatTravel) {
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_travel_px = -1}), std::invalid_argument);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0, .fit_travel_px = 6}), std::invalid_argument);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0.2, .fit_travel_px = 6, .fit_span_max_s = 0.1}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_max_s = -1}), std::invalid_argument);
 }
 
 TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneCluster) {
