@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Where a run's flow errors come from, on a simulated recording.
+
+For the background and the object: the median and 90th percentile of the relative velocity
+error |v - v_true| / |v_true| (events slower than 1 px/s left out, as imd eval does); by true
+speed (fifths), the median relative and absolute error and fit span; and by local purity, the
+share of the flow events of the same cluster within the event's fit span that have its label
+(a fit mixing the box's events with the background's has a low one). docs/accuracy-tuning.md,
+"Fit travel and a tighter outlier", used it.
+
+    PYTHONPATH=build/python python3 bench/flow_errors.py REC LABELLED.imdlab
+"""
+import argparse
+
+import numpy as np
+
+import imd
+from false_positive_spans import event_keys
+
+
+def local_purity(labelled, positive):
+    # Per flow event: the share of its cluster's flow events in [t - span_s, t] with its label.
+    order = np.lexsort((labelled["t"], labelled["cluster"]))
+    cluster, t, label = labelled["cluster"][order], labelled["t"][order], positive[order]
+    span = (labelled["span_s"][order].astype(np.float64) * 1e6).astype(np.int64)
+    same = np.empty(len(order))
+    start = 0
+    for i in range(len(order)):
+        if i == 0 or cluster[i] != cluster[i - 1]:
+            start = i
+        first = start + np.searchsorted(t[start:i + 1], t[i] - span[i])
+        same[i] = (label[first:i + 1] == label[i]).mean()
+    purity = np.empty(len(order))
+    purity[order] = same
+    return purity
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("recording")
+    parser.add_argument("labelled")
+    args = parser.parse_args()
+
+    events, _ = imd.read(f"{args.recording}/events.imdev")
+    labels = imd.read_array(f"{args.recording}/labels.imdarr")
+    truth = imd.read_array(f"{args.recording}/velocity.imdarr")
+    labelled = imd.read_array(args.labelled)
+    keys = event_keys(events)
+    order = np.argsort(keys, kind="stable")
+    at = np.searchsorted(keys[order], event_keys(labelled))
+    if (at >= len(keys)).any() or (keys[order][np.minimum(at, len(keys) - 1)] != event_keys(labelled)).any():
+        raise SystemExit(f"{args.labelled}: not a run on {args.recording} (a flow event is not among its events)")
+    index = order[at]
+    positive = labels[index] == 1
+    vx, vy = truth["vx"][index], truth["vy"][index]
+    speed = np.hypot(vx, vy)
+    absolute = np.hypot(labelled["vx"] - vx, labelled["vy"] - vy)
+    relative = absolute / np.maximum(speed, 1e-9)
+    counted = speed >= 1.0
+    purity = local_purity(labelled, positive)
+
+    for name, part in [("background", ~positive & counted), ("object", positive & counted)]:
+        if not part.any():
+            continue
+        print(f"{name}: {part.sum()} flow events, relative error median {np.median(relative[part]):.3f}, "
+              f"p90 {np.quantile(relative[part], 0.9):.3f}; true speed median {np.median(speed[part]):.1f} px/s")
+        edges = np.quantile(speed[part], np.linspace(0, 1, 6))
+        for low, high in zip(edges[:-1], edges[1:]):
+            m = part & (speed >= low) & (speed <= high)
+            print(f"  true speed {low:6.1f}-{high:6.1f} px/s: relative {np.median(relative[m]):.3f}, "
+                  f"absolute {np.median(absolute[m]):.2f} px/s, fit span {np.median(labelled['span_s'][m]):.3f} s")
+        for low, high in [(0.95, 1.01), (0.7, 0.95), (0.0, 0.7)]:
+            m = part & (purity >= low) & (purity < high)
+            if m.any():
+                print(f"  local purity {low:.2f}-{min(high, 1):.2f}: {m.sum() / part.sum():.0%} of them, "
+                      f"relative median {np.median(relative[m]):.3f}, p90 {np.quantile(relative[m], 0.9):.3f}")
+
+
+if __name__ == "__main__":
+    main()
