@@ -5,8 +5,11 @@ For the background and the object: the median and 90th percentile of the relativ
 error |v - v_true| / |v_true| (events slower than 1 px/s left out, as imd eval does); by true
 speed (fifths), the median relative and absolute error and fit span; and by local purity, the
 share of the flow events of the same cluster within the event's fit span that have its label
-(a fit mixing the box's events with the background's has a low one). docs/accuracy-tuning.md,
-"Fit travel and a tighter outlier", used it.
+(a fit mixing the box's events with the background's has a low one); and the error against the
+truth at the middle of the event's fit span (that of the same cluster's flow event nearest
+t - span/2), which a line fit measures: what it loses against the truth at the event is the fit's
+lag behind a changing velocity. docs/accuracy-tuning.md, "Fit travel and a tighter outlier" and
+"The object's lag", used it.
 
     PYTHONPATH=build/python python3 bench/flow_errors.py REC LABELLED.imdlab
 """
@@ -35,6 +38,24 @@ def local_purity(labelled, positive):
     return purity
 
 
+def truth_at_mid_span(labelled, vx, vy):
+    # Per flow event: the true velocity of its cluster's flow event nearest in time to t - span/2.
+    order = np.lexsort((labelled["t"], labelled["cluster"]))
+    cluster, t = labelled["cluster"][order], labelled["t"][order].astype(np.int64)
+    target = t - (labelled["span_s"][order].astype(np.float64) * 0.5e6).astype(np.int64)
+    starts = np.r_[0, np.flatnonzero(np.diff(cluster)) + 1]
+    ends = np.r_[starts[1:], len(order)]
+    nearest = np.empty(len(order), dtype=np.int64)
+    for a, b in zip(starts, ends):
+        j = a + np.searchsorted(t[a:b], target[a:b])
+        before = np.maximum(j - 1, a)
+        after = np.minimum(j, b - 1)
+        nearest[a:b] = np.where(np.abs(t[after] - target[a:b]) < np.abs(t[before] - target[a:b]), after, before)
+    mid_vx, mid_vy = np.empty(len(order)), np.empty(len(order))
+    mid_vx[order], mid_vy[order] = vx[order][nearest], vy[order][nearest]
+    return mid_vx, mid_vy
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("recording")
@@ -58,6 +79,8 @@ def main():
     relative = absolute / np.maximum(speed, 1e-9)
     counted = speed >= 1.0
     purity = local_purity(labelled, positive)
+    mid_vx, mid_vy = truth_at_mid_span(labelled, vx.astype(np.float64), vy.astype(np.float64))
+    mid_relative = np.hypot(labelled["vx"] - mid_vx, labelled["vy"] - mid_vy) / np.maximum(speed, 1e-9)
 
     for name, part in [("background", ~positive & counted), ("object", positive & counted)]:
         if not part.any():
@@ -69,6 +92,8 @@ def main():
             m = part & (speed >= low) & (speed <= high)
             print(f"  true speed {low:6.1f}-{high:6.1f} px/s: relative {np.median(relative[m]):.3f}, "
                   f"absolute {np.median(absolute[m]):.2f} px/s, fit span {np.median(labelled['span_s'][m]):.3f} s")
+        print(f"  against the truth at the middle of the fit span: relative median {np.median(mid_relative[part]):.3f}, "
+              f"p90 {np.quantile(mid_relative[part], 0.9):.3f}")
         for low, high in [(0.95, 1.01), (0.7, 0.95), (0.0, 0.7)]:
             m = part & (purity >= low) & (purity < high)
             if m.any():
