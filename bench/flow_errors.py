@@ -8,7 +8,9 @@ share of the flow events of the same cluster within the event's fit span that ha
 (a fit mixing the box's events with the background's has a low one); and the error against the
 truth at the middle of the event's fit span (that of the same cluster's flow event nearest
 t - span/2), which a line fit measures: what it loses against the truth at the event is the fit's
-lag behind a changing velocity. docs/accuracy-tuning.md, "Fit travel and a tighter outlier" and
+lag behind a changing velocity; and the object's by the part of the hand's swing each event falls
+in (the swings found from the recording's labels: the box is labelled only while it turns).
+docs/accuracy-tuning.md, "Fit travel and a tighter outlier" and
 "The object's lag", used it.
 
     PYTHONPATH=build/python python3 bench/flow_errors.py REC LABELLED.imdlab
@@ -56,6 +58,17 @@ def truth_at_mid_span(labelled, vx, vy):
     return mid_vx, mid_vy
 
 
+def swing_times(events, labels, t):
+    # Seconds since the start of the swing each time t falls in, and until its end. A swing: the
+    # 5 ms bins holding events labelled object, gaps up to 20 ms bridged.
+    bins = np.unique(events["t"][labels == 1].astype(np.int64) // 5000)
+    gaps = np.flatnonzero(np.diff(bins) > 4)
+    starts = bins[np.r_[0, gaps + 1]] * 5000
+    ends = (bins[np.r_[gaps, len(bins) - 1]] + 1) * 5000
+    k = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)
+    return (t - starts[k]) * 1e-6, (ends[k] - t) * 1e-6
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("recording")
@@ -94,6 +107,13 @@ def main():
                   f"absolute {np.median(absolute[m]):.2f} px/s, fit span {np.median(labelled['span_s'][m]):.3f} s")
         print(f"  against the truth at the middle of the fit span: relative median {np.median(mid_relative[part]):.3f}, "
               f"p90 {np.quantile(mid_relative[part], 0.9):.3f}")
+        if name == "object":
+            since, until = swing_times(events, labels, labelled["t"].astype(np.int64))
+            for what, m in [("the first 50 ms of a swing", since < 0.05), ("50-150 ms into it", (since >= 0.05) & (since < 0.15)),
+                            ("later, but not its last 50 ms", (since >= 0.15) & (until >= 0.05)), ("its last 50 ms", (since >= 0.15) & (until < 0.05))]:
+                m = m & part
+                if m.any():
+                    print(f"  {what}: {m.sum() / part.sum():.0%} of them, relative median {np.median(relative[m]):.3f}")
         for low, high in [(0.95, 1.01), (0.7, 0.95), (0.0, 0.7)]:
             m = part & (purity >= low) & (purity < high)
             if m.any():
