@@ -49,6 +49,8 @@ TrackerParameters tracker_from(Keywords& k, bool paper) {
   k.take("span_events", p.span_events);
   k.take("outlier", p.outlier_px);
   k.take("break_events", p.break_events);
+  k.take("drift", p.drift_px);
+  k.take("drift_weight", p.drift_weight);
   p.validate();
   return p;
 }

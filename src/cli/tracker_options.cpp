@@ -43,6 +43,10 @@ void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
   sub.add_option("--outlier", p.outlier_px,
                  "events farther than this from the line stay out of the fit and give no flow, px (0: none, paper)");
   sub.add_option("--break-events", p.break_events, "that many outliers in a row restart the fit (a change of velocity)");
+  sub.add_option("--drift", p.drift_px,
+                 "restart the fit from the last --break-events events when its new events' running mean offset from the line passes this, px "
+                 "(0: off, default and paper)");
+  sub.add_option("--drift-weight", p.drift_weight, "each event's weight in that running mean");
 }
 
 }  // namespace imd::cli

@@ -27,6 +27,8 @@ void TrackerParameters::validate() const {
   require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
   require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
   require(span_events >= 0 && span_events <= fifo_events, "the flow's events within the fit span must be 0 (no rule) to S");
+  require(drift_px >= 0 && std::isfinite(drift_px), "the drift distance must be 0 (none) or positive pixels");
+  require(drift_weight > 0 && drift_weight <= 1, "the drift's weight per event must be within (0, 1]");
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
@@ -139,6 +141,7 @@ std::uint32_t CornerTracker::create(std::int64_t t) {
   slot.state.last_t = t;
   slot.fit.clear();
   slot.head = slot.since_rebase = slot.fit_skip = slot.outlier_run = 0;
+  slot.drift_x = slot.drift_y = 0;
   slot.span_us = fit_span_us_;
   slot.sum_x = slot.sum_y = 0;
   slot.older = slot.newer = kNone;
@@ -215,6 +218,28 @@ void CornerTracker::refit(std::uint32_t s) {
   slot.since_rebase = 0;
 }
 
+bool CornerTracker::drifted(Slot& slot, const Event& e) const {
+  const Cluster& c = slot.state;
+  if (parameters_.drift_px <= 0 || !c.velocity) return false;
+  const auto [lx, ly] = c.line_at(e.t);
+  const double w = parameters_.drift_weight;
+  slot.drift_x += w * (e.x - lx - slot.drift_x);
+  slot.drift_y += w * (e.y - ly - slot.drift_y);
+  if (slot.drift_x * slot.drift_x + slot.drift_y * slot.drift_y <= parameters_.drift_px * parameters_.drift_px) return false;
+  slot.drift_x = slot.drift_y = 0;
+  return true;
+}
+
+void CornerTracker::restart_fit(std::uint32_t s, int n) {
+  Slot& slot = slots_[s];
+  const int events = slot.state.events;
+  slot.fit_skip = std::max(0, events - n);
+  for (int i = slot.fit_skip; i < events; ++i) in_fit_[fifo_index(s, i)] = 1;
+  refit(s);
+  slot.outlier_run = 0;
+  slot.drift_x = slot.drift_y = 0;
+}
+
 bool CornerTracker::append(std::uint32_t s, const Event& e) {
   Slot& slot = slots_[s];
   Cluster& c = slot.state;
@@ -231,14 +256,12 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
   bool joined = !outlier;
   if (outlier && ++slot.outlier_run >= parameters_.break_events) {
     // A run of events off the line: the velocity changed. The fit restarts from the run.
-    slot.fit_skip = std::max(0, c.events - slot.outlier_run);
-    for (int i = slot.fit_skip; i < c.events; ++i) in_fit_[at(i)] = 1;
-    refit(s);
-    slot.outlier_run = 0;
+    restart_fit(s, slot.outlier_run);
     joined = true;
   } else if (!outlier) {
     slot.outlier_run = 0;
-    if (++slot.since_rebase >= capacity) refit(s);
+    if (drifted(slot, e)) restart_fit(s, parameters_.break_events);  // the velocity changed, within the outlier distance
+    else if (++slot.since_rebase >= capacity) refit(s);
     else slot.fit.add(e.x, e.y, e.t);
   }
   // The fit's window keeps the events of the last fit span, and at least the fit's minimum.

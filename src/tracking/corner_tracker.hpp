@@ -90,6 +90,7 @@ class CornerTracker {
     int fit_skip = 0;             // FIFO events before the fit's window (older than its span)
     std::int64_t span_us = 0;     // the fit span now (longer with a fit travel), µs
     int outlier_run = 0;          // events off the line in a row
+    double drift_x = 0, drift_y = 0;  // the fit's new events' running mean offset from its line
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid
     std::size_t cell = 0, cell_index = 0;
@@ -113,6 +114,10 @@ class CornerTracker {
   void expire(std::uint32_t slot);
   // Adds e to the cluster; returns whether it joined the fit.
   bool append(std::uint32_t slot, const Event& e);
+  // Moves the slot's drift by inlier e; true when it has gone past drift_px (and is reset).
+  bool drifted(Slot& slot, const Event& e) const;
+  // The fit again from its FIFO's last n events (a change of velocity).
+  void restart_fit(std::uint32_t slot, int n);
   void place(std::uint32_t slot);  // into the grid cell of its position
   Probe probe_of(std::uint32_t slot) const;
   void unplace(std::uint32_t slot);

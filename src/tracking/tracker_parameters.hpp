@@ -54,6 +54,13 @@ struct TrackerParameters {
   // mean the velocity changed, and the fit restarts from them.
   double outlier_px = 2.0;
   int break_events = 4;  // see outlier_px
+  // A change of velocity shows first as the fit's new events drifting to one side of its line,
+  // while each still lies within outlier_px: when their running mean offset from the line (each
+  // event weighing drift_weight) is farther than drift_px, the fit restarts from the last
+  // break_events events (0: only outliers restart it). A box that starts to move at 44 px/s
+  // takes 45 ms to leave a 2 px outlier distance, and its events meanwhile get the old velocity.
+  double drift_px = 0;
+  double drift_weight = 0.25;  // see drift_px
 
   // The paper's rule (Algorithm 1; D = 5, S = 50, m = 15, t_refresh = 1 s), nothing added.
   static TrackerParameters paper() {

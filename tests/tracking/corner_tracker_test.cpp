@@ -276,6 +276,64 @@ TEST(CornerTracker, FlowThatTracksFollowsAChangeOfVelocityAndLeavesOutliersOut) 
   EXPECT_GT(median(e), 0.3);
 }
 
+TEST(CornerTracker, ADriftWithinTheOutlierDistanceRestartsTheFitAndJitterDoesNot) {
+  // A corner along x on the pixel grid (an event each time it enters a new pixel) at 100 px/s,
+  // then from t = 0.4 s at 140 px/s: after the change its events fall 0.29 px a pixel further
+  // ahead of the old line, so for 7 events every one lies within the 2 px outlier distance
+  // and joins the old fit. With a drift of 1 px their running mean leaves the line first and
+  // the fit restarts from the last 4 events: flow within 1 % of 140 px/s comes sooner.
+  const SensorGeometry g{400, 64};
+  std::vector<CornerEvent> in;
+  for (int x = 20, i = 0; x < 120; ++x, ++i) {
+    const double t = x < 60 ? (x - 20) / 100.0 : 0.4 + (x - 60) / 140.0;
+    in.push_back({make_event(std::llround(t * 1e6), static_cast<std::uint16_t>(x), 30, 1), 0, true});
+  }
+  const auto flow_of = [&](const std::vector<CornerEvent>& events, double drift_px) {
+    TrackerParameters p;
+    p.drift_px = drift_px;
+    p.span_events = 0;
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(events, flow);
+    return flow;
+  };
+  const auto first_at_new_speed = [](const std::vector<FlowEvent>& flow) {
+    for (const FlowEvent& f : flow)
+      if (f.event.t > 400000 && std::abs(f.vx - 140) < 1.4) return f.event.t;
+    return std::int64_t{-1};
+  };
+  const std::vector<FlowEvent> with = flow_of(in, 1.0), without = flow_of(in, 0);
+  for (const FlowEvent& f : with) {
+    if (f.event.t >= 400000) break;
+    EXPECT_NEAR(f.vx, 100, 1e-3);  // exact before the change: no drift, no restart
+  }
+  const std::int64_t sooner = first_at_new_speed(with), later = first_at_new_speed(without);
+  ASSERT_GT(sooner, 0);
+  ASSERT_GT(later, 0);
+  EXPECT_LT(sooner, later) << sooner << " against " << later;
+
+  // Steady motion with jitter of ±0.5 px (alternating across the line, then along it): a
+  // running mean of offsets within 0.5 px stays within 0.5 px of the line, so a drift of 1 px
+  // never restarts the fit and the flow is the flow without it, event for event.
+  std::vector<CornerEvent> jittered;
+  for (int i = 0; i < 200; ++i) {
+    const int y = 30 + (i % 2), x = 20 + i / 2;  // 0.5 px of jitter about y = 30.5
+    jittered.push_back({make_event(i * 5000, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), 1), 0, true});
+  }
+  const std::vector<FlowEvent> a = flow_of(jittered, 1.0), b = flow_of(jittered, 0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].vx, b[i].vx) << i;
+    EXPECT_EQ(a[i].vy, b[i].vy) << i;
+  }
+  EXPECT_EQ(TrackerParameters{}.drift_px, 0);
+  EXPECT_EQ(TrackerParameters::paper().drift_px, 0);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.drift_px = -1}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.drift_weight = 0}), std::invalid_argument);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.drift_weight = 1.5}), std::invalid_argument);
+}
+
 TEST(CornerTracker, FlowEventsCarryTheirFitSpanAndCovariance) {
   const SensorGeometry g{304, 240};
   const TurningTrack tr = turning_track();
