@@ -11,7 +11,8 @@
 #       [--rounds 7] [--old-options "--backend cpu"] [--new-options ""] [--work DIR] [--json FILE]
 #
 # The revision is built (imd only, Release) in a git worktree under DIR (default
-# /tmp/imd-against-revision), once; later calls reuse it. Example, the pipeline when the
+# /tmp/imd-against-revision), once; later calls reuse it (`git worktree remove DIR/tree-*` when
+# done). Example, the pipeline when the
 # multi-threaded corner stage began (issue 15's "today's sequential CPU pipeline"):
 #   bench/against_revision.sh --rev 8285a3c --old-options "--backend cpu"
 set -euo pipefail
@@ -29,7 +30,7 @@ while [ $# -gt 0 ]; do
     --new-options) new_options="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --json) json="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "against_revision: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
