@@ -62,6 +62,7 @@ run_once() {  # binary model options -> seconds
   # shellcheck disable=SC2086  # the options are a word list
   "$1" run "$recording" --model "$2" --out "$work/run" --quiet --json $3 | jq -r .seconds
 }
+# One untimed run of this tree first: the event count, and a warm page cache for both binaries.
 # shellcheck disable=SC2086
 events=$("$new" run "$recording" --model "$work/model-new" --out "$work/run" --quiet --json $new_options | jq -r .events)
 old_s=(); new_s=()

@@ -20,6 +20,16 @@ def event_keys(a):
     return (a["t"].astype(np.int64) << 24) ^ (a["x"].astype(np.int64) << 12) ^ a["y"].astype(np.int64) ^ (a["p"].astype(np.int64) << 40)
 
 
+def recording_index(events, labelled, recording, labelled_path):
+    # Each flow event's index among the recording's events; exits naming both if one is not there.
+    keys, wanted = event_keys(events), event_keys(labelled)
+    order = np.argsort(keys, kind="stable")
+    at = np.searchsorted(keys[order], wanted)
+    if (at >= len(keys)).any() or (keys[order][np.minimum(at, len(keys) - 1)] != wanted).any():
+        raise SystemExit(f"{labelled_path}: not a run on {recording} (a flow event is not among its events)")
+    return order[at]
+
+
 def precision_at(distance, positive, recall):
     finite = np.isfinite(distance)
     ranked = np.sort(distance[positive & finite])[::-1]
@@ -39,12 +49,7 @@ def main():
     events, _ = imd.read(f"{args.recording}/events.imdev")
     labels = imd.read_array(f"{args.recording}/labels.imdarr")
     labelled = imd.read_array(args.labelled)
-    keys = event_keys(events)
-    order = np.argsort(keys, kind="stable")
-    at = np.searchsorted(keys[order], event_keys(labelled))
-    if (at >= len(keys)).any() or (keys[order][np.minimum(at, len(keys) - 1)] != event_keys(labelled)).any():
-        raise SystemExit(f"{args.labelled}: not a run on {args.recording} (a flow event is not among its events)")
-    positive = labels[order[at]] == 1
+    positive = labels[recording_index(events, labelled, args.recording, args.labelled)] == 1
     distance = labelled["distance"]
     span = labelled["span_s"]
 

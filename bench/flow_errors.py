@@ -20,7 +20,7 @@ import argparse
 import numpy as np
 
 import imd
-from false_positive_spans import event_keys
+from false_positive_spans import recording_index
 
 
 def local_purity(labelled, positive):
@@ -79,12 +79,7 @@ def main():
     labels = imd.read_array(f"{args.recording}/labels.imdarr")
     truth = imd.read_array(f"{args.recording}/velocity.imdarr")
     labelled = imd.read_array(args.labelled)
-    keys = event_keys(events)
-    order = np.argsort(keys, kind="stable")
-    at = np.searchsorted(keys[order], event_keys(labelled))
-    if (at >= len(keys)).any() or (keys[order][np.minimum(at, len(keys) - 1)] != event_keys(labelled)).any():
-        raise SystemExit(f"{args.labelled}: not a run on {args.recording} (a flow event is not among its events)")
-    index = order[at]
+    index = recording_index(events, labelled, args.recording, args.labelled)
     positive = labels[index] == 1
     vx, vy = truth["vx"][index], truth["vy"][index]
     speed = np.hypot(vx, vy)
