@@ -294,10 +294,15 @@ IMD_AVX512 std::size_t CpuAvx512Detector::run(EventSpan events, const std::uint8
       for (int r = 0; r < side; ++r) rows[r] = _mm512_cmple_epu32_mask(ages[r], limit);
     }
     const std::int64_t s = score<side, n>(rows);
-    if (scored)
+    if (scored) {
       *scores++ = s;
-    else
-      *corners++ = {e, s, s > tables_.threshold};
+    } else {
+      // Field by field, as in the strips' write-back: a whole-record assignment stalls.
+      corners->event = e;
+      corners->score = s;
+      corners->corner = s > tables_.threshold;
+      ++corners;
+    }
   }
   return events.size();
 }

@@ -92,9 +92,12 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
   s.detector->score_subset(EventSpan(s.events.data(), static_cast<std::size_t>(shifted - s.events.data())), s.own.data(), s.scores.data());
   const std::size_t scored = static_cast<std::size_t>(source - s.source.data());
   for (std::size_t j = 0; j < scored; ++j) {
-    const std::uint32_t i = s.source[j];
-    const std::int64_t score = s.scores[j];
-    out[i] = {events[i], score, score > threshold_};
+    // Field by field: a whole-record assignment is built on the stack and copied back with
+    // overlapping moves, whose load waits on the store before it (measured: most of this loop).
+    CornerEvent& c = out[s.source[j]];
+    c.event = events[s.source[j]];
+    c.score = s.scores[j];
+    c.corner = s.scores[j] > threshold_;
   }
 }
 
