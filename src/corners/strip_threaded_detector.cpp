@@ -94,10 +94,12 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
   for (std::size_t j = 0; j < scored; ++j) {
     // Field by field: a whole-record assignment is built on the stack and copied back with
     // overlapping moves, whose load waits on the store before it (measured: most of this loop).
-    CornerEvent& c = out[s.source[j]];
-    c.event = events[s.source[j]];
-    c.score = s.scores[j];
-    c.corner = s.scores[j] > threshold_;
+    const std::uint32_t i = s.source[j];
+    const std::int64_t score = s.scores[j];
+    CornerEvent& c = out[i];
+    c.event = events[i];
+    c.score = score;
+    c.corner = score > threshold_;
   }
 }
 
