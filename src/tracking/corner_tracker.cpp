@@ -79,11 +79,15 @@ std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
   return best;
 }
 
-bool CornerTracker::off_line(const Slot& slot, const Event& e) const {
-  const Cluster& c = slot.state;
-  if (parameters_.outlier_px <= 0 || !c.velocity) return false;
+std::optional<std::array<double, 2>> CornerTracker::offset_from_line(const Cluster& c, const Event& e) const {
+  if (!c.velocity || (parameters_.outlier_px <= 0 && parameters_.drift_px <= 0)) return std::nullopt;
   const auto [lx, ly] = c.line_at(e.t);
-  const double dx = e.x - lx, dy = e.y - ly;
+  return std::array{e.x - lx, e.y - ly};
+}
+
+bool CornerTracker::off_line(const std::optional<std::array<double, 2>>& offset) const {
+  if (parameters_.outlier_px <= 0 || !offset) return false;
+  const auto [dx, dy] = *offset;
   return dx * dx + dy * dy > parameters_.outlier_px * parameters_.outlier_px;
 }
 
@@ -218,16 +222,13 @@ void CornerTracker::refit(std::uint32_t s) {
   slot.since_rebase = 0;
 }
 
-bool CornerTracker::drifted(Slot& slot, const Event& e) const {
-  const Cluster& c = slot.state;
-  if (parameters_.drift_px <= 0 || !c.velocity) return false;
-  const auto [lx, ly] = c.line_at(e.t);
+bool CornerTracker::drifted(Slot& slot, const std::optional<std::array<double, 2>>& offset) const {
+  if (parameters_.drift_px <= 0 || !offset) return false;
+  const auto [dx, dy] = *offset;
   const double w = parameters_.drift_weight;
-  slot.drift_x += w * (e.x - lx - slot.drift_x);
-  slot.drift_y += w * (e.y - ly - slot.drift_y);
-  if (slot.drift_x * slot.drift_x + slot.drift_y * slot.drift_y <= parameters_.drift_px * parameters_.drift_px) return false;
-  slot.drift_x = slot.drift_y = 0;
-  return true;
+  slot.drift_x += w * (dx - slot.drift_x);
+  slot.drift_y += w * (dy - slot.drift_y);
+  return slot.drift_x * slot.drift_x + slot.drift_y * slot.drift_y > parameters_.drift_px * parameters_.drift_px;
 }
 
 void CornerTracker::restart_fit(std::uint32_t s, int n) {
@@ -247,7 +248,8 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
   const auto at = [&](int i) { return fifo_index(s, i); };
   // The oldest leave: one when the FIFO is full, and all older than the time span allows.
   while (c.events > 0 && (c.events == capacity || (max_span_us_ > 0 && e.t - fifo_[at(0)].t > max_span_us_))) drop_oldest(s);
-  const bool outlier = off_line(slot, e);
+  const std::optional<std::array<double, 2>> offset = offset_from_line(c, e);
+  const bool outlier = off_line(offset);
   fifo_[at(c.events)] = e;
   in_fit_[at(c.events)] = !outlier;
   ++c.events;
@@ -260,7 +262,7 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     joined = true;
   } else if (!outlier) {
     slot.outlier_run = 0;
-    if (drifted(slot, e)) restart_fit(s, parameters_.break_events);  // the velocity changed, within the outlier distance
+    if (drifted(slot, offset)) restart_fit(s, parameters_.break_events);  // the velocity changed, within the outlier distance
     else if (++slot.since_rebase >= capacity) refit(s);
     else slot.fit.add(e.x, e.y, e.t);
   }

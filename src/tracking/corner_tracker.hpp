@@ -99,8 +99,11 @@ class CornerTracker {
   };
 
   std::uint32_t nearest(double x, double y, std::int64_t t) const;
-  // Whether event e lies off the cluster's line (robust fit); false without a line to test.
-  bool off_line(const Slot& slot, const Event& e) const;
+  // Event e's offset from the cluster's line at its time, which the outlier and drift tests
+  // read; none without a line, or with neither test on.
+  std::optional<std::array<double, 2>> offset_from_line(const Cluster& c, const Event& e) const;
+  // Whether that offset puts the event off the line (robust fit); false without one.
+  bool off_line(const std::optional<std::array<double, 2>>& offset) const;
   // Index into fifo_ and in_fit_ of the cluster's i-th FIFO event, the oldest being 0.
   std::size_t fifo_index(std::uint32_t slot, int i) const;
   void drop_oldest(std::uint32_t slot);
@@ -114,9 +117,9 @@ class CornerTracker {
   void expire(std::uint32_t slot);
   // Adds e to the cluster; returns whether it joined the fit.
   bool append(std::uint32_t slot, const Event& e);
-  // Moves the slot's drift by inlier e; true when it has gone past drift_px (and is reset).
-  bool drifted(Slot& slot, const Event& e) const;
-  // The fit again from its FIFO's last n events (a change of velocity).
+  // Moves the slot's drift by an inlier's offset; true when it has gone past drift_px.
+  bool drifted(Slot& slot, const std::optional<std::array<double, 2>>& offset) const;
+  // The fit again from its FIFO's last n events (a change of velocity); the drift starts over.
   void restart_fit(std::uint32_t slot, int n);
   void place(std::uint32_t slot);  // into the grid cell of its position
   Probe probe_of(std::uint32_t slot) const;
