@@ -95,7 +95,9 @@ int main(int argc, char** argv) {
                             }, in.name, false});
     };
     add("tracker, paper parameters", TrackerParameters::paper());
-    add("tracker, imd defaults (predicted positions, 0.2 s fit span, outliers out)", TrackerParameters{});
+    add("tracker, imd defaults (predicted positions, 0.2 s fit span, outliers out, 12 px fit travel)", TrackerParameters{});
+    add("tracker, imd defaults without the fit travel", TrackerParameters{.fit_travel_px = 0});
+    add("tracker, imd defaults, fit travel without agreement", TrackerParameters{.fit_agreement = 0});
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("tracking stage, M corner events/s (median of %d rounds, one core)\n", rounds);

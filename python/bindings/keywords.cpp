@@ -46,6 +46,7 @@ TrackerParameters tracker_from(Keywords& k, bool paper) {
   k.take("fit_min", p.fit_min_events);
   k.take("fit_travel", p.fit_travel_px);
   k.take("fit_span_max", p.fit_span_max_s);
+  k.take("fit_agreement", p.fit_agreement);
   k.take("span_events", p.span_events);
   k.take("outlier", p.outlier_px);
   k.take("break_events", p.break_events);

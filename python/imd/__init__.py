@@ -64,8 +64,8 @@ class Tracker:
 
     Tracker(width, height, preset="imd", **tracker) with the `imd track` options: distance,
     fifo, refresh, informative, centroid, join_window, max_span, border, time_scale,
-    predict_position, fit_span, fit_travel, fit_span_max, fit_min, span_events, outlier, break_events,
-    drift, drift_weight.
+    predict_position, fit_span, fit_travel, fit_span_max, fit_agreement, fit_min, span_events, outlier,
+    break_events, drift, drift_weight.
 
     process(events, corner) -> flow events (FLOW_DTYPE: t, x, y, p, vx, vy px/s, cluster,
     cluster_events, span_s, var_vx, cov_vxvy, var_vy), one per corner event of an

@@ -22,7 +22,8 @@ void TrackerParameters::validate() const {
   require(fit_span_s >= 0 && std::isfinite(fit_span_s), "the fit's time span must be 0 (the whole FIFO) or positive seconds");
   require(fit_travel_px >= 0 && std::isfinite(fit_travel_px), "the fit's travel must be 0 (none) or positive pixels");
   require(fit_span_max_s > 0 && std::isfinite(fit_span_max_s), "the longest fit span must be positive seconds");
-  require(fit_travel_px == 0 || (fit_span_s > 0 && fit_span_max_s >= fit_span_s), "a fit travel needs a fit span, and a longest fit span no shorter");
+  require(fit_travel_px == 0 || fit_span_s == 0 || fit_span_max_s >= fit_span_s, "the longest fit span a fit travel gives must be no shorter than the fit span");
+  require(fit_agreement >= 0 && std::isfinite(fit_agreement), "the fit's agreement must be 0 (no test) or positive standard deviations");
   require(fit_min_events >= 3 && fit_min_events <= fifo_events, "the fit keeps 3..S events");
   require(outlier_px >= 0 && std::isfinite(outlier_px), "the outlier distance must be 0 (none) or positive pixels");
   require(break_events >= 1 && break_events <= fit_min_events, "a change of velocity takes 1..(the fit's minimum) events off the line");
@@ -35,7 +36,8 @@ CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& p
     : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px * (parameters.predict_position ? 3 : 1)),
       join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)),
       fit_span_us_(std::llround(parameters.fit_span_s * 1e6)),
-      tracks_flow_(parameters.fit_span_s > 0 || parameters.outlier_px > 0) {
+      tracks_flow_(parameters.fit_span_s > 0 || parameters.outlier_px > 0),
+      agreement_(parameters.fit_agreement > 0 && parameters.fit_travel_px > 0 && fit_span_us_ > 0) {
   parameters.validate();
   if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   columns_ = static_cast<int>(std::ceil(geometry.width / cell_size_)) + 1;
@@ -144,7 +146,8 @@ std::uint32_t CornerTracker::create(std::int64_t t) {
   slot.state.id = next_id_++;
   slot.state.last_t = t;
   slot.fit.clear();
-  slot.head = slot.since_rebase = slot.fit_skip = slot.outlier_run = 0;
+  slot.recent.clear();
+  slot.head = slot.since_rebase = slot.fit_skip = slot.recent_skip = slot.outlier_run = 0;
   slot.drift_x = slot.drift_y = 0;
   slot.span_us = fit_span_us_;
   slot.sum_x = slot.sum_y = 0;
@@ -183,6 +186,8 @@ void CornerTracker::drop_oldest(std::uint32_t s) {
   const Event& old = fifo_[k];
   if (slot.fit_skip > 0) --slot.fit_skip;
   else if (in_fit_[k]) slot.fit.remove(old.x, old.y, old.t);
+  if (slot.recent_skip > 0) --slot.recent_skip;
+  else if (agreement_ && in_fit_[k]) slot.recent.remove(old.x, old.y, old.t);
   slot.sum_x -= old.x;
   slot.sum_y -= old.y;
   slot.head = (slot.head + 1) % parameters_.fifo_events;
@@ -215,9 +220,13 @@ void CornerTracker::refit(std::uint32_t s) {
   // sums stay small as the corner travels.
   Slot& slot = slots_[s];
   slot.fit.clear();
+  slot.recent.clear();
+  slot.recent_skip = std::max(slot.recent_skip, slot.fit_skip);
   for (int i = slot.fit_skip; i < slot.state.events; ++i) {
     const std::size_t k = fifo_index(s, i);
-    if (in_fit_[k]) slot.fit.add(fifo_[k].x, fifo_[k].y, fifo_[k].t);
+    if (!in_fit_[k]) continue;
+    slot.fit.add(fifo_[k].x, fifo_[k].y, fifo_[k].t);
+    if (agreement_ && i >= slot.recent_skip) slot.recent.add(fifo_[k].x, fifo_[k].y, fifo_[k].t);
   }
   slot.since_rebase = 0;
 }
@@ -239,6 +248,34 @@ void CornerTracker::restart_fit(std::uint32_t s, int n) {
   refit(s);
   slot.outlier_run = 0;
   slot.drift_x = slot.drift_y = 0;
+}
+
+void CornerTracker::trim_recent(std::uint32_t s, std::int64_t t) {
+  Slot& slot = slots_[s];
+  while (slot.recent_skip < slot.state.events) {
+    const std::size_t k = fifo_index(s, slot.recent_skip);
+    if (slot.recent_skip >= slot.fit_skip && t - fifo_[k].t <= fit_span_us_) break;
+    if (in_fit_[k]) slot.recent.remove(fifo_[k].x, fifo_[k].y, fifo_[k].t);  // in it, whether or not the fit's window has left it
+    ++slot.recent_skip;
+  }
+}
+
+void CornerTracker::keep_fit_if_it_agrees(std::uint32_t s) {
+  Slot& slot = slots_[s];
+  if (slot.fit.count() == slot.recent.count() || slot.recent.count() < parameters_.fit_min_events) return;  // nothing older, or too few to judge by
+  // Least-squares slopes: the test needs no principal direction, and runs on every event.
+  const std::optional<ImageVelocity> whole = slot.fit.slopes(), near = slot.recent.slopes();
+  const std::optional<LineFit::VelocityCovariance> spread = slot.recent.velocity_covariance();
+  if (!whole || !near || !spread) return;
+  const double dx = whole->vx - near->vx, dy = whole->vy - near->vy;
+  const double det = spread->var_vx * spread->var_vy - spread->cov_vxvy * spread->cov_vxvy;
+  if (!(det > 0)) return;
+  // The squared Mahalanobis distance of the difference, by the 2 x 2 inverse.
+  const double d2 = (dx * dx * spread->var_vy - 2 * dx * dy * spread->cov_vxvy + dy * dy * spread->var_vx) / det;
+  if (d2 <= parameters_.fit_agreement * parameters_.fit_agreement) return;
+  slot.fit_skip = slot.recent_skip;
+  refit(s);
+  slot.span_us = fit_span_us_;
 }
 
 bool CornerTracker::append(std::uint32_t s, const Event& e) {
@@ -264,7 +301,10 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     slot.outlier_run = 0;
     if (drifted(slot, offset)) restart_fit(s, parameters_.break_events);  // the velocity changed, within the outlier distance
     else if (++slot.since_rebase >= capacity) refit(s);
-    else slot.fit.add(e.x, e.y, e.t);
+    else {
+      slot.fit.add(e.x, e.y, e.t);
+      if (agreement_) slot.recent.add(e.x, e.y, e.t);
+    }
   }
   // The fit's window keeps the events of the last fit span, and at least the fit's minimum.
   if (fit_span_us_ > 0) {
@@ -279,6 +319,10 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
       }
       ++slot.fit_skip;
     }
+  }
+  if (agreement_) {
+    trim_recent(s, e.t);
+    if (slot.span_us > fit_span_us_) keep_fit_if_it_agrees(s);
   }
   c.last_t = e.t;
   c.fit_start_t = fifo_[at(slot.fit_skip)].t;

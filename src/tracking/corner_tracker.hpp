@@ -83,11 +83,15 @@ class CornerTracker {
   };
   // A pooled cluster: its state, fit, FIFO position, grid cell and idle-list links.
   struct Slot {
-    explicit Slot(double time_scale) : fit(time_scale) {}
+    explicit Slot(double time_scale) : fit(time_scale), recent(time_scale) {}
     Cluster state;
     LineFit fit;
+    // The fit's events within fit_span_s of the newest, those from FIFO event recent_skip on (for
+    // the agreement test; kept only with one).
+    LineFit recent;
     int head = 0;                 // FIFO index of the oldest event
     int fit_skip = 0;             // FIFO events before the fit's window (older than its span)
+    int recent_skip = 0;          // FIFO events before `recent`'s, at least fit_skip
     std::int64_t span_us = 0;     // the fit span now (longer with a fit travel), µs
     int outlier_run = 0;          // events off the line in a row
     double drift_x = 0, drift_y = 0;  // the fit's new events' running mean offset from its line
@@ -111,6 +115,11 @@ class CornerTracker {
   // The fit span for a cluster moving as c does: the time it takes to travel fit_travel_px,
   // within fit_span_s..fit_span_max_s.
   std::int64_t span_for(const Cluster& c) const;
+  // Moves `recent`'s window up to the fit's and to the fit span before t.
+  void trim_recent(std::uint32_t slot, std::int64_t t);
+  // With a fit the travel lengthened: restarts it from its events within the fit span when the
+  // line through those disagrees with it (fit_agreement).
+  void keep_fit_if_it_agrees(std::uint32_t slot);
   // Whether at least span_events of the slot's fit events lie within the fit span before t.
   bool dense_enough(std::uint32_t slot, std::int64_t t) const;
   std::uint32_t create(std::int64_t t);
@@ -138,6 +147,7 @@ class CornerTracker {
   std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit
   std::int64_t fit_span_us_;
   bool tracks_flow_;  // a fit span or a robust fit: the fit's own minimum of events applies
+  bool agreement_;    // the agreement test is on: a fit travel lengthens a fit span
   std::vector<std::uint32_t> free_;
   std::uint32_t oldest_ = kNone, newest_ = kNone;  // the idle list, least recently updated first
   std::uint32_t next_id_ = 0;

@@ -71,6 +71,16 @@ std::optional<ImageVelocity> LineFit::velocity() const {
   return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
 }
 
+std::optional<ImageVelocity> LineFit::slopes() const {
+  if (n_ < 2) return std::nullopt;
+  const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
+  const double ctt = stt_ / n - mt * mt;
+  if (!(ctt > 1e-12)) return std::nullopt;
+  // Time is in scaled units (px): slopes per second are scale_ times slopes per unit.
+  const double vx = (sxt_ / n - mx * mt) / ctt * scale_, vy = (syt_ / n - my * mt) / ctt * scale_;
+  return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
+}
+
 std::optional<LineFit::VelocityCovariance> LineFit::velocity_covariance() const {
   if (n_ < 3) return std::nullopt;
   const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;

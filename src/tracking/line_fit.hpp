@@ -22,6 +22,9 @@ class LineFit {
   // dx/dt, dy/dt in px/s; none for degenerate clusters: fewer than two events, no time span,
   // one pixel only, or all at one time.
   std::optional<ImageVelocity> velocity() const;
+  // The least-squares slopes of x(t) and y(t), px/s: the velocity() of a cluster spanning more
+  // time than space, at a fraction of its cost. None for fewer than two events or no time span.
+  std::optional<ImageVelocity> slopes() const;
   // The covariance of the velocity as least-squares slopes of x(t) and y(t): the residual
   // (co)variance over (n − 2)·n·var(t), positions jittering at least by a pixel's quantisation
   // (1/12 px²). None for fewer than three events or no time span.

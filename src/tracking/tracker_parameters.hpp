@@ -38,11 +38,19 @@ struct TrackerParameters {
   double fit_span_s = 0.2;
   int fit_min_events = 8;  // see fit_span_s
   // A slow cluster's fit span lengthens to the time it takes to travel this far at its fitted
-  // speed, up to fit_span_max_s (0: always fit_span_s). A line fit's velocity error is its
+  // speed, up to fit_span_max_s (0, or without a fit span: always fit_span_s; 12 chosen on the
+  // accuracy benchmark with fit_agreement, 0 in the paper's rule). A line fit's velocity error is its
   // position jitter over the distance it spans: a slow corner's fit over fit_span_s spans too
   // little travel to tell its speed well.
-  double fit_travel_px = 0;
+  double fit_travel_px = 12;
   double fit_span_max_s = 0.5;  // see fit_travel_px
+  // A fit the travel lengthened keeps its events older than fit_span_s only while it agrees with
+  // the line through its events within fit_span_s: when the two velocities differ by more than
+  // fit_agreement standard deviations of the latter (its fit covariance), the fit restarts from
+  // those recent events (0: no test; 3 chosen on the accuracy benchmark, 0 in the paper's rule).
+  // At a turn of the head the background slows, so its fits would lengthen over the turn just
+  // when its velocity changes most.
+  double fit_agreement = 3;
   // A cluster gives flow events only while at least this many of its fit's events lie within the
   // fit span (0: always). A sparse corner's fit reaches back to older events, of an older
   // velocity, and such corners carried most of the background labelled independent (chosen on
@@ -70,6 +78,8 @@ struct TrackerParameters {
     p.outlier_px = 0;
     p.border_px = 0;
     p.span_events = 0;
+    p.fit_travel_px = 0;
+    p.fit_agreement = 0;
     return p;
   }
 

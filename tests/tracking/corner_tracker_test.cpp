@@ -437,11 +437,95 @@ TEST(CornerTracker, AFitTravelLengthensASlowClustersFitSpanToThatTravel) {
     }
   }
   EXPECT_EQ(TrackerParameters::paper().fit_travel_px, 0);
-  EXPECT_EQ(TrackerParameters{}.fit_travel_px, 0);
+  EXPECT_EQ(TrackerParameters{}.fit_travel_px, 12);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_travel_px = -1}), std::invalid_argument);
-  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0, .fit_travel_px = 6}), std::invalid_argument);
+  EXPECT_NO_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0, .fit_travel_px = 6}));  // the whole FIFO: no span to lengthen
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_s = 0.2, .fit_travel_px = 6, .fit_span_max_s = 0.1}), std::invalid_argument);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_span_max_s = -1}), std::invalid_argument);
+}
+
+TEST(CornerTracker, AFitTheTravelLengthenedRestartsWhenItsRecentEventsDisagree) {
+  // Corners on the pixel grid (an event each time one enters a new pixel, so each stretch of the
+  // track fits a line without residual): 40 px/s for 1 s, then 20 px/s from column 60. With a fit
+  // span of 0.2 s and a fit travel of 12 px the fit spans 0.3 s at 40 px/s and 0.6 s at 20, so
+  // after the change it holds faster events for 0.3 s and more.
+  const SensorGeometry g{400, 64};
+  constexpr std::int64_t kChange = 1000000, kSlowStep = 50000;
+  std::vector<CornerEvent> in;
+  for (int i = 0; i <= 40; ++i) in.push_back({make_event(i * 25000, static_cast<std::uint16_t>(20 + i), 30, 1), 0, true});
+  for (int j = 1; j <= 20; ++j) in.push_back({make_event(kChange + j * kSlowStep, static_cast<std::uint16_t>(60 + j), 30, 1), 0, true});
+  const auto flow_of = [&](double agreement) {
+    TrackerParameters p;
+    p.fit_span_s = 0.2;
+    p.fit_min_events = 4;
+    p.fit_travel_px = 12;
+    p.fit_span_max_s = 0.8;
+    p.fit_agreement = agreement;
+    p.span_events = 0;
+    p.outlier_px = 0;  // only the agreement test restarts the fit
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(in, flow);
+    return flow;
+  };
+  const std::vector<FlowEvent> agreeing = flow_of(3), lengthened = flow_of(0);
+  // From the fifth slow event on, the events within the fit span are 5 slow ones 50 ms apart on one
+  // line: their velocity is 20 px/s, with the fit's standard deviation at its quantisation floor,
+  // sqrt((1/12 px²) / ((n - 2) var t)) = sqrt(1 / (12 · 3 · 0.005 s²)). A fit that passes the test
+  // is within 3 of those of 20 px/s.
+  const double bound = 3 * std::sqrt(1.0 / (12 * 3 * 0.005));
+  double worst_agreeing = 0, worst_lengthened = 0;
+  bool restarted = false;
+  for (const FlowEvent& f : agreeing) {
+    if (f.event.t <= kChange) {
+      EXPECT_NEAR(f.vx, 40, 1e-3 * 40) << "at t = " << f.event.t;  // one line: nothing to disagree with
+      continue;
+    }
+    if (f.event.t >= kChange + 3 * kSlowStep) worst_agreeing = std::max(worst_agreeing, std::abs(f.vx - 20.0));
+    restarted |= f.event.t <= kChange + 4 * kSlowStep && f.span_s <= 0.2 + 1e-6;
+    if (f.event.t >= kChange + 5 * kSlowStep) {
+      EXPECT_LE(std::abs(f.vx - 20.0), bound) << "at t = " << f.event.t;
+    }
+    if (f.event.t >= kChange + 12 * kSlowStep) {
+      EXPECT_NEAR(f.vx, 20, 1e-3 * 20) << "at t = " << f.event.t;  // only slow events left
+    }
+  }
+  EXPECT_TRUE(restarted) << "the fit should have restarted within the fit span after the change";
+  EXPECT_NEAR(agreeing.back().span_s, 0.6, 1e-6);  // 12 px at 20 px/s: the travel, once they agree
+  // Without the test the fit keeps its lengthened span over the change, and trails it farther
+  // (both from the third slow event, where the restart has happened).
+  for (const FlowEvent& f : lengthened)
+    if (f.event.t > kChange) {
+      EXPECT_GE(f.span_s, 0.3 - 1e-6) << "at t = " << f.event.t;
+      if (f.event.t >= kChange + 3 * kSlowStep) worst_lengthened = std::max(worst_lengthened, std::abs(f.vx - 20.0));
+    }
+  EXPECT_LT(worst_agreeing, 0.5 * worst_lengthened);
+  EXPECT_EQ(TrackerParameters{}.fit_agreement, 3);
+  EXPECT_EQ(TrackerParameters::paper().fit_agreement, 0);
+  EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_agreement = -1}), std::invalid_argument);
+}
+
+TEST(CornerTracker, AJitteredSteadyTrackKeepsTheSpanItsTravelGivesUnderTheAgreementTest) {
+  // 20 px/s along x on the pixel grid, y jittering between two rows: the recent events' line and
+  // the whole fit's agree within their spread, so the fit keeps spanning 12 px (0.6 s) as it
+  // does without the test, and the velocity stays 20 px/s.
+  const SensorGeometry g{400, 64};
+  std::vector<CornerEvent> in;
+  for (int i = 0; i <= 60; ++i)
+    for (int k = 0; k < 2; ++k)
+      in.push_back({make_event(i * 50000 + k * 25000, static_cast<std::uint16_t>(20 + i), static_cast<std::uint16_t>(30 + (i + k) % 2), 1), 0, true});
+  for (const double agreement : {3.0, 0.0}) {
+    TrackerParameters p;
+    p.fit_travel_px = 12;
+    p.fit_span_max_s = 0.8;
+    p.fit_agreement = agreement;
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(in, flow);
+    ASSERT_FALSE(flow.empty());
+    EXPECT_NEAR(flow.back().span_s, 0.6, 0.026) << "agreement " << agreement;  // within one event's time of 0.6 s
+    EXPECT_NEAR(flow.back().vx, 20, 0.5) << "agreement " << agreement;
+  }
 }
 
 TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneCluster) {

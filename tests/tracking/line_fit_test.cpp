@@ -48,6 +48,8 @@ TEST(LineFit, DegenerateClustersHaveNoVelocity) {
   LineFit instant(1e4);
   for (int i = 0; i < 10; ++i) instant.add(i, 2 * i, 100);
   EXPECT_FALSE(instant.velocity());  // no time span: a line within one instant
+  EXPECT_FALSE(one.slopes());
+  EXPECT_FALSE(instant.slopes());
   LineFit pixel(1e4);
   for (int i = 0; i < 10; ++i) pixel.add(7, 9, i * 1000);
   EXPECT_FALSE(pixel.velocity());  // one pixel: a line along t alone
@@ -61,9 +63,9 @@ TEST(LineFit, DegenerateClustersHaveNoVelocity) {
 namespace imd {
 namespace {
 
-TEST(LineFit, VelocityCovarianceIsTheLeastSquaresSlopeCovariance) {
-  // Points off a line by known residuals: the slope covariance of ordinary least squares,
-  // σ²/Σ(t − t̄)² with σ² the residual (co)variance over n − 2, computed directly here.
+TEST(LineFit, SlopesAndVelocityCovarianceAreOrdinaryLeastSquares) {
+  // Points off a line by known residuals: the slopes of ordinary least squares and their
+  // covariance, σ²/Σ(t − t̄)² with σ² the residual (co)variance over n − 2, computed directly here.
   LineFit fit(1e4);
   const int n = 30;
   std::vector<double> t(n), x(n), y(n);
@@ -83,6 +85,10 @@ TEST(LineFit, VelocityCovarianceIsTheLeastSquaresSlopeCovariance) {
     const double ex = x[i] - mx - bx * (t[i] - mt), ey = y[i] - my - by * (t[i] - mt);
     rxx += ex * ex, rxy += ex * ey, ryy += ey * ey;
   }
+  const auto slopes = fit.slopes();
+  ASSERT_TRUE(slopes);
+  EXPECT_NEAR(slopes->vx, bx, 1e-5 * std::abs(bx));
+  EXPECT_NEAR(slopes->vy, by, 1e-5 * std::abs(by));
   const auto c = fit.velocity_covariance();
   ASSERT_TRUE(c);
   EXPECT_NEAR(c->var_vx, rxx / (n - 2) / stt, 1e-6 * c->var_vx);
