@@ -34,13 +34,13 @@ void add_tracker_options(CLI::App& sub, TrackerArgs& a) {
   sub.add_option("--time-scale", p.time_scale_px_per_s, "px per second of the time axis in the line fit");
   sub.add_flag("--predict-position,!--no-predict-position", p.predict_position,
                "match informative clusters where their line puts them at the event's time (default; paper: off)");
-  sub.add_option("--fit-span", p.fit_span_s, "fit the line to the cluster's events of the last S seconds (0: the whole FIFO, paper)");
+  sub.add_option("--fit-span", p.fit_span_s, "fit the line to the cluster's events of the last S seconds (default 0.12; 0: the whole FIFO, paper)");
   sub.add_option("--fit-travel", p.fit_travel_px,
                  "lengthen a slow cluster's fit span to the time it takes to travel this far, px (default 12; 0: always --fit-span, paper)");
   sub.add_option("--fit-span-max", p.fit_span_max_s, "the longest fit span a --fit-travel gives, s");
   sub.add_option("--fit-agreement", p.fit_agreement,
                  "a fit the travel lengthened restarts from its events within --fit-span when their velocity differs from it by more "
-                 "than this many of their standard deviations (default 3; 0: no test, paper)");
+                 "than this many of their standard deviations (default 4; 0: no test, paper)");
   sub.add_option("--fit-min", p.fit_min_events, "events the fit keeps at least, whatever its span");
   sub.add_option("--span-events", p.span_events,
                  "flow only from clusters with at least this many fit events within --fit-span (default 20; 0: always, paper)");

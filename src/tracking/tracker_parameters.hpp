@@ -35,7 +35,9 @@ struct TrackerParameters {
   bool predict_position = true;
   // The line is fitted to the cluster's events of the last fit_span_s only, keeping at least
   // fit_min_events (0: the whole FIFO); the cluster still becomes informative by its FIFO (m).
-  double fit_span_s = 0.2;
+  // 0.12 s, chosen on the accuracy benchmark with the fit travel, which keeps slow fits long
+  // (0.2 s before it).
+  double fit_span_s = 0.12;
   int fit_min_events = 8;  // see fit_span_s
   // A slow cluster's fit span lengthens to the time it takes to travel this far at its fitted
   // speed, up to fit_span_max_s (0, or without a fit span: always fit_span_s; 12 chosen on the
@@ -47,10 +49,10 @@ struct TrackerParameters {
   // A fit the travel lengthened keeps its events older than fit_span_s only while it agrees with
   // the line through its events within fit_span_s: when the two velocities differ by more than
   // fit_agreement standard deviations of the latter (its fit covariance), the fit restarts from
-  // those recent events (0: no test; 3 chosen on the accuracy benchmark, 0 in the paper's rule).
+  // those recent events (0: no test; 4 chosen on the accuracy benchmark, 0 in the paper's rule).
   // At a turn of the head the background slows, so its fits would lengthen over the turn just
   // when its velocity changes most.
-  double fit_agreement = 3;
+  double fit_agreement = 4;
   // A cluster gives flow events only while at least this many of its fit's events lie within the
   // fit span (0: always). A sparse corner's fit reaches back to older events, of an older
   // velocity, and such corners carried most of the background labelled independent (chosen on

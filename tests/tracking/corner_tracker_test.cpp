@@ -86,9 +86,10 @@ TEST(CornerTracker, VelocitiesOfJitteredTracksAmongNoiseAreWithinThreePercent) {
 }
 
 TEST(CornerTracker, CrossingTracksStayInTheirOwnClusters) {
-  // An X: one track crosses the other's path 150 ms after it passed the crossing point.
+  // An X: one track crosses the other's path 150 ms after it passed the crossing point. 200 events
+  // a second: dense enough for the defaults' 20 events within the 0.12 s fit span.
   const SensorGeometry g{200, 200};
-  const std::vector<Track> tracks = {{20, 100, 100, 0, 0, 1.6, 120}, {100, 20, 0, 100, 0.15, 1.75, 120}};
+  const std::vector<Track> tracks = {{20, 100, 100, 0, 0, 1.6, 200}, {100, 20, 0, 100, 0.15, 1.75, 200}};
   const auto labelled = synthesise(tracks, g, 1e-3, 2);
   CornerTracker tracker(g, TrackerParameters{});
   std::vector<FlowEvent> flow;
@@ -290,6 +291,8 @@ TEST(CornerTracker, ADriftWithinTheOutlierDistanceRestartsTheFitAndJitterDoesNot
   }
   const auto flow_of = [&](const std::vector<CornerEvent>& events, double drift_px) {
     TrackerParameters p;
+    p.fit_span_s = 0.2;  // a fixed span, so that only the drift restarts the fit
+    p.fit_travel_px = 0;
     p.drift_px = drift_px;
     p.span_events = 0;
     CornerTracker tracker(g, p);
@@ -370,6 +373,8 @@ TEST(CornerTracker, ASparseClusterGivesNoFlowUntilItHasSpanEventsWithinTheFitSpa
   };
   const auto flow_of = [&](const std::vector<CornerEvent>& in, int span_events) {
     TrackerParameters p;
+    p.fit_span_s = 0.2;
+    p.fit_travel_px = 0;  // the span stays 0.2 s (at 100 px/s the travel would keep it anyway)
     p.span_events = span_events;
     CornerTracker tracker(g, p);
     std::vector<FlowEvent> flow;
@@ -377,7 +382,7 @@ TEST(CornerTracker, ASparseClusterGivesNoFlowUntilItHasSpanEventsWithinTheFitSpa
     return flow;
   };
   ASSERT_EQ(TrackerParameters{}.span_events, 20);
-  ASSERT_DOUBLE_EQ(TrackerParameters{}.fit_span_s, 0.2);
+  ASSERT_DOUBLE_EQ(TrackerParameters{}.fit_span_s, 0.12);
   const std::vector<FlowEvent> dense = flow_of(track(100, 40), 20);
   ASSERT_EQ(dense.size(), 40u - 19u);
   EXPECT_EQ(dense.front().event.t, 190000);
@@ -500,7 +505,7 @@ TEST(CornerTracker, AFitTheTravelLengthenedRestartsWhenItsRecentEventsDisagree) 
       if (f.event.t >= kChange + 3 * kSlowStep) worst_lengthened = std::max(worst_lengthened, std::abs(f.vx - 20.0));
     }
   EXPECT_LT(worst_agreeing, 0.5 * worst_lengthened);
-  EXPECT_EQ(TrackerParameters{}.fit_agreement, 3);
+  EXPECT_EQ(TrackerParameters{}.fit_agreement, 4);
   EXPECT_EQ(TrackerParameters::paper().fit_agreement, 0);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.fit_agreement = -1}), std::invalid_argument);
 }
