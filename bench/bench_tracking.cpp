@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     add("tracker, paper parameters", TrackerParameters::paper());
     add("tracker, imd defaults (predicted positions, 0.12 s fit span, outliers out, 12 px fit travel)", TrackerParameters{});
     add("tracker, imd defaults before the fit travel (0.2 s fit span)", TrackerParameters{.fit_span_s = 0.2, .fit_travel_px = 0});
-    add("tracker, imd defaults, fit travel without agreement", TrackerParameters{.fit_agreement = 0});
+    add("tracker, imd defaults without the agreement test", TrackerParameters{.fit_agreement = 0});
   }
   const auto results = run_interleaved(candidates, rounds);
   std::printf("tracking stage, M corner events/s (median of %d rounds, one core)\n", rounds);
