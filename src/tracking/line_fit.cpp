@@ -71,22 +71,26 @@ std::optional<ImageVelocity> LineFit::velocity() const {
   return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
 }
 
-std::optional<ImageVelocity> LineFit::slopes() const {
-  if (n_ < 2) return std::nullopt;
+std::optional<LineFit::TimeMoments> LineFit::time_moments() const {
   const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
   const double ctt = stt_ / n - mt * mt;
   if (!(ctt > 1e-12)) return std::nullopt;
+  return TimeMoments{mx, my, ctt, sxt_ / n - mx * mt, syt_ / n - my * mt};
+}
+
+std::optional<ImageVelocity> LineFit::slopes() const {
+  if (n_ < 2) return std::nullopt;
+  const std::optional<TimeMoments> m = time_moments();
+  if (!m) return std::nullopt;
   // Time is in scaled units (px): slopes per second are scale_ times slopes per unit.
-  const double vx = (sxt_ / n - mx * mt) / ctt * scale_, vy = (syt_ / n - my * mt) / ctt * scale_;
-  return ImageVelocity{static_cast<float>(vx), static_cast<float>(vy)};
+  return ImageVelocity{static_cast<float>(m->cxt / m->ctt * scale_), static_cast<float>(m->cyt / m->ctt * scale_)};
 }
 
 std::optional<LineFit::VelocityCovariance> LineFit::velocity_covariance() const {
   if (n_ < 3) return std::nullopt;
-  const double n = n_, mx = sx_ / n, my = sy_ / n, mt = st_ / n;
-  const double ctt = stt_ / n - mt * mt;
-  if (!(ctt > 1e-12)) return std::nullopt;
-  const double cxt = sxt_ / n - mx * mt, cyt = syt_ / n - my * mt;
+  const std::optional<TimeMoments> m = time_moments();
+  if (!m) return std::nullopt;
+  const double n = n_, mx = m->mx, my = m->my, ctt = m->ctt, cxt = m->cxt, cyt = m->cyt;
   constexpr double quantisation = 1.0 / 12;
   const double rxx = std::max(sxx_ / n - mx * mx - cxt * cxt / ctt, quantisation);
   const double ryy = std::max(syy_ / n - my * my - cyt * cyt / ctt, quantisation);

@@ -50,6 +50,13 @@ class LineFit {
   Centroid centroid() const;
 
  private:
+  // The means of x and y and the (co)variances of time with itself, x and y (time scaled), which
+  // the slopes and their covariance share; none without a time span. n_ >= 1.
+  struct TimeMoments {
+    double mx, my, ctt, cxt, cyt;
+  };
+  std::optional<TimeMoments> time_moments() const;
+
   double scale_;
   bool has_origin_ = false;
   double x0_ = 0, y0_ = 0;
