@@ -8,7 +8,10 @@ share of the flow events of the same cluster within the event's fit span that ha
 (a fit mixing the box's events with the background's has a low one); and the error against the
 truth at the middle of the event's fit span (that of the same cluster's flow event nearest
 t - span/2), which a line fit measures: what it loses against the truth at the event is the fit's
-lag behind a changing velocity; and the object's by the part of the hand's swing each event falls
+lag behind a changing velocity; the truth averaged over the same cluster's flow events within the
+event's fit span, which splits the error into the velocity's own change over the span (that
+average against the truth at the event) and the fit's noise (the fit against that average, beside
+the fit's own standard deviation, from its covariance); and the object's by the part of the hand's swing each event falls
 in (the swings found from the recording's labels: the box is labelled only while it turns).
 docs/accuracy-tuning.md, "Fit travel and a tighter outlier" and
 "The object's lag", used it.
@@ -58,6 +61,23 @@ def truth_at_mid_span(labelled, vx, vy):
     return mid_vx, mid_vy
 
 
+def truth_over_span(labelled, vx, vy):
+    # Per flow event: the mean true velocity of its cluster's flow events in [t - span_s, t].
+    order = np.lexsort((labelled["t"], labelled["cluster"]))
+    cluster, t = labelled["cluster"][order], labelled["t"][order].astype(np.int64)
+    span = (labelled["span_s"][order].astype(np.float64) * 1e6).astype(np.int64)
+    sum_vx, sum_vy = np.r_[0, np.cumsum(vx[order])], np.r_[0, np.cumsum(vy[order])]
+    first = np.empty(len(order), dtype=np.int64)
+    starts = np.r_[0, np.flatnonzero(np.diff(cluster)) + 1]
+    for a, b in zip(starts, np.r_[starts[1:], len(order)]):
+        first[a:b] = a + np.searchsorted(t[a:b], t[a:b] - span[a:b])
+    last = np.arange(len(order)) + 1
+    mean_vx, mean_vy = np.empty(len(order)), np.empty(len(order))
+    mean_vx[order] = (sum_vx[last] - sum_vx[first]) / (last - first)
+    mean_vy[order] = (sum_vy[last] - sum_vy[first]) / (last - first)
+    return mean_vx, mean_vy
+
+
 def swing_times(events, labels, t):
     # Seconds since the start of the swing each time t falls in, and until its end. A swing: the
     # 5 ms bins holding events labelled object, gaps up to 20 ms bridged.
@@ -89,6 +109,10 @@ def main():
     purity = local_purity(labelled, positive)
     mid_vx, mid_vy = truth_at_mid_span(labelled, vx.astype(np.float64), vy.astype(np.float64))
     mid_relative = np.hypot(labelled["vx"] - mid_vx, labelled["vy"] - mid_vy) / np.maximum(speed, 1e-9)
+    span_vx, span_vy = truth_over_span(labelled, vx.astype(np.float64), vy.astype(np.float64))
+    change = np.hypot(span_vx - vx, span_vy - vy) / np.maximum(speed, 1e-9)
+    noise = np.hypot(labelled["vx"] - span_vx, labelled["vy"] - span_vy) / np.maximum(speed, 1e-9)
+    fit_sd = np.sqrt(np.maximum(labelled["var_vx"].astype(np.float64) + labelled["var_vy"], 0))
 
     for name, part in [("background", ~positive & counted), ("object", positive & counted)]:
         if not part.any():
@@ -102,13 +126,17 @@ def main():
                   f"absolute {np.median(absolute[m]):.2f} px/s, fit span {np.median(labelled['span_s'][m]):.3f} s")
         print(f"  against the truth at the middle of the fit span: relative median {np.median(mid_relative[part]):.3f}, "
               f"p90 {np.quantile(mid_relative[part], 0.9):.3f}")
+        print(f"  the truth averaged over the fit span: against the truth at the event (the velocity's change) "
+              f"median {np.median(change[part]):.3f}; the fit against it (its noise) median {np.median(noise[part]):.3f}; "
+              f"the fit's own sd median {np.median(fit_sd[part]):.2f} px/s against its error {np.median(absolute[part]):.2f} px/s")
         if name == "object":
             since, until = swing_times(events, labels, labelled["t"].astype(np.int64))
             for what, m in [("the first 50 ms of a swing", since < 0.05), ("50-150 ms into it", (since >= 0.05) & (since < 0.15)),
                             ("later, but not its last 50 ms", (since >= 0.15) & (until >= 0.05)), ("its last 50 ms", (since >= 0.15) & (until < 0.05))]:
                 m = m & part
                 if m.any():
-                    print(f"  {what}: {m.sum() / part.sum():.0%} of them, relative median {np.median(relative[m]):.3f}")
+                    print(f"  {what}: {m.sum() / part.sum():.0%} of them, relative median {np.median(relative[m]):.3f} "
+                          f"(the velocity's change {np.median(change[m]):.3f}, the fit's noise {np.median(noise[m]):.3f})")
         for low, high in [(0.95, 1.01), (0.7, 0.95), (0.0, 0.7)]:
             m = part & (purity >= low) & (purity < high)
             if m.any():
