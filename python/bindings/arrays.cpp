@@ -42,6 +42,7 @@ std::vector<std::pair<const char*, std::pair<const char*, std::size_t>>> flow_fi
   f.push_back({"var_vx", {"<f4", base + offsetof(FlowEvent, var_vx)}});
   f.push_back({"cov_vxvy", {"<f4", base + offsetof(FlowEvent, cov_vxvy)}});
   f.push_back({"var_vy", {"<f4", base + offsetof(FlowEvent, var_vy)}});
+  f.push_back({"fit_events", {"<u4", base + offsetof(FlowEvent, fit_events)}});
   return f;
 }
 

@@ -68,7 +68,7 @@ class Tracker:
     break_events, drift, drift_weight.
 
     process(events, corner) -> flow events (FLOW_DTYPE: t, x, y, p, vx, vy px/s, cluster,
-    cluster_events, span_s, var_vx, cov_vxvy, var_vy), one per corner event of an
+    cluster_events, span_s, var_vx, cov_vxvy, var_vy, fit_events), one per corner event of an
     informative cluster.
     """
 

@@ -23,7 +23,10 @@ struct FlowEvent {
   float var_vx = 0;
   float cov_vxvy = 0;  // (px/s)², as var_vx
   float var_vy = 0;    // (px/s)², as var_vx
-  std::uint32_t reserved[2] = {0, 0};  // zero: the record is 56 bytes with no padding, so files are deterministic
+  // The fit's events within its fit span (what --span-events counts; the whole fit without a fit
+  // span): a velocity from more of them is less noisy. 0 in files written before it was kept.
+  std::uint32_t fit_events = 0;
+  std::uint32_t reserved = 0;  // zero: the record is 56 bytes with no padding, so files are deterministic
 
   friend bool operator==(const FlowEvent&, const FlowEvent&) = default;  // field by field
 };

@@ -201,18 +201,18 @@ std::int64_t CornerTracker::span_for(const Cluster& c) const {
   return travel_us > static_cast<double>(fit_span_us_) ? std::llround(travel_us) : fit_span_us_;
 }
 
-bool CornerTracker::dense_enough(std::uint32_t s, std::int64_t t) const {
-  if (parameters_.span_events == 0 || fit_span_us_ == 0) return true;
+int CornerTracker::fit_events_in_span(std::uint32_t s, std::int64_t t) const {
+  const Slot& slot = slots_[s];
+  if (fit_span_us_ == 0) return slot.fit.count();
   // The fit's events older than the span are at its front (kept to reach the fit's minimum):
   // counted from the oldest until the first within the span.
-  const Slot& slot = slots_[s];
   int older = 0;
   for (int i = slot.fit_skip; i < slot.state.events; ++i) {
     const std::size_t k = fifo_index(s, i);
     if (t - fifo_[k].t <= slot.span_us) break;
     older += in_fit_[k];
   }
-  return slot.fit.count() - older >= parameters_.span_events;
+  return slot.fit.count() - older;
 }
 
 void CornerTracker::refit(std::uint32_t s) {
@@ -367,12 +367,13 @@ void CornerTracker::process(std::span<const CornerEvent> events, std::vector<Flo
     const bool joined = append(s, e);
     statistics_.active_sum += static_cast<double>(active_);
     const Cluster& c = slots_[s].state;
-    if (c.velocity && joined && dense_enough(s, e.t)) {
-      out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events),
-                     static_cast<float>(static_cast<double>(e.t - c.fit_start_t) * 1e-6), static_cast<float>(c.covariance.var_vx),
-                     static_cast<float>(c.covariance.cov_vxvy), static_cast<float>(c.covariance.var_vy)});
-      ++statistics_.flow_events;
-    }
+    if (!c.velocity || !joined) continue;
+    const int in_span = fit_events_in_span(s, e.t);
+    if (fit_span_us_ > 0 && in_span < parameters_.span_events) continue;  // not dense enough
+    out.push_back({e, c.velocity->vx, c.velocity->vy, c.id, static_cast<std::uint32_t>(c.events),
+                   static_cast<float>(static_cast<double>(e.t - c.fit_start_t) * 1e-6), static_cast<float>(c.covariance.var_vx),
+                   static_cast<float>(c.covariance.cov_vxvy), static_cast<float>(c.covariance.var_vy), static_cast<std::uint32_t>(in_span)});
+    ++statistics_.flow_events;
   }
 }
 

@@ -120,8 +120,9 @@ class CornerTracker {
   // With a fit the travel lengthened: restarts it from its events within the fit span when the
   // line through those disagrees with it (fit_agreement).
   void keep_fit_if_it_agrees(std::uint32_t slot);
-  // Whether at least span_events of the slot's fit events lie within the fit span before t.
-  bool dense_enough(std::uint32_t slot, std::int64_t t) const;
+  // How many of the slot's fit events lie within its fit span before t (all of them without a
+  // fit span).
+  int fit_events_in_span(std::uint32_t slot, std::int64_t t) const;
   std::uint32_t create(std::int64_t t);
   void expire(std::uint32_t slot);
   // Adds e to the cluster; returns whether it joined the fit.

@@ -1,12 +1,15 @@
 // The pipeline end to end on short simulated recordings: a model learned from the static scene,
 // then a test recording labelled. Fed live (packets of any size, velocity samples as they
-// arrive, corners on Vulkan) it gives the same labels as fed from a file; the labels agree with
-// the simulator's well above chance.
+// arrive, corners on Vulkan) it gives the same labels as fed from a file; dense fits only give
+// the same labels to the flow events they keep; the labels agree with the simulator's well
+// above chance.
 
 #include "pipeline/independent_motion_pipeline.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -84,6 +87,25 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
     EXPECT_EQ(std::memcmp(one_by_one.data(), from_file.data(), from_file.size() * sizeof(LabelledEvent)), 0) << threads;
     EXPECT_EQ(sequential.statistics().independent_events, batch.statistics().independent_events);
   }
+  // Dense fits only (--span-events 45 on imd run, the flow-accuracy option of docs/results.md):
+  // the labelled events of the defaults whose fit counts at least 45 events within its span,
+  // field for field, since the classifier labels each flow event by itself: a user can filter a
+  // default run for accurate velocities and keep its labels.
+  {
+    TrackerParameters dense_fits;
+    dense_fits.span_events = 45;
+    IndependentMotionPipeline dense(make_cpu_detector(g, {}).detector, g, dense_fits, load_flow_predictor(model_dir), {});
+    for (const VelocitySample& v : velocities) dense.push_velocity(v);
+    std::vector<LabelledEvent> dense_labelled, enough;
+    dense.process(events, dense_labelled);
+    std::copy_if(from_file.begin(), from_file.end(), std::back_inserter(enough), [](const LabelledEvent& l) { return l.flow.fit_events >= 45; });
+    ASSERT_FALSE(dense_labelled.empty());
+    EXPECT_LT(dense_labelled.size(), from_file.size());
+    ASSERT_EQ(dense_labelled.size(), enough.size());
+    EXPECT_EQ(std::memcmp(dense_labelled.data(), enough.data(), enough.size() * sizeof(LabelledEvent)), 0);
+    EXPECT_GT(std::count_if(enough.begin(), enough.end(), [](const LabelledEvent& l) { return l.independent != 0; }), 0);
+  }
+
   // An event outside the sensor is refused before anything of its packet is run.
   EventBuffer bad(events.begin(), events.begin() + 40000);
   bad[39000].y = static_cast<std::uint16_t>(g.height);

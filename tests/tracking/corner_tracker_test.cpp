@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <random>
 
@@ -391,14 +392,57 @@ TEST(CornerTracker, ASparseClusterGivesNoFlowUntilItHasSpanEventsWithinTheFitSpa
     EXPECT_NEAR(f.vy, 0, 1e-3);
     EXPECT_LE(f.span_s, 0.2 + 1e-6);
   }
+  // Each flow event counts its fit's events within the span: event i (10 ms apart) has
+  // min(i + 1, 21) of them.
+  for (const FlowEvent& f : dense) EXPECT_EQ(f.fit_events, std::min<std::uint32_t>(static_cast<std::uint32_t>(f.event.t / 10000) + 1, 21)) << f.event.t;
   EXPECT_TRUE(flow_of(track(50, 40), 20).empty());
   EXPECT_EQ(flow_of(track(50, 40), 11).size(), 40u - 14u);  // 11 within the span: from the 15th event (m)
   const std::vector<FlowEvent> sparse = flow_of(track(50, 40), 0);
   ASSERT_EQ(sparse.size(), 40u - 14u);
-  for (const FlowEvent& f : sparse) EXPECT_NEAR(f.vx, 100, 1);
+  for (const FlowEvent& f : sparse) {
+    EXPECT_NEAR(f.vx, 100, 1);
+    EXPECT_EQ(f.fit_events, 11u);  // 0.2 s at 50 Hz, both ends in
+  }
   // The paper's rule has no fit span, and no such rule.
   EXPECT_EQ(TrackerParameters::paper().span_events, 0);
   EXPECT_THROW(CornerTracker(g, TrackerParameters{.span_events = 51}), std::invalid_argument);
+}
+
+TEST(CornerTracker, DenseFitsOnlyGiveTheFlowEventsThatCountThatManyFitEvents) {
+  // --span-events k changes what is given, not how clusters track: its flow events are those of
+  // a run without the rule (span_events 0) that count at least k fit events within the span,
+  // field for field. Jittered tracks of 80-400 Hz among noise, the defaults otherwise.
+  const SensorGeometry g{304, 240};
+  const std::vector<Track> tracks = {{20, 30, 120, -45, 0, 1.5, 400}, {250, 200, -60, -25, 0, 1.5, 250},
+                                     {150, 40, 0, 35, 0.2, 1.5, 80}, {60, 180, 200, 10, 0.3, 1.0, 300}};
+  const auto in = events_of(synthesise(tracks, g, 200, 7));
+  const auto flow_of = [&](int span_events) {
+    TrackerParameters p;
+    p.span_events = span_events;
+    CornerTracker tracker(g, p);
+    std::vector<FlowEvent> flow;
+    tracker.process(in, flow);
+    return flow;
+  };
+  const std::vector<FlowEvent> all = flow_of(0);
+  for (int k : {20, 30, 45}) {
+    std::vector<FlowEvent> enough;
+    std::copy_if(all.begin(), all.end(), std::back_inserter(enough), [&](const FlowEvent& f) { return f.fit_events >= static_cast<std::uint32_t>(k); });
+    const std::vector<FlowEvent> dense = flow_of(k);
+    ASSERT_FALSE(dense.empty()) << k;
+    EXPECT_LT(dense.size(), all.size()) << k;
+    EXPECT_EQ(dense, enough) << k;
+  }
+  // Without a fit span the count is the whole fit's, at most the FIFO.
+  TrackerParameters paper = TrackerParameters::paper();
+  CornerTracker tracker(g, paper);
+  std::vector<FlowEvent> flow;
+  tracker.process(in, flow);
+  ASSERT_FALSE(flow.empty());
+  for (const FlowEvent& f : flow) {
+    EXPECT_EQ(f.fit_events, f.cluster_events);  // every FIFO event is in the paper's fit
+    EXPECT_LE(f.fit_events, static_cast<std::uint32_t>(paper.fifo_events));
+  }
 }
 
 TEST(CornerTracker, AFitTravelLengthensASlowClustersFitSpanToThatTravel) {
