@@ -43,15 +43,21 @@ def local_purity(labelled, positive):
     return purity
 
 
+def by_cluster(labelled):
+    # The flow events in cluster then time order: that order, their times, and each cluster's run
+    # of them as (start, end) in it.
+    order = np.lexsort((labelled["t"], labelled["cluster"]))
+    cluster = labelled["cluster"][order]
+    starts = np.r_[0, np.flatnonzero(np.diff(cluster)) + 1]
+    return order, labelled["t"][order].astype(np.int64), zip(starts, np.r_[starts[1:], len(order)])
+
+
 def truth_at_mid_span(labelled, vx, vy):
     # Per flow event: the true velocity of its cluster's flow event nearest in time to t - span/2.
-    order = np.lexsort((labelled["t"], labelled["cluster"]))
-    cluster, t = labelled["cluster"][order], labelled["t"][order].astype(np.int64)
+    order, t, runs = by_cluster(labelled)
     target = t - (labelled["span_s"][order].astype(np.float64) * 0.5e6).astype(np.int64)
-    starts = np.r_[0, np.flatnonzero(np.diff(cluster)) + 1]
-    ends = np.r_[starts[1:], len(order)]
     nearest = np.empty(len(order), dtype=np.int64)
-    for a, b in zip(starts, ends):
+    for a, b in runs:
         j = a + np.searchsorted(t[a:b], target[a:b])
         before = np.maximum(j - 1, a)
         after = np.minimum(j, b - 1)
@@ -63,13 +69,11 @@ def truth_at_mid_span(labelled, vx, vy):
 
 def truth_over_span(labelled, vx, vy):
     # Per flow event: the mean true velocity of its cluster's flow events in [t - span_s, t].
-    order = np.lexsort((labelled["t"], labelled["cluster"]))
-    cluster, t = labelled["cluster"][order], labelled["t"][order].astype(np.int64)
+    order, t, runs = by_cluster(labelled)
     span = (labelled["span_s"][order].astype(np.float64) * 1e6).astype(np.int64)
     sum_vx, sum_vy = np.r_[0, np.cumsum(vx[order])], np.r_[0, np.cumsum(vy[order])]
     first = np.empty(len(order), dtype=np.int64)
-    starts = np.r_[0, np.flatnonzero(np.diff(cluster)) + 1]
-    for a, b in zip(starts, np.r_[starts[1:], len(order)]):
+    for a, b in runs:
         first[a:b] = a + np.searchsorted(t[a:b], t[a:b] - span[a:b])
     last = np.arange(len(order)) + 1
     mean_vx, mean_vy = np.empty(len(order)), np.empty(len(order))
