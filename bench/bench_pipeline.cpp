@@ -1,8 +1,10 @@
 // End-to-end pipeline throughput in M events/s, the way imd run feeds it (packets of 65536 from
 // a recording, all velocity samples known): the stages one after the other on one thread (the
 // pipeline before the corner stage ran on several), the corner stage on all cores, and the
-// overlapped pipeline (reading ahead, the next chunk's corners beside this one's tracking), each
-// against the reading floor (decoding the file alone) of the same run, interleaved round by round.
+// overlapped pipeline (reading ahead, the next chunk's corners beside this one's tracking), and
+// overlapped across packets as imd run runs it (each packet's last chunk tracked beside the next
+// one's first: set_deferred), each against the reading floor (decoding the file alone) of the
+// same run, interleaved round by round.
 //
 //   build/bin/bench_pipeline [--seconds S] [--rounds R] [--json FILE]
 
@@ -45,12 +47,15 @@ int main(int argc, char** argv) {
     std::string name;
     unsigned threads;
     bool overlap;
+    bool deferred;
   };
   const unsigned cores = all_cores();
-  const std::vector<Configuration> configurations = {{"sequential, corners on 1 thread", 1, false},
-                                                     {"sequential, corners on " + std::to_string(cores) + " threads", cores, false},
-                                                     {"overlapped, corners on 1 thread", 1, true},
-                                                     {"overlapped, corners on " + std::to_string(cores) + " threads", cores, true}};
+  const std::string all = std::to_string(cores) + " threads";
+  const std::vector<Configuration> configurations = {{"sequential, corners on 1 thread", 1, false, false},
+                                                     {"sequential, corners on " + all, cores, false, false},
+                                                     {"overlapped, corners on 1 thread", 1, true, false},
+                                                     {"overlapped, corners on " + all, cores, true, false},
+                                                     {"overlapped across packets (imd run), corners on " + all, cores, true, true}};
   std::vector<Candidate> candidates;
   candidates.push_back({"reading floor (decoding alone)", [&] {
                           NativeReader reader(events_path);
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
                             IndependentMotionPipeline pipeline(make_cpu_detector(g, {}, config.threads).detector, g, {},
                                                                load_flow_predictor(dir + "/model"), {});
                             pipeline.set_overlap(config.overlap);
+                            pipeline.set_deferred(config.deferred);
                             for (const VelocitySample& v : velocities) pipeline.push_velocity(v);
                             EventBuffer block(1 << 16);
                             std::vector<LabelledEvent> labelled;
@@ -77,8 +83,9 @@ int main(int argc, char** argv) {
                               pipeline.process(EventSpan(block.data(), n), labelled);
                               labels += labelled.size();
                             }
-                            pipeline.finish();
-                            labelled_counts[c] = labels;
+                            labelled.clear();
+                            pipeline.finish(labelled);
+                            labelled_counts[c] = labels + labelled.size();
                             return pipeline.statistics().events;
                           }, "pipeline", c == 0});
   }

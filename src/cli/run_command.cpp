@@ -137,6 +137,10 @@ void run_pipeline(const RunArgs& a) {
     throw std::runtime_error(a.recording + ": the flow oracle needs a simulated recording's labels.imdarr and velocity.imdarr");
   FlowOracle oracle;
   if (use_oracle) pipeline.set_flow_hook([&](std::span<FlowEvent> flow) { oracle.apply(pipeline.corner_events(), flow); });
+  // The overlap runs on across packets, each packet's last chunk tracked beside the next one's
+  // corners, except where the labels are paired with the packet's own truth.
+  const bool deferred = overlap && !truth && !use_oracle;
+  pipeline.set_deferred(deferred);
   std::filesystem::create_directories(a.out);
   EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
   Progress progress("run", a.quiet || a.json);
@@ -159,7 +163,9 @@ void run_pipeline(const RunArgs& a) {
     writer.write(labelled);
     progress.update(pipeline.statistics().events, events->fraction_done());
   }
-  pipeline.finish();
+  labelled.clear();
+  pipeline.finish(labelled);
+  writer.write(labelled);
   writer.commit();
   progress.finish();
   const PipelineStatistics& s = pipeline.statistics();
@@ -177,6 +183,7 @@ void run_pipeline(const RunArgs& a) {
                       {"device", backend.device},
                       {"threads", backend.threads},
                       {"overlap", overlap},
+                      {"deferred", deferred},
                       {"backend_reason", backend.reason},
                       {"events", s.events},
                       {"corner_events", s.corner_events},
@@ -224,8 +231,8 @@ void add_run_command(CLI::App& app) {
   add_threads_option(*sub, args->threads);
   sub->add_option("--overlap", args->overlap,
                   "on (default; auto is the same): read ahead, and find the next chunk's corners while this one is tracked "
-                  "and classified (beside the calling thread's strip where the strips take every core); off: one stage "
-                  "after the other. The same labels either way")
+                  "and classified (beside the calling thread's strip where the strips take every core), across packets "
+                  "too unless the recording's truth is scored; off: one stage after the other. The same labels either way")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));

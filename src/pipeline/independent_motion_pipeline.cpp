@@ -34,6 +34,16 @@ void IndependentMotionPipeline::push_velocity(VelocitySample s) {
   schedule_.push(std::move(s));
 }
 
+void IndependentMotionPipeline::set_deferred(bool on) {
+  if (on && flow_hook_) throw std::logic_error("pipeline: labels cannot be deferred with a flow hook");
+  deferred_ = on;
+}
+
+void IndependentMotionPipeline::set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) {
+  if (hook && deferred_) throw std::logic_error("pipeline: a flow hook cannot run on deferred labels");
+  flow_hook_ = std::move(hook);
+}
+
 void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEvent>& out) {
   if (std::any_of(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); }))
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
@@ -42,15 +52,26 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
   if (overlap_ && events.size() >= 2 * kOverlapChunkEvents) {
     process_overlapped(events, out);
   } else {
+    run_held_back(out);
     const auto start = std::chrono::steady_clock::now();
     corners_->process(events, corner_events_);
     statistics_.corner_seconds += seconds_since(start);
     run_downstream(corner_events_, out);
   }
   statistics_.events += events.size();
+  count_labels(out, first);
+}
+
+void IndependentMotionPipeline::count_labels(const std::vector<LabelledEvent>& out, std::size_t first) {
   statistics_.corner_events = tracker_.statistics().corner_events;
   statistics_.flow_events = tracker_.statistics().flow_events;
   for (std::size_t i = first; i < out.size(); ++i) statistics_.independent_events += out[i].independent;
+}
+
+void IndependentMotionPipeline::run_held_back(std::vector<LabelledEvent>& out) {
+  if (held_back_.empty()) return;
+  run_downstream(held_back_, out);
+  held_back_.clear();
 }
 
 // Chunk k + 1's corners are found while this thread runs chunk k downstream: beside the corner
@@ -92,13 +113,15 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector
     }
     statistics_.corner_seconds += corner_seconds;
   };
-  find_corners(0, [] {});
+  // The first chunk's corners beside the last packet's held-back chunk, if any.
+  find_corners(0, [&] { run_held_back(out); });
   for (std::size_t k = 0; k < chunks; ++k) {
-    const std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
+    std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
     const std::size_t from = corner_events_.size();
     corner_events_.insert(corner_events_.end(), ready.begin(), ready.end());
     const auto downstream = [&] { run_downstream(std::span<const CornerEvent>(corner_events_).subspan(from), out); };
     if (k + 1 < chunks) find_corners(k + 1, downstream);
+    else if (deferred_) std::swap(held_back_, ready);  // the buffer is refilled by the next packet
     else downstream();
   }
 }
@@ -119,7 +142,15 @@ void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corn
       [&](const VelocitySample& v) { apply(v); });
 }
 
+void IndependentMotionPipeline::finish(std::vector<LabelledEvent>& out) {
+  const std::size_t first = out.size();
+  run_held_back(out);
+  count_labels(out, first);
+  schedule_.finish([&](const VelocitySample& v) { apply(v); });
+}
+
 void IndependentMotionPipeline::finish() {
+  if (!held_back_.empty()) throw std::logic_error("pipeline: labels are held back (set_deferred); finish(out) takes them");
   schedule_.finish([&](const VelocitySample& v) { apply(v); });
 }
 

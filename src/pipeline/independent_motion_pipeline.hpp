@@ -56,17 +56,29 @@ class IndependentMotionPipeline {
   // On (default): the corners of a packet's next chunk are found on a second thread while this
   // one tracks and classifies the chunk before. Off: one stage after the other.
   void set_overlap(bool on) { overlap_ = on; }
-  // Hands out the velocity samples after the last event (end of a recording).
+  // On (off by default): the overlap runs on across calls. An overlapped packet's last chunk is
+  // held back: its corners are found in this call, its tracking and classification run beside
+  // the next packet's first chunk, and its labels are appended by the next process() or by
+  // finish(out). Nothing then runs alone at a packet's edges (measured: see docs/benchmarks.md).
+  // The labels, concatenated, are the same as without it where each velocity sample is pushed
+  // before the call that hands in the events after it (as from a recording); one pushed later
+  // still reaches the held-back chunk at its time. Not with a flow hook, whose per-packet truth
+  // the held-back chunk would miss: std::logic_error.
+  void set_deferred(bool on);
+  // Hands out the velocity samples after the last event (end of a recording), and appends the
+  // held-back chunk's labels. The form without `out` throws std::logic_error if labels are held back.
+  void finish(std::vector<LabelledEvent>& out);
   void finish();
 
   // The last packet's corner events, one per input event (to pair the labels with per-event truth);
-  // inside the flow hook, those of the packet so far.
+  // inside the flow hook, those of the packet so far. With set_deferred, a call's labels may
+  // belong to the packet before too.
   std::span<const CornerEvent> corner_events() const { return corner_events_; }
   const PipelineStatistics& statistics() const { return statistics_; }  // so far
   int input_dimensions() const { return model_->input_dimensions(); }   // the model's: values per velocity sample
   // The flow events of a packet pass through this, if set, between tracking and classification
   // (an evaluation's oracle replaces their velocities with the truth).
-  void set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) { flow_hook_ = std::move(hook); }
+  void set_flow_hook(std::function<void(std::span<FlowEvent>)> hook);
 
  private:
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.
@@ -74,11 +86,16 @@ class IndependentMotionPipeline {
   // Tracking and classification of corner events, and the velocity samples among them.
   void run_downstream(std::span<const CornerEvent> corners, std::vector<LabelledEvent>& out);
   void process_overlapped(EventSpan events, std::vector<LabelledEvent>& out);
+  // The held-back chunk, tracked and classified (nothing if none is held back).
+  void run_held_back(std::vector<LabelledEvent>& out);
+  void count_labels(const std::vector<LabelledEvent>& out, std::size_t first);
 
   SensorGeometry geometry_;
   bool overlap_ = true;
   std::unique_ptr<WorkerPool> overlap_workers_;  // this thread and the corners' thread, once needed
   std::vector<CornerEvent> chunk_corners_[2];    // a chunk's corners, while the other is tracked
+  bool deferred_ = false;
+  std::vector<CornerEvent> held_back_;  // with deferred_: the last packet's last chunk, not yet tracked
   std::unique_ptr<CornerDetector> corners_;
   CornerTracker tracker_;
   std::unique_ptr<FlowPredictor> model_;

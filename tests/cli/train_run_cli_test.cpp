@@ -59,7 +59,20 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
                                      test_rec + " --model " + model + " --out " + o);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(nlohmann::json::parse(r.output)["overlap"], std::string(overlap) == "on");
+    EXPECT_FALSE(nlohmann::json::parse(r.output)["deferred"].get<bool>());  // the truth is scored packet by packet
     EXPECT_EQ(test::read_bytes(o + "/labelled.imdlab"), test::read_bytes(dir.file("run8/labelled.imdlab"))) << overlap;
+  }
+  // A recording without the simulator's truth, as a user's: the overlap runs on across packets,
+  // each one's last chunk labelled with the next; the same file.
+  {
+    const std::string plain = dir.file("test-without-truth");
+    std::filesystem::create_directories(plain);
+    for (const char* f : {"events.imdev", "joints.txt", "meta.json"}) std::filesystem::copy_file(test_rec + "/" + f, plain + "/" + f);
+    const std::string o = dir.file("run-deferred");
+    const auto r = test::run_command(test::imd_binary() + " run --json --backend cpu --threads 2 --threshold 8 " + plain + " --model " + model + " --out " + o);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(nlohmann::json::parse(r.output)["deferred"].get<bool>());
+    EXPECT_EQ(test::read_bytes(o + "/labelled.imdlab"), test::read_bytes(dir.file("run8/labelled.imdlab")));
   }
   EXPECT_EQ(d8["flow_events"], j["flow_events"]);
   EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);

@@ -1,8 +1,8 @@
 // The pipeline end to end on short simulated recordings: a model learned from the static scene,
 // then a test recording labelled. Fed live (packets of any size, velocity samples as they
-// arrive, corners on Vulkan) it gives the same labels as fed from a file; dense fits only give
-// the same labels to the flow events they keep; the labels agree with the simulator's well
-// above chance.
+// arrive, corners on Vulkan; or each packet's last chunk deferred to the next call) it gives the
+// same labels as fed from a file; dense fits only give the same labels to the flow events they
+// keep; the labels agree with the simulator's well above chance.
 
 #include "pipeline/independent_motion_pipeline.hpp"
 
@@ -87,6 +87,36 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
     EXPECT_EQ(std::memcmp(one_by_one.data(), from_file.data(), from_file.size() * sizeof(LabelledEvent)), 0) << threads;
     EXPECT_EQ(sequential.statistics().independent_events, batch.statistics().independent_events);
   }
+  // Deferred (imd run's default): each overlapped packet's last chunk is tracked beside the next
+  // packet's first; its labels come with the next call, or with finish(out). Packets of sizes
+  // that are overlapped (at least two chunks of 16384) and not (5000, run after the held-back
+  // chunk), on one thread and two: the same labels, concatenated, as from the file.
+  for (const unsigned threads : {1u, 2u}) {
+    IndependentMotionPipeline deferred(make_cpu_detector(g, {}, threads).detector, g, {}, load_flow_predictor(model_dir), {});
+    deferred.set_deferred(true);
+    for (const VelocitySample& v : velocities) deferred.push_velocity(v);
+    std::vector<LabelledEvent> labelled;
+    const std::size_t sizes[] = {65536, 40000, 5000, 100000, 32768};
+    std::size_t last = 0;
+    for (std::size_t i = 0, k = 0; i < events.size(); ++k, i += last) {
+      last = std::min(sizes[k % std::size(sizes)], events.size() - i);
+      deferred.process(EventSpan(events).subspan(i, last), labelled);
+      if (k == 0) {  // the first packet's last chunk is still held back
+        const std::int64_t end = events[last - 1].t;
+        const auto in_packet = std::count_if(from_file.begin(), from_file.end(), [&](const LabelledEvent& l) { return l.flow.event.t <= end; });
+        EXPECT_LT(labelled.size(), static_cast<std::size_t>(in_packet)) << threads;
+      }
+    }
+    if (last >= 32768) {
+      EXPECT_THROW(deferred.finish(), std::logic_error);
+    }
+    deferred.finish(labelled);
+    ASSERT_EQ(labelled.size(), from_file.size()) << threads;
+    EXPECT_EQ(std::memcmp(labelled.data(), from_file.data(), from_file.size() * sizeof(LabelledEvent)), 0) << threads;
+    EXPECT_EQ(deferred.statistics().independent_events, batch.statistics().independent_events);
+    EXPECT_THROW(deferred.set_flow_hook([](std::span<FlowEvent>) {}), std::logic_error);
+  }
+
   // Dense fits only (--span-events 45 on imd run, the flow-accuracy option of docs/results.md):
   // the labelled events of the defaults whose fit counts at least 45 events within its span,
   // field for field, since the classifier labels each flow event by itself: a user can filter a
