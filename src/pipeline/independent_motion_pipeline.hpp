@@ -66,8 +66,9 @@ class IndependentMotionPipeline {
   // the held-back chunk would miss: std::logic_error.
   void set_deferred(bool on);
   // Hands out the velocity samples after the last event (end of a recording), and appends the
-  // held-back chunk's labels. The form without `out` throws std::logic_error if labels are held back.
+  // held-back chunk's labels (set_deferred).
   void finish(std::vector<LabelledEvent>& out);
+  // As finish(out) where no labels are held back; throws std::logic_error if some are.
   void finish();
 
   // The last packet's corner events, one per input event (to pair the labels with per-event truth);
