@@ -20,7 +20,7 @@ namespace {
 class PyPipeline {
  public:
   PyPipeline(std::shared_ptr<Model> model, std::uint32_t width, std::uint32_t height, const std::string& backend,
-             std::optional<unsigned> threads, std::optional<bool> overlap, const std::string& preset, const py::kwargs& kwargs)
+             std::optional<unsigned> threads, std::optional<bool> overlap, bool deferred, const std::string& preset, const py::kwargs& kwargs)
       : geometry_(sensor(width, height)) {
     const bool paper = is_paper_preset(preset);
     Keywords k(kwargs);
@@ -32,6 +32,7 @@ class PyPipeline {
     pipeline_ = std::make_unique<IndependentMotionPipeline>(std::move(backend_.detector), geometry_, tracker,
                                                             std::make_unique<SharedPredictor>(std::shared_ptr<const Model>(std::move(model))), classifier);
     pipeline_->set_overlap(overlap.value_or(true));  // as `imd run`
+    pipeline_->set_deferred(deferred);
   }
 
   void push_velocity(std::int64_t t, const std::vector<double>& v) {
@@ -70,9 +71,15 @@ class PyPipeline {
     return owning_array(std::move(labelled), labelled_dtype());
   }
 
-  void finish() {
-    const std::lock_guard lock(mutex_);
-    pipeline_->finish();
+  // The held-back chunk's labels (deferred), and the velocity samples after the last event.
+  py::array finish() {
+    std::vector<LabelledEvent> labelled;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
+      pipeline_->finish(labelled);
+    }
+    return owning_array(std::move(labelled), labelled_dtype());
   }
 
   py::dict statistics() const {
@@ -110,9 +117,9 @@ class PyPipeline {
 void bind_pipeline(py::module_& m) {
   py::class_<PyPipeline>(m, "_Pipeline")
       .def(py::init<std::shared_ptr<Model>, std::uint32_t, std::uint32_t, const std::string&, std::optional<unsigned>, std::optional<bool>,
-                    const std::string&, const py::kwargs&>(),
+                    bool, const std::string&, const py::kwargs&>(),
            py::arg("model"), py::arg("width"), py::arg("height"), py::arg("backend") = "auto", py::arg("threads") = py::none(),
-           py::arg("overlap") = py::none(), py::arg("preset") = "imd")
+           py::arg("overlap") = py::none(), py::arg("deferred") = false, py::arg("preset") = "imd")
       .def("push_velocity", &PyPipeline::push_velocity, py::arg("t"), py::arg("v"))
       .def("push_velocities", &PyPipeline::push_velocities, py::arg("t"), py::arg("v"))
       .def("process", &PyPipeline::process, py::arg("events"))

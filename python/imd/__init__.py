@@ -149,24 +149,27 @@ class Pipeline:
     """The whole method, streaming: events -> corners -> tracked flow -> labelled flow events.
 
     Pipeline(model, width, height, backend="auto", threshold=4.0, threads=None, overlap=None,
-             preset="imd", **options)
+             deferred=False, preset="imd", **options)
     threshold: T on the Mahalanobis distance. options: every `imd run` option without dashes
     (corner, tracking and classification: time_aligned, fit_covariance, prediction_step).
     overlap: find the next chunk's corners while this one is tracked (None: on, as `imd run`);
-    the labels are the same either way.
+    the labels are the same either way. deferred: the overlap runs on across calls, as in
+    `imd run`: a call of at least 32768 events holds its last 16384-event chunk back, and that
+    chunk's labels come with the next process() or with finish(); concatenated, the same labels.
 
     push_velocity(t, v) / push_velocities(t, v): the robot's velocity from time t on, in time
     order (as many values as model.input_dimensions). process(events) -> labelled flow events
     (LABELLED_DTYPE: the flow event's fields plus distance and independent). finish() at the
-    end of a recording hands out the velocity samples after the last event.
+    end of a recording hands out the velocity samples after the last event and returns the
+    labels still held back (none unless deferred).
     """
 
-    def __init__(self, model, width, height, backend="auto", threshold=4.0, threads=None, overlap=None, preset="imd",
-                 **options):
+    def __init__(self, model, width, height, backend="auto", threshold=4.0, threads=None, overlap=None, deferred=False,
+                 preset="imd", **options):
         if not isinstance(model, Model):
             raise ValueError(f"model: an imd.Model expected, got {type(model).__name__}")
         self.model = model
-        self._stage = _imd._Pipeline(model._model, int(width), int(height), backend, threads, overlap, preset,
+        self._stage = _imd._Pipeline(model._model, int(width), int(height), backend, threads, overlap, bool(deferred), preset,
                                      threshold=float(threshold), **options)
 
     def push_velocity(self, t, v):
@@ -182,8 +185,9 @@ class Pipeline:
         return self._stage.process(as_events(events))
 
     def finish(self):
-        """At the end of a recording: hands out the velocity samples after its last event."""
-        self._stage.finish()
+        """At the end of a recording: hands out the velocity samples after its last event, and
+        returns the labelled flow events still held back (deferred; else an empty array)."""
+        return self._stage.finish()
 
     @property
     def statistics(self):

@@ -95,26 +95,29 @@ def run_pipeline(model_folder, recording, chunks, **options):
     t, v, _ = imd.recording_velocities(recording)
     pipeline.push_velocities(t, v)
     cuts = np.linspace(0, len(events), chunks + 1).astype(int)
-    labelled = imd.concatenate([pipeline.process(events[a:b]) for a, b in zip(cuts, cuts[1:])])
-    pipeline.finish()
-    return labelled, pipeline
+    labelled = [pipeline.process(events[a:b]) for a, b in zip(cuts, cuts[1:])]
+    held_back = pipeline.finish()
+    return imd.concatenate(labelled + [held_back]), pipeline, held_back
 
 
-@pytest.mark.parametrize("chunks", [1, 13])
-def test_pipeline_labels_equal_imd_run_byte_for_byte(chunks, imd_cli, cli_model, test_recording, tmp_path):
+# deferred: each call's last chunk is labelled with the next call or by finish(), which returns
+# those labels (calls of at least 2 x 16384 events: this recording has about 400,000).
+@pytest.mark.parametrize("chunks, deferred", [(1, False), (13, False), (1, True), (5, True)])
+def test_pipeline_labels_equal_imd_run_byte_for_byte(chunks, deferred, imd_cli, cli_model, test_recording, tmp_path):
     # T = 2: this 1 s recording labels nothing independent at T = 4, and the labels should not all be 0.
     imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--threshold", 2, "--quiet")
     expected = (tmp_path / "labelled.imdlab").read_bytes()[24:]
-    labelled, pipeline = run_pipeline(cli_model, test_recording, chunks, threshold=2.0)
+    labelled, pipeline, held_back = run_pipeline(cli_model, test_recording, chunks, threshold=2.0, deferred=deferred)
     assert labelled.dtype == imd.LABELLED_DTYPE
     assert labelled.tobytes() == expected
+    assert (len(held_back) > 0) == deferred
     run = json.loads((tmp_path / "run.json").read_text())
     assert pipeline.statistics["independent_events"] == run["independent_events"] > 0
 
 
 def test_pipeline_with_the_papers_preset_equals_imd_run(imd_cli, cli_model, test_recording, tmp_path):
     imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--preset", "paper", "--threshold", 3, "--quiet")
-    labelled, _ = run_pipeline(cli_model, test_recording, 3, preset="paper", threshold=3, overlap=True)
+    labelled, _, _ = run_pipeline(cli_model, test_recording, 3, preset="paper", threshold=3, overlap=True)
     assert labelled.tobytes() == (tmp_path / "labelled.imdlab").read_bytes()[24:]
 
 
