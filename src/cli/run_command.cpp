@@ -138,8 +138,9 @@ void run_pipeline(const RunArgs& a) {
   FlowOracle oracle;
   if (use_oracle) pipeline.set_flow_hook([&](std::span<FlowEvent> flow) { oracle.apply(pipeline.corner_events(), flow); });
   // The overlap runs on across packets, each packet's last chunk tracked beside the next one's
-  // corners, except where the labels are paired with the packet's own truth.
-  const bool deferred = overlap && !truth && !use_oracle;
+  // corners, except where the labels are paired with the packet's own truth (the oracle's too:
+  // it needs the truth).
+  const bool deferred = overlap && !truth;
   pipeline.set_deferred(deferred);
   std::filesystem::create_directories(a.out);
   EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
