@@ -33,52 +33,66 @@ void TrackerParameters::validate() const {
 }
 
 CornerTracker::CornerTracker(SensorGeometry geometry, const TrackerParameters& parameters)
-    : geometry_(geometry), parameters_(parameters), cell_size_(parameters.max_distance_px * (parameters.predict_position ? 3 : 1)),
-      join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)),
+    : geometry_(geometry), parameters_(parameters),
+      refresh_us_(std::llround(parameters.refresh_s * 1e6)), join_window_us_(std::llround(parameters.join_window_s * 1e6)), max_span_us_(std::llround(parameters.max_span_s * 1e6)),
+      still_(geometry, parameters.max_distance_px), moving_(geometry, parameters.predict_position ? 3 * parameters.max_distance_px : 0),
       fit_span_us_(std::llround(parameters.fit_span_s * 1e6)),
       tracks_flow_(parameters.fit_span_s > 0 || parameters.outlier_px > 0),
       agreement_(parameters.fit_agreement > 0 && parameters.fit_travel_px > 0 && fit_span_us_ > 0) {
   parameters.validate();
   if (!geometry.valid()) throw std::invalid_argument("impossible sensor size " + geometry.to_string());
-  columns_ = static_cast<int>(std::ceil(geometry.width / cell_size_)) + 1;
-  rows_ = static_cast<int>(std::ceil(geometry.height / cell_size_)) + 1;
-  grid_.resize(static_cast<std::size_t>(columns_) * rows_);
 }
 
-std::size_t CornerTracker::cell_of(double x, double y) const {
-  const int cx = std::clamp(static_cast<int>(x / cell_size_), 0, columns_ - 1);
-  const int cy = std::clamp(static_cast<int>(y / cell_size_), 0, rows_ - 1);
-  return static_cast<std::size_t>(cy) * columns_ + cx;
+CornerTracker::Grid::Grid(SensorGeometry geometry, double size)
+    // Without predicted positions the moving grid is never used: one cell.
+    : cell_size(size > 0 ? size : std::max(geometry.width, geometry.height) + 1.0),
+      columns(static_cast<int>(std::ceil(geometry.width / cell_size)) + 1),
+      rows(static_cast<int>(std::ceil(geometry.height / cell_size)) + 1),
+      cells(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows)) {}
+
+std::size_t CornerTracker::Grid::cell_of(double x, double y) const {
+  const int cx = std::clamp(static_cast<int>(x / cell_size), 0, columns - 1);
+  const int cy = std::clamp(static_cast<int>(y / cell_size), 0, rows - 1);
+  return static_cast<std::size_t>(cy) * columns + cx;
 }
 
-std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) const {
-  // A cell is as wide as a candidate can lie from (x, y) where the grid holds it: D, or 3D with
-  // predicted positions (a predicted position may lie up to 2D from there: a corner moving up to
-  // 2D between its events). So the 3 x 3 cells around (x, y) hold every candidate: fewer, wider
-  // cells measured faster than 7 x 7 cells D wide.
-  const int cx = static_cast<int>(x / cell_size_), cy = static_cast<int>(y / cell_size_), r = 1;
-  const double D = parameters_.max_distance_px, limit = D * D;
-  std::uint32_t best = kNone, best_id = 0;
-  double best_d2 = limit;
-  for (int gy = std::max(0, cy - r); gy <= std::min(rows_ - 1, cy + r); ++gy)
-    for (int gx = std::max(0, cx - r); gx <= std::min(columns_ - 1, cx + r); ++gx)
-      for (const Probe& c : grid_[static_cast<std::size_t>(gy) * columns_ + gx]) {
-        if (join_window_us_ > 0 && t - c.last_t > join_window_us_) continue;
-        double px = c.x, py = c.y;
-        if (parameters_.predict_position && c.velocity) {
-          const auto [lx, ly] = c.anchor.moved(*c.velocity, t);
-          px = lx, py = ly;
-          if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) continue;  // beyond the cells searched
-        }
-        const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
-        // Strictly nearer than D; ties go to the older cluster (the smaller id), for determinism.
-        if (d2 < best_d2 || (d2 == best_d2 && best != kNone && c.id < best_id)) {
-          best = c.slot;
-          best_id = c.id;
-          best_d2 = d2;
-        }
+std::uint32_t CornerTracker::nearest(double x, double y, std::int64_t t) {
+  // A cell is as wide as a candidate can lie from (x, y) where its grid holds it, so the 3 x 3
+  // cells around (x, y) hold every candidate: fewer, wider cells measured faster than 7 x 7
+  // cells D wide for the moving grid. Strictly nearer than D; ties go to the older cluster (the
+  // smaller id), for determinism: the same whichever order the cells keep their probes in.
+  const double D = parameters_.max_distance_px;
+  Nearest best{.d2 = D * D};
+  const auto joinable = [&](const Probe& c) { return join_window_us_ <= 0 || t - c.last_t <= join_window_us_; };
+  const auto squared_distance = [&](double px, double py) { return (px - x) * (px - x) + (py - y) * (py - y); };
+  const auto around = [&](Grid& g, const auto& visit) {
+    const int cx = static_cast<int>(x / g.cell_size), cy = static_cast<int>(y / g.cell_size);
+    for (int gy = std::max(0, cy - 1); gy <= std::min(g.rows - 1, cy + 1); ++gy)
+      for (int gx = std::max(0, cx - 1); gx <= std::min(g.columns - 1, cx + 1); ++gx)
+        visit(g.cells[static_cast<std::size_t>(gy) * g.columns + gx]);
+  };
+  around(still_, [&](const std::vector<Probe>& cell) {
+    for (const Probe& c : cell)
+      if (joinable(c)) best.consider(squared_distance(c.x, c.y), c.slot, c.id);
+  });
+  if (!parameters_.predict_position) return best.slot;
+  around(moving_, [&](std::vector<Probe>& cell) {
+    for (std::size_t i = 0; i < cell.size();) {
+      const Probe& c = cell[i];
+      const auto [px, py] = c.anchor.moved(c.velocity, t);
+      if (std::abs(px - c.x) > 2 * D || std::abs(py - c.y) > 2 * D) {
+        // Beyond the cells searched, and for good: its line moves it farther from where the grid
+        // holds it as time goes on (that is where the line put it at its last event), and only an
+        // event it joins would move it back. It leaves the grid (the cell's last probe takes its
+        // place) until it expires.
+        unplace(c.slot);
+        continue;
       }
-  return best;
+      if (joinable(c)) best.consider(squared_distance(px, py), c.slot, c.id);
+      ++i;
+    }
+  });
+  return best.slot;
 }
 
 std::optional<std::array<double, 2>> CornerTracker::offset_from_line(const Cluster& c, const Event& e) const {
@@ -95,20 +109,23 @@ bool CornerTracker::off_line(const std::optional<std::array<double, 2>>& offset)
 
 CornerTracker::Probe CornerTracker::probe_of(std::uint32_t s) const {
   const Cluster& c = slots_[s].state;
-  return {c.anchor, c.velocity, c.x, c.y, c.last_t, c.id, s};
+  return {c.anchor, c.velocity.value_or(ImageVelocity{}), c.x, c.y, c.last_t, c.id, s};
 }
 
-void CornerTracker::place(std::uint32_t s) {
+void CornerTracker::place(std::uint32_t s, bool moving) {
   Slot& slot = slots_[s];
-  slot.cell = cell_of(slot.state.x, slot.state.y);
-  auto& cell = grid_[slot.cell];
+  Grid& g = grid(moving);
+  slot.cell = g.cell_of(slot.state.x, slot.state.y);
+  auto& cell = g.cells[slot.cell];
   slot.cell_index = cell.size();
   cell.push_back(probe_of(s));
   slot.placed = true;
+  slot.moving = moving;
 }
 
 void CornerTracker::unplace(std::uint32_t s) {
-  auto& cell = grid_[slots_[s].cell];
+  if (!slots_[s].placed) return;
+  auto& cell = grid(slots_[s].moving).cells[slots_[s].cell];
   const std::size_t i = slots_[s].cell_index;
   cell[i] = cell.back();
   slots_[cell[i].slot].cell_index = i;
@@ -171,13 +188,15 @@ void CornerTracker::expire(std::uint32_t s) {
 void CornerTracker::advance_to(std::int64_t t) {
   if (t < now_) throw std::invalid_argument("tracking: time went back from " + std::to_string(now_) + " to " + std::to_string(t) + " µs");
   now_ = t;
-  const auto idle = static_cast<std::int64_t>(std::llround(parameters_.refresh_s * 1e6));
-  while (oldest_ != kNone && t - slots_[oldest_].state.last_t > idle) expire(oldest_);
+  while (oldest_ != kNone && t - slots_[oldest_].state.last_t > refresh_us_) expire(oldest_);
 }
 
 std::size_t CornerTracker::fifo_index(std::uint32_t s, int i) const {
+  // head and i are each below the capacity (i at most it): one wrap at most, without a division.
   const int capacity = parameters_.fifo_events;
-  return static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>((slots_[s].head + i) % capacity);
+  int j = slots_[s].head + i;
+  if (j >= capacity) j -= capacity;
+  return static_cast<std::size_t>(s) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>(j);
 }
 
 void CornerTracker::drop_oldest(std::uint32_t s) {
@@ -190,7 +209,7 @@ void CornerTracker::drop_oldest(std::uint32_t s) {
   else if (agreement_ && in_fit_[k]) slot.recent.remove(old.x, old.y, old.t);
   slot.sum_x -= old.x;
   slot.sum_y -= old.y;
-  slot.head = (slot.head + 1) % parameters_.fifo_events;
+  if (++slot.head == parameters_.fifo_events) slot.head = 0;
   --slot.state.events;
 }
 
@@ -340,12 +359,14 @@ bool CornerTracker::append(std::uint32_t s, const Event& e) {
     const auto [lx, ly] = c.line_at(e.t);
     px = lx, py = ly;
   }
-  // A cluster whose FIFO the time span emptied is still in the grid: placed, not events, says so.
-  const bool moves = !slot.placed || cell_of(px, py) != slot.cell;
-  if (moves && slot.placed) unplace(s);
+  // A cluster whose FIFO the time span emptied is still in its grid: placed, not events, says so.
+  const bool moving = parameters_.predict_position && c.velocity;
+  Grid& g = grid(moving);
+  const bool moves = !slot.placed || slot.moving != moving || g.cell_of(px, py) != slot.cell;
+  if (moves) unplace(s);
   c.x = px, c.y = py;
-  if (moves) place(s);
-  else grid_[slot.cell][slot.cell_index] = probe_of(s);  // the search reads the cell's copy
+  if (moves) place(s, moving);
+  else g.cells[slot.cell][slot.cell_index] = probe_of(s);  // the search reads the cell's copy
   touch(s);
   return joined;
 }

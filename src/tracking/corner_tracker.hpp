@@ -6,10 +6,12 @@
 // their line puts them at the event's time, the fit covers a recent span of the FIFO, and
 // events off the line stay out of it, a run of them restarting the fit (a change of velocity).
 //
-// Clusters sit in a grid of cells D wide (3D with predicted positions) by their position, so
-// finding the nearest looks at nine cells whatever the number of clusters; an idle-ordered
-// list makes expiry O(1) per cluster. Storage is pooled: nothing is allocated per event once
-// the pool has grown.
+// Clusters sit in grids by their position, so finding the nearest looks at nine cells of each
+// whatever the number of clusters: clusters matched where they are in cells D wide, those matched
+// where their line puts them (predicted positions) in cells 3D wide. A moving cluster its line
+// has carried out of reach for good leaves its grid until it expires. An idle-ordered list makes
+// expiry O(1) per cluster. Storage is pooled: nothing is allocated per event once the pool has
+// grown.
 
 #include <array>
 #include <cstdint>
@@ -73,13 +75,34 @@ class CornerTracker {
  private:
   static constexpr std::uint32_t kNone = ~0u;
   // What the search for the nearest cluster reads of one, kept in its grid cell: a search then
-  // reads the cells' memory in order, not each candidate's slot (a cache miss each).
+  // reads the cells' memory in order, not each candidate's slot (a cache miss each). The anchor
+  // and velocity are read in the moving grid only.
   struct Probe {
     LineFit::Centroid anchor;
-    std::optional<ImageVelocity> velocity;
+    ImageVelocity velocity;
     double x = 0, y = 0;
     std::int64_t last_t = 0;
     std::uint32_t id = 0, slot = 0;
+  };
+  // Cells of one size over the sensor, each holding the probes of the clusters placed there.
+  struct Grid {
+    Grid(SensorGeometry geometry, double cell_size);
+    std::size_t cell_of(double x, double y) const;
+    double cell_size;
+    int columns, rows;
+    std::vector<std::vector<Probe>> cells;
+  };
+  // The nearest so far: the smallest squared distance below D², ties to the smaller id.
+  struct Nearest {
+    std::uint32_t slot = kNone, id = 0;
+    double d2;
+    void consider(double d2_candidate, std::uint32_t slot_candidate, std::uint32_t id_candidate) {
+      if (d2_candidate < d2 || (d2_candidate == d2 && slot != kNone && id_candidate < id)) {
+        slot = slot_candidate;
+        id = id_candidate;
+        d2 = d2_candidate;
+      }
+    }
   };
   // A pooled cluster: its state, fit, FIFO position, grid cell and idle-list links.
   struct Slot {
@@ -98,11 +121,14 @@ class CornerTracker {
     int since_rebase = 0;         // events added since the fit's origin last moved
     double sum_x = 0, sum_y = 0;  // for the centroid
     std::size_t cell = 0, cell_index = 0;
-    bool placed = false;  // in the grid
+    bool placed = false;  // in a grid
+    bool moving = false;  // in the moving grid (matched where its line puts it), not the still one
     std::uint32_t older = kNone, newer = kNone;
   };
 
-  std::uint32_t nearest(double x, double y, std::int64_t t) const;
+  // The nearest cluster that event (x, y, t) can join, or kNone; takes out of the moving grid the
+  // clusters it finds out of reach for good.
+  std::uint32_t nearest(double x, double y, std::int64_t t);
   // Event e's offset from the cluster's line at its time, which the outlier and drift tests
   // read; none without a line, or with neither test on.
   std::optional<std::array<double, 2>> offset_from_line(const Cluster& c, const Event& e) const;
@@ -131,18 +157,20 @@ class CornerTracker {
   bool drifted(Slot& slot, const std::optional<std::array<double, 2>>& offset) const;
   // The fit again from its FIFO's last n events (a change of velocity); the drift starts over.
   void restart_fit(std::uint32_t slot, int n);
-  void place(std::uint32_t slot);  // into the grid cell of its position
+  void place(std::uint32_t slot, bool moving);  // into the cell of its position in the grid named
   Probe probe_of(std::uint32_t slot) const;
-  void unplace(std::uint32_t slot);
+  void unplace(std::uint32_t slot);  // out of its grid, if in one
   void touch(std::uint32_t slot);  // to the newest end of the idle list
-  std::size_t cell_of(double x, double y) const;
+  Grid& grid(bool moving) { return moving ? moving_ : still_; }
 
   SensorGeometry geometry_;
   TrackerParameters parameters_;
-  double cell_size_;
-  std::int64_t join_window_us_, max_span_us_;
-  int columns_, rows_;
-  std::vector<std::vector<Probe>> grid_;
+  std::int64_t refresh_us_, join_window_us_, max_span_us_;
+  // Clusters matched where they are (no velocity, or positions not predicted): a candidate lies
+  // within D of the event, so cells D wide. Clusters matched where their line puts them: a
+  // candidate's predicted position lies within 2D of where its grid holds it (farther, the
+  // search skips it), so cells 3D wide.
+  Grid still_, moving_;
   std::vector<Slot> slots_;
   std::vector<Event> fifo_;  // slots_.size() x S ring buffers
   std::vector<std::uint8_t> in_fit_;  // per FIFO entry: 1 if it is in the cluster's fit

@@ -599,3 +599,50 @@ TEST(CornerTracker, PredictedPositionsKeepACornerThatOutrunsTheDistanceInOneClus
 
 }  // namespace
 }  // namespace imd
+
+namespace imd {
+namespace {
+
+TEST(CornerTracker, AClusterItsLineCarriesOutOfReachTakesNoMoreEventsAndExpiresOnce) {
+  // A corner moving at +200 px/s, an event every 5 ms for 0.2 s (from x = 20 to 59), then none.
+  const SensorGeometry g{200, 100};
+  std::vector<CornerEvent> track;
+  for (int i = 0; i < 40; ++i) track.push_back({make_event(i * 5000, static_cast<std::uint16_t>(20 + i), 50, 1), 0, true});
+  const std::int64_t last = track.back().event.t;
+  const auto at = [](std::int64_t t, std::uint16_t x) { return std::vector<CornerEvent>{{make_event(t, x, 50, 1), 0, true}}; };
+  std::vector<FlowEvent> flow;
+  {
+    // 40 ms on, 8 px along its line (beyond D, within 2D of its last position): an event there
+    // joins it.
+    CornerTracker tracker(g, TrackerParameters{});
+    tracker.process(track, flow);
+    ASSERT_EQ(tracker.active_count(), 1u);
+    ASSERT_TRUE(tracker.active_clusters()[0].velocity);
+    tracker.process(at(last + 40000, 67), flow);
+    EXPECT_EQ(tracker.statistics().clusters_created, 1u);
+  }
+  CornerTracker tracker(g, TrackerParameters{});
+  tracker.process(track, flow);
+  // 100 ms on, its line is 20 px on: neither where it was last nor where its line is joins it.
+  tracker.process(at(last + 100000, 59), flow);
+  EXPECT_EQ(tracker.statistics().clusters_created, 2u);
+  tracker.process(at(last + 100000, 79), flow);
+  EXPECT_EQ(tracker.statistics().clusters_created, 3u);
+  // Nor later, when it is farther still; it stays alive until t_refresh, and expires once.
+  tracker.process(at(last + 400000, 110), flow);
+  EXPECT_EQ(tracker.statistics().clusters_created, 4u);
+  EXPECT_EQ(tracker.active_count(), 4u);
+  tracker.advance_to(last + 1000001);
+  EXPECT_EQ(tracker.active_count(), 3u);
+  EXPECT_EQ(tracker.statistics().clusters_expired, 1u);
+  tracker.advance_to(last + 1400001);
+  EXPECT_EQ(tracker.active_count(), 0u);
+  EXPECT_EQ(tracker.statistics().clusters_expired, 4u);
+  // Nothing of them is left in the grids: an event where the first was starts a new cluster.
+  tracker.process(at(last + 1500000, 59), flow);
+  EXPECT_EQ(tracker.statistics().clusters_created, 5u);
+  EXPECT_EQ(tracker.active_count(), 1u);
+}
+
+}  // namespace
+}  // namespace imd
