@@ -33,6 +33,7 @@ target_include_directories(imd_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imd_parallel PUBLIC Threads::Threads)
 
 add_library(imd_corners STATIC
+  corners/corner_detector.cpp
   corners/cpu_avx512_detector.cpp
   corners/cpu_detector.cpp
   corners/cpu_fast_detector.cpp

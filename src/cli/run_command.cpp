@@ -121,8 +121,8 @@ void run_pipeline(const RunArgs& a) {
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
   // Overlapping pays everywhere: on a GPU or on fewer threads than cores tracking takes a free
-  // core, and with strips on all cores it runs beside the calling thread's strip (measured:
-  // imd run on test-head-10, 1.13x). Reading ahead comes with it: reading is a stage too.
+  // core, and with strips on all cores the other threads score the strips while this one tracks
+  // (measured: docs/benchmarks.md). Reading ahead comes with it: reading is a stage too.
   const bool overlap = a.overlap != "off";
   pipeline.set_overlap(overlap);
   if (overlap) events = std::make_unique<ReadAheadStream>(std::move(events));
@@ -232,7 +232,7 @@ void add_run_command(CLI::App& app) {
   add_threads_option(*sub, args->threads);
   sub->add_option("--overlap", args->overlap,
                   "on (default; auto is the same): read ahead, and find the next chunk's corners while this one is tracked "
-                  "and classified (beside the calling thread's strip where the strips take every core), across packets "
+                  "and classified (the strips' threads taking the strips' chunks where the strips take every core), across packets "
                   "too unless the recording's truth is scored; off: one stage after the other. The same labels either way")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")

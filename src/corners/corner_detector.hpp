@@ -3,6 +3,7 @@
 // Backends (the CPU reference, Vulkan) differ in speed only: for the same events and
 // parameters they give the same scores, event for event.
 
+#include <cstddef>
 #include <functional>
 #include <span>
 #include <vector>
@@ -19,13 +20,14 @@ class CornerDetector {
   // Appends one CornerEvent per input event, in order. Event i sees the surface as it is after
   // events 0..i of everything fed so far, whatever the span's size.
   virtual void process(EventSpan events, std::vector<CornerEvent>& out) = 0;
-  // As process(), while beside() runs on the calling thread (another stage's work, sharing no
-  // state with this one). One thread runs the two in turn; a detector with threads of its own
-  // runs them at once.
-  virtual void process_beside(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>& beside) {
-    beside();
-    process(events, out);
-  }
+  // As process(), the events taken in chunks of chunk_events (the last may be shorter), while
+  // beside(k) runs on the calling thread for k = 0 .. chunks, in order (another stage's work,
+  // sharing no state with this one): beside(0) first, and beside(k) once the corners of chunks
+  // 0 .. k - 1 are all in `out`, which it may read. One thread runs them in turn; a detector with
+  // threads of its own finds the chunks' corners meanwhile, the calling thread helping while
+  // beside has nothing to do. Throws std::invalid_argument for chunk_events 0.
+  virtual void process_in_chunks(EventSpan events, std::size_t chunk_events, std::vector<CornerEvent>& out,
+                                 const std::function<void(std::size_t)>& beside);
   // The threads it runs on, the caller's included.
   virtual unsigned threads() const { return 1; }
 };

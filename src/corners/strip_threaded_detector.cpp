@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "corners/cpu_detector.hpp"
@@ -13,6 +14,8 @@ namespace {
 // Below this many events a packet is run strip after strip on the calling thread: waking the
 // workers would cost more than it saves. The result is the same either way.
 constexpr std::size_t kThreadedPacketEvents = 4096;
+// Strips number a run's events in 32 bits.
+constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
 
 }  // namespace
 
@@ -103,44 +106,93 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
   }
 }
 
-void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) { run_strips(events, out, nullptr); }
-
-void StripThreadedDetector::process_beside(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>& beside) {
-  run_strips(events, out, &beside);
-}
-
-void StripThreadedDetector::run_strips(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>* beside) {
+EventSpan StripThreadedDetector::valid_prefix(EventSpan events) {
   // An event outside the sensor belongs to no strip: find the first one before any strip runs,
   // so that, as on one thread, the events before it are scored and then the call throws.
   const auto bad = std::find_if(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); });
-  EventSpan valid = events.first(static_cast<std::size_t>(bad - events.begin()));
-  if (!valid.empty() && strips_.empty()) cut_strips(valid);
+  const EventSpan valid = events.first(static_cast<std::size_t>(bad - events.begin()));
+  if (!valid.empty() && strips_.empty()) {
+    cut_strips(valid);
+    progress_ = std::make_unique<StripProgress[]>(strips_.size());
+  }
+  return valid;
+}
+
+void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
+  EventSpan valid = valid_prefix(events);
+  const bool outside = valid.size() < events.size();
   const std::size_t first = out.size();
   out.resize(first + valid.size());
   CornerEvent* written = out.data() + first;
-  // Strips number their events in 32 bits.
-  constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
-  // The work beside the strips runs once, on this thread: before the strips of a run too small
-  // for the workers, with its own strip in the first threaded run, or alone without events.
-  const auto run_beside = [&] {
-    if (beside) std::exchange(beside, nullptr)->operator()();
-  };
   while (!valid.empty()) {
     const EventSpan run = valid.first(std::min(valid.size(), kMostPerRun));
     if (run.size() < kThreadedPacketEvents) {
-      run_beside();
       for (Strip& s : strips_) run_strip(s, run, written);
     } else {
-      pool_.run([&](unsigned k) {
-        if (k == 0) run_beside();
-        run_strip(strips_[k], run, written);
-      });
+      pool_.run([&](unsigned k) { run_strip(strips_[k], run, written); });
     }
     written += run.size();
     valid = valid.subspan(run.size());
   }
-  run_beside();
-  if (bad != events.end()) throw std::invalid_argument("event outside the sensor");
+  if (outside) throw std::invalid_argument("event outside the sensor");
+}
+
+void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::vector<CornerEvent>& out,
+                                              const std::function<void(std::size_t)>& beside) {
+  if (chunk_events == 0) throw std::invalid_argument("the corner stage's chunks need at least one event");
+  const EventSpan valid = valid_prefix(events);
+  if (valid.size() < kThreadedPacketEvents || chunk_events > kMostPerRun || strips_.size() < 2) {
+    CornerDetector::process_in_chunks(valid, chunk_events, out, beside);  // in turn, on this thread
+  } else {
+    const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size(), first = out.size();
+    out.resize(first + valid.size());
+    CornerEvent* written = out.data() + first;
+    for (std::size_t s = 0; s < n; ++s) progress_[s].chunks.store(0, std::memory_order_relaxed);
+    std::atomic<bool> failed{false};
+    // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.
+    // Taking the strip orders this thread's work on its surface after the last one's.
+    const auto run_next = [&](std::size_t s) {
+      StripProgress& p = progress_[s];
+      if (p.chunks.load(std::memory_order_relaxed) >= chunks || p.taken.exchange(true, std::memory_order_acquire)) return false;
+      const std::size_t c = p.chunks.load(std::memory_order_relaxed);
+      if (c < chunks) {
+        const std::size_t at = c * chunk_events;
+        run_strip(strips_[s], valid.subspan(at, std::min(chunk_events, valid.size() - at)), written + at);
+        p.chunks.store(c + 1, std::memory_order_release);
+      }
+      p.taken.store(false, std::memory_order_release);
+      return c < chunks;
+    };
+    // Its own strip first: its surface is in this thread's cache.
+    const auto run_any = [&](unsigned own) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (run_next((own + i) % n)) return true;
+      return false;
+    };
+    const auto complete = [&](std::size_t k) {  // chunks 0 .. k - 1, in every strip
+      for (std::size_t s = 0; s < n; ++s)
+        if (progress_[s].chunks.load(std::memory_order_acquire) < k) return false;
+      return true;
+    };
+    pool_.run([&](unsigned worker) {
+      try {
+        for (std::size_t k = 0; k <= chunks; ++k) {
+          // The other workers have no work beside: they wait for every chunk.
+          const std::size_t wait_for = worker == 0 ? k : chunks;
+          while (!complete(wait_for)) {
+            if (failed.load(std::memory_order_relaxed)) return;
+            if (!run_any(worker)) std::this_thread::yield();  // every strip left is being scored: the wait is short
+          }
+          if (worker != 0) return;
+          beside(k);
+        }
+      } catch (...) {
+        failed.store(true, std::memory_order_relaxed);
+        throw;
+      }
+    });
+  }
+  if (valid.size() < events.size()) throw std::invalid_argument("event outside the sensor");
 }
 
 }  // namespace imd

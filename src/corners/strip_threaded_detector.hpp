@@ -6,7 +6,13 @@
 // in their order, so each score is the one-thread path's; the results are written back in input
 // order. Strip widths are set once, from the first packet's columns, so that the strips get
 // about as many events each.
+//
+// In chunks (process_in_chunks), a strip is a task that any thread may run, one chunk at a time
+// and in order: each thread runs its own strip's next chunk where it can, else another's, and
+// the calling thread runs the work beside as soon as a chunk is complete. So no thread waits for
+// the others chunk by chunk, and the work beside is shared out whatever the strips' widths.
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,8 +31,8 @@ class StripThreadedDetector : public CornerDetector {
   // threads >= 1; a sensor narrower than that gets one strip per column.
   StripThreadedDetector(SensorGeometry geometry, const HarrisParameters& parameters, unsigned threads);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
-  // The calling thread runs beside(), then its strip, while the other strips run.
-  void process_beside(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>& beside) override;
+  void process_in_chunks(EventSpan events, std::size_t chunk_events, std::vector<CornerEvent>& out,
+                         const std::function<void(std::size_t)>& beside) override;
 
   unsigned threads() const override { return pool_.size(); }  // the strips' threads, the caller's included
   // The strips' first columns, and the width last; empty until the first events arrive.
@@ -44,14 +50,22 @@ class StripThreadedDetector : public CornerDetector {
     std::vector<std::uint32_t> source;
     std::vector<std::int64_t> scores;
   };
+  // A strip's chunks scored so far in process_in_chunks, and whether a thread is scoring one.
+  // A line each: the threads poll them.
+  struct alignas(64) StripProgress {
+    std::atomic<std::size_t> chunks{0};
+    std::atomic<bool> taken{false};
+  };
   void cut_strips(EventSpan first_packet);
   void run_strip(Strip& s, EventSpan events, CornerEvent* out);
-  void run_strips(EventSpan events, std::vector<CornerEvent>& out, const std::function<void()>* beside);
+  // Events up to the first outside the sensor, after cutting the strips if not yet cut.
+  EventSpan valid_prefix(EventSpan events);
 
   SensorGeometry geometry_;
   HarrisParameters parameters_;
   std::int64_t threshold_;
   std::vector<Strip> strips_;
+  std::unique_ptr<StripProgress[]> progress_;  // one per strip
   WorkerPool pool_;
 };
 

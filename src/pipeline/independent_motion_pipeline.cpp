@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace imd {
 
@@ -47,7 +48,10 @@ void IndependentMotionPipeline::set_flow_hook(std::function<void(std::span<FlowE
 void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEvent>& out) {
   if (std::any_of(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); }))
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
+  // The held-back chunk lies in the last packet's corner events: they are kept aside until it is run.
+  std::swap(corner_events_, previous_corner_events_);
   corner_events_.clear();
+  corner_events_ready_ = 0;
   const std::size_t first = out.size();
   if (overlap_ && events.size() >= 2 * kOverlapChunkEvents) {
     process_overlapped(events, out);
@@ -55,6 +59,7 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
     run_held_back(out);
     const auto start = std::chrono::steady_clock::now();
     corners_->process(events, corner_events_);
+    corner_events_ready_ = corner_events_.size();
     statistics_.corner_seconds += seconds_since(start);
     run_downstream(corner_events_, out);
   }
@@ -70,59 +75,66 @@ void IndependentMotionPipeline::count_labels(const std::vector<LabelledEvent>& o
 
 void IndependentMotionPipeline::run_held_back(std::vector<LabelledEvent>& out) {
   if (held_back_.empty()) return;
-  run_downstream(held_back_, out);
-  held_back_.clear();
+  run_downstream(std::exchange(held_back_, {}), out);
 }
 
 // Chunk k + 1's corners are found while this thread runs chunk k downstream: beside the corner
-// stage's own threads where it has them (this thread's strip after the downstream), else on a
-// second worker. The corner stage sees the chunks in order, so its output is the whole packet's.
+// stage's own threads where it has them, else on a second worker. The corner stage sees the
+// chunks in order, so its output is the whole packet's.
 void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector<LabelledEvent>& out) {
-  const bool beside = corners_->threads() > 1;
-  if (!beside && !overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
   const std::size_t chunks = (events.size() + kOverlapChunkEvents - 1) / kOverlapChunkEvents;
   const auto chunk = [&](std::size_t k) {
     return events.subspan(k * kOverlapChunkEvents, std::min(kOverlapChunkEvents, events.size() - k * kOverlapChunkEvents));
   };
+  // Chunk k downstream, once its corners are in corner_events_; the last one held back if deferred.
+  const auto downstream = [&](std::size_t k) {
+    const auto corners = std::span<const CornerEvent>(corner_events_).subspan(k * kOverlapChunkEvents, chunk(k).size());
+    if (k + 1 == chunks && deferred_) held_back_ = corners;  // the buffer is kept aside by the next packet
+    else run_downstream(corners, out);
+  };
+  if (corners_->threads() > 1) {
+    double downstream_seconds = 0;
+    const auto start = std::chrono::steady_clock::now();
+    corners_->process_in_chunks(events, kOverlapChunkEvents, corner_events_, [&](std::size_t k) {
+      const auto downstream_start = std::chrono::steady_clock::now();
+      if (k == 0) {
+        run_held_back(out);  // beside the first chunk's corners
+      } else {
+        corner_events_ready_ = std::min(k * kOverlapChunkEvents, events.size());  // later chunks are being written
+        downstream(k - 1);
+      }
+      downstream_seconds += seconds_since(downstream_start);
+    });
+    corner_events_ready_ = corner_events_.size();
+    statistics_.corner_seconds += seconds_since(start) - downstream_seconds;
+    return;
+  }
+  // A one-thread corner stage finds every chunk's corners on the second worker, so that its
+  // surface stays in that core's cache, into a buffer of its own: corner_events_ is read here meanwhile.
+  if (!overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
   corner_events_.reserve(events.size());
-  // Chunk k's corners into its buffer while `downstream` runs on this thread.
-  const auto find_corners = [&](std::size_t k, const std::function<void()>& downstream) {
+  const auto find_corners = [&](std::size_t k, const std::function<void()>& beside) {
     std::vector<CornerEvent>& c = chunk_corners_[k % 2];
     c.clear();
     double corner_seconds = 0;
-    if (beside) {
-      double downstream_seconds = 0;
-      const auto start = std::chrono::steady_clock::now();
-      corners_->process_beside(chunk(k), c, [&] {
-        const auto downstream_start = std::chrono::steady_clock::now();
-        downstream();
-        downstream_seconds = seconds_since(downstream_start);
-      });
-      corner_seconds = seconds_since(start) - downstream_seconds;
-    } else {
-      // Every chunk's corners on the second worker, so the corner surface stays in its core's cache.
-      overlap_workers_->run([&](unsigned worker) {
-        if (worker == 1) {
-          const auto start = std::chrono::steady_clock::now();
-          corners_->process(chunk(k), c);
-          corner_seconds = seconds_since(start);
-        } else {
-          downstream();
-        }
-      });
-    }
+    overlap_workers_->run([&](unsigned worker) {
+      if (worker == 1) {
+        const auto start = std::chrono::steady_clock::now();
+        corners_->process(chunk(k), c);
+        corner_seconds = seconds_since(start);
+      } else {
+        beside();
+      }
+    });
     statistics_.corner_seconds += corner_seconds;
   };
-  // The first chunk's corners beside the last packet's held-back chunk, if any.
   find_corners(0, [&] { run_held_back(out); });
   for (std::size_t k = 0; k < chunks; ++k) {
-    std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
-    const std::size_t from = corner_events_.size();
+    const std::vector<CornerEvent>& ready = chunk_corners_[k % 2];
     corner_events_.insert(corner_events_.end(), ready.begin(), ready.end());
-    const auto downstream = [&] { run_downstream(std::span<const CornerEvent>(corner_events_).subspan(from), out); };
-    if (k + 1 < chunks) find_corners(k + 1, downstream);
-    else if (deferred_) std::swap(held_back_, ready);  // the buffer is refilled by the next packet
-    else downstream();
+    corner_events_ready_ = corner_events_.size();
+    if (k + 1 < chunks) find_corners(k + 1, [&] { downstream(k); });
+    else downstream(k);
   }
 }
 

@@ -74,7 +74,7 @@ class IndependentMotionPipeline {
   // The last packet's corner events, one per input event (to pair the labels with per-event truth);
   // inside the flow hook, those of the packet so far. With set_deferred, a call's labels may
   // belong to the packet before too.
-  std::span<const CornerEvent> corner_events() const { return corner_events_; }
+  std::span<const CornerEvent> corner_events() const { return std::span<const CornerEvent>(corner_events_).first(corner_events_ready_); }
   const PipelineStatistics& statistics() const { return statistics_; }  // so far
   int input_dimensions() const { return model_->input_dimensions(); }   // the model's: values per velocity sample
   // The flow events of a packet pass through this, if set, between tracking and classification
@@ -94,16 +94,19 @@ class IndependentMotionPipeline {
   SensorGeometry geometry_;
   bool overlap_ = true;
   std::unique_ptr<WorkerPool> overlap_workers_;  // this thread and the corners' thread, once needed
-  std::vector<CornerEvent> chunk_corners_[2];    // a chunk's corners, while the other is tracked
+  std::vector<CornerEvent> chunk_corners_[2];    // a one-thread corner stage's chunk, while the other is tracked
   bool deferred_ = false;
-  std::vector<CornerEvent> held_back_;  // with deferred_: the last packet's last chunk, not yet tracked
+  // With deferred_: the last packet's last chunk, not yet tracked, in previous_corner_events_
+  // once the next packet has begun.
+  std::span<const CornerEvent> held_back_;
   std::unique_ptr<CornerDetector> corners_;
   CornerTracker tracker_;
   std::unique_ptr<FlowPredictor> model_;
   MahalanobisClassifier classifier_;  // refers to *model_
   std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
-  std::vector<CornerEvent> corner_events_;
+  std::vector<CornerEvent> corner_events_, previous_corner_events_;
+  std::size_t corner_events_ready_ = 0;  // of corner_events_, those the corner stage has finished
   std::vector<FlowEvent> flow_;
   PipelineStatistics statistics_;
 };

@@ -3,7 +3,10 @@
 
 #include "corners/strip_threaded_detector.hpp"
 
+#include <algorithm>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -87,39 +90,79 @@ TEST(StripThreadedDetector, IdenticalForOtherParametersAndNarrowSensors) {
   expect_identical(in_strips(narrow, {}, few, 8, few.size()), want, "5 columns, 8 threads asked");
 }
 
-TEST(StripThreadedDetector, ProcessBesideRunsTheWorkOnceOnTheCallingThreadAndScoresAsProcess) {
-  // Packets large enough for the workers (16384), too small for them (1000), and empty: each
-  // call runs `beside` once, on the caller's thread, and the scores are the one-thread path's.
-  const EventBuffer events = test::simulated_events("test-hand-130", 0.1);
+// Runs d in chunks over events in packets, checking at each beside(k) that it is the next call,
+// on the caller's thread, with chunks 0 .. k - 1 of the packet in `out` and equal to `want`.
+std::vector<CornerEvent> in_chunks(CornerDetector& d, const EventBuffer& events, std::size_t packet, std::size_t chunk,
+                                   const std::vector<CornerEvent>& want, const std::string& what) {
+  std::vector<CornerEvent> out;
+  const std::thread::id caller = std::this_thread::get_id();
+  for (std::size_t i = 0; i <= events.size(); i += packet) {
+    const EventSpan p = EventSpan(events).subspan(i, std::min(packet, events.size() - i));
+    const std::size_t chunks = (p.size() + chunk - 1) / chunk, first = out.size();
+    std::size_t next = 0;
+    bool in_order = true, on_caller = true, corners_in = true;
+    d.process_in_chunks(p, chunk, out, [&](std::size_t k) {
+      in_order = in_order && k == next++;
+      on_caller = on_caller && std::this_thread::get_id() == caller;
+      const std::size_t ready = std::min(k * chunk, p.size());
+      corners_in = corners_in && out.size() >= first + ready &&
+                   std::equal(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(first + ready),
+                              want.begin() + static_cast<std::ptrdiff_t>(i));
+    });
+    EXPECT_EQ(next, chunks + 1) << what << ", packet at " << i;
+    EXPECT_TRUE(in_order && on_caller && corners_in) << what << ", packet at " << i << ": in order " << in_order << ", on the caller "
+                                                     << on_caller << ", chunks before k scored " << corners_in;
+    if (p.empty()) break;
+  }
+  return out;
+}
+
+TEST(StripThreadedDetector, InChunksRunsBesideInOrderOnTheCallingThreadOnceTheChunksBeforeAreScored) {
+  // Packets large enough for the workers (65536, four chunks of 16384; 40000 in chunks of 1000)
+  // and too small for them (1000), then an empty one: beside(k) is called for k = 0 .. chunks in
+  // order, on the caller's thread, each with the chunks before it scored as on one thread.
+  const EventBuffer events = test::simulated_events("test-hand-130", 0.2);
+  ASSERT_GT(events.size(), 65536u);
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
   const auto want = one_thread(g, p, events);
-  for (const std::size_t packet : {std::size_t{16384}, std::size_t{1000}}) {
-    StripThreadedDetector d(g, p, 2);
-    std::vector<CornerEvent> out;
-    int calls = 0, packets = 0;
-    bool on_caller = true;
-    const std::thread::id caller = std::this_thread::get_id();
-    for (std::size_t i = 0; i < events.size(); i += packet, ++packets)
-      d.process_beside(EventSpan(events).subspan(i, std::min(packet, events.size() - i)), out, [&] {
-        ++calls;
-        on_caller = on_caller && std::this_thread::get_id() == caller;
-      });
-    d.process_beside(EventSpan(), out, [&] { ++calls; });
-    EXPECT_EQ(calls, packets + 1) << packet;
-    EXPECT_TRUE(on_caller) << packet;
-    expect_identical(out, want, "beside, packets of " + std::to_string(packet));
-  }
-  // One thread runs the work, then the corners.
+  for (const unsigned threads : {2u, 3u})
+    for (const auto& [packet, chunk] : {std::pair<std::size_t, std::size_t>{65536, 16384}, {40000, 1000}, {1000, 300}}) {
+      StripThreadedDetector d(g, p, threads);
+      const std::string what = std::to_string(threads) + " threads, packets of " + std::to_string(packet) + " in chunks of " + std::to_string(chunk);
+      expect_identical(in_chunks(d, events, packet, chunk, want, what), want, what);
+    }
+  // One thread runs beside and the chunks in turn.
   auto one = make_one_thread_cpu_detector(g, p);
+  expect_identical(in_chunks(*one, events, 40000, 16384, want, "one thread"), want, "one thread");
   std::vector<CornerEvent> out;
-  int calls = 0;
-  one->process_beside(events, out, [&] {
-    EXPECT_TRUE(out.empty());
-    ++calls;
-  });
-  EXPECT_EQ(calls, 1);
-  expect_identical(out, want, "one thread, beside");
+  EXPECT_THROW(one->process_in_chunks(events, 0, out, [](std::size_t) {}), std::invalid_argument);
+  StripThreadedDetector d(g, p, 2);
+  EXPECT_THROW(d.process_in_chunks(events, 0, out, [](std::size_t) {}), std::invalid_argument);
+}
+
+TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideStopsTheCall) {
+  const SensorGeometry g{64, 48};
+  EventBuffer events = test::synthetic_events(30000, g, 3);
+  const auto want = one_thread(g, {}, EventSpan(events).first(21000));
+  events[21000].x = 64;
+  {
+    // The chunks before the bad event, and the events of its chunk before it, are scored.
+    StripThreadedDetector d(g, {}, 3);
+    std::vector<CornerEvent> got;
+    std::size_t calls = 0;
+    EXPECT_THROW(d.process_in_chunks(events, 4096, got, [&](std::size_t) { ++calls; }), std::invalid_argument);
+    EXPECT_EQ(calls, 7u) << "21000 events: chunks 0 .. 5, and beside(6) after them";
+    expect_identical(got, want, "prefix before the bad event");
+  }
+  // Work beside that throws ends the call with its exception, the workers stopped.
+  StripThreadedDetector d(g, {}, 2);
+  std::vector<CornerEvent> got;
+  EXPECT_THROW(d.process_in_chunks(EventSpan(events).first(20000), 2048, got,
+                                   [](std::size_t k) {
+                                     if (k == 3) throw std::runtime_error("beside failed");
+                                   }),
+               std::runtime_error);
 }
 
 TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
