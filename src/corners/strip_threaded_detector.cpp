@@ -137,16 +137,15 @@ void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& 
   if (outside) throw std::invalid_argument("event outside the sensor");
 }
 
-void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::vector<CornerEvent>& out,
+void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
                                               const std::function<void(std::size_t)>& beside) {
-  if (chunk_events == 0) throw std::invalid_argument("the corner stage's chunks need at least one event");
+  check_chunks(events, chunk_events, out);
   const EventSpan valid = valid_prefix(events);
   if (valid.size() < kThreadedPacketEvents || chunk_events > kMostPerRun || strips_.size() < 2) {
-    CornerDetector::process_in_chunks(valid, chunk_events, out, beside);  // in turn, on this thread
+    CornerDetector::process_in_chunks(valid, chunk_events, out.first(valid.size()), beside);  // in turn, on this thread
   } else {
-    const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size(), first = out.size();
-    out.resize(first + valid.size());
-    CornerEvent* written = out.data() + first;
+    const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
+    CornerEvent* written = out.data();
     for (std::size_t s = 0; s < n; ++s) progress_[s].chunks.store(0, std::memory_order_relaxed);
     std::atomic<bool> failed{false};
     // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.

@@ -31,7 +31,7 @@ class StripThreadedDetector : public CornerDetector {
   // threads >= 1; a sensor narrower than that gets one strip per column.
   StripThreadedDetector(SensorGeometry geometry, const HarrisParameters& parameters, unsigned threads);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
-  void process_in_chunks(EventSpan events, std::size_t chunk_events, std::vector<CornerEvent>& out,
+  void process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
                          const std::function<void(std::size_t)>& beside) override;
 
   unsigned threads() const override { return pool_.size(); }  // the strips' threads, the caller's included

@@ -50,7 +50,6 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
   // The held-back chunk lies in the last packet's corner events: they are kept aside until it is run.
   std::swap(corner_events_, previous_corner_events_);
-  corner_events_.clear();
   corner_events_ready_ = 0;
   const std::size_t first = out.size();
   if (overlap_ && events.size() >= 2 * kOverlapChunkEvents) {
@@ -58,6 +57,7 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
   } else {
     run_held_back(out);
     const auto start = std::chrono::steady_clock::now();
+    corner_events_.clear();
     corners_->process(events, corner_events_);
     corner_events_ready_ = corner_events_.size();
     statistics_.corner_seconds += seconds_since(start);
@@ -93,9 +93,12 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector
     else run_downstream(corners, out);
   };
   if (corners_->threads() > 1) {
+    // Grown, never cleared: the corner stage writes every event's record.
+    if (corner_events_.size() < events.size()) corner_events_.resize(events.size());
     double downstream_seconds = 0;
     const auto start = std::chrono::steady_clock::now();
-    corners_->process_in_chunks(events, kOverlapChunkEvents, corner_events_, [&](std::size_t k) {
+    const std::span<CornerEvent> corners(corner_events_.data(), events.size());
+    corners_->process_in_chunks(events, kOverlapChunkEvents, corners, [&](std::size_t k) {
       const auto downstream_start = std::chrono::steady_clock::now();
       if (k == 0) {
         run_held_back(out);  // beside the first chunk's corners
@@ -105,13 +108,14 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector
       }
       downstream_seconds += seconds_since(downstream_start);
     });
-    corner_events_ready_ = corner_events_.size();
+    corner_events_ready_ = events.size();
     statistics_.corner_seconds += seconds_since(start) - downstream_seconds;
     return;
   }
   // A one-thread corner stage finds every chunk's corners on the second worker, so that its
   // surface stays in that core's cache, into a buffer of its own: corner_events_ is read here meanwhile.
   if (!overlap_workers_) overlap_workers_ = std::make_unique<WorkerPool>(2);
+  corner_events_.clear();
   corner_events_.reserve(events.size());
   const auto find_corners = [&](std::size_t k, const std::function<void()>& beside) {
     std::vector<CornerEvent>& c = chunk_corners_[k % 2];

@@ -106,7 +106,7 @@ class IndependentMotionPipeline {
   std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
   std::vector<CornerEvent> corner_events_, previous_corner_events_;
-  std::size_t corner_events_ready_ = 0;  // of corner_events_, those the corner stage has finished
+  std::size_t corner_events_ready_ = 0;  // of corner_events_, the packet's that the corner stage has finished
   std::vector<FlowEvent> flow_;
   PipelineStatistics statistics_;
 };

@@ -92,23 +92,25 @@ TEST(StripThreadedDetector, IdenticalForOtherParametersAndNarrowSensors) {
 
 // Runs d in chunks over events in packets, checking at each beside(k) that it is the next call,
 // on the caller's thread, with chunks 0 .. k - 1 of the packet in `out` and equal to `want`.
+// `out` is written over where it holds the packet before.
 std::vector<CornerEvent> in_chunks(CornerDetector& d, const EventBuffer& events, std::size_t packet, std::size_t chunk,
                                    const std::vector<CornerEvent>& want, const std::string& what) {
-  std::vector<CornerEvent> out;
+  std::vector<CornerEvent> out(events.size()), room;
   const std::thread::id caller = std::this_thread::get_id();
   for (std::size_t i = 0; i <= events.size(); i += packet) {
     const EventSpan p = EventSpan(events).subspan(i, std::min(packet, events.size() - i));
-    const std::size_t chunks = (p.size() + chunk - 1) / chunk, first = out.size();
+    const std::size_t chunks = (p.size() + chunk - 1) / chunk;
+    if (room.size() < p.size()) room.resize(p.size());
+    const std::span<CornerEvent> r(room.data(), p.size());
     std::size_t next = 0;
     bool in_order = true, on_caller = true, corners_in = true;
-    d.process_in_chunks(p, chunk, out, [&](std::size_t k) {
+    d.process_in_chunks(p, chunk, r, [&](std::size_t k) {
       in_order = in_order && k == next++;
       on_caller = on_caller && std::this_thread::get_id() == caller;
       const std::size_t ready = std::min(k * chunk, p.size());
-      corners_in = corners_in && out.size() >= first + ready &&
-                   std::equal(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(first + ready),
-                              want.begin() + static_cast<std::ptrdiff_t>(i));
+      corners_in = corners_in && std::equal(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(ready), want.begin() + static_cast<std::ptrdiff_t>(i));
     });
+    std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(i));
     EXPECT_EQ(next, chunks + 1) << what << ", packet at " << i;
     EXPECT_TRUE(in_order && on_caller && corners_in) << what << ", packet at " << i << ": in order " << in_order << ", on the caller "
                                                      << on_caller << ", chunks before k scored " << corners_in;
@@ -135,10 +137,12 @@ TEST(StripThreadedDetector, InChunksRunsBesideInOrderOnTheCallingThreadOnceTheCh
   // One thread runs beside and the chunks in turn.
   auto one = make_one_thread_cpu_detector(g, p);
   expect_identical(in_chunks(*one, events, 40000, 16384, want, "one thread"), want, "one thread");
-  std::vector<CornerEvent> out;
+  std::vector<CornerEvent> out(events.size());
   EXPECT_THROW(one->process_in_chunks(events, 0, out, [](std::size_t) {}), std::invalid_argument);
   StripThreadedDetector d(g, p, 2);
   EXPECT_THROW(d.process_in_chunks(events, 0, out, [](std::size_t) {}), std::invalid_argument);
+  out.pop_back();
+  EXPECT_THROW(d.process_in_chunks(events, 16384, out, [](std::size_t) {}), std::invalid_argument) << "room for one event less";
 }
 
 TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideStopsTheCall) {
@@ -149,15 +153,22 @@ TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideStops
   {
     // The chunks before the bad event, and the events of its chunk before it, are scored.
     StripThreadedDetector d(g, {}, 3);
-    std::vector<CornerEvent> got;
+    std::vector<CornerEvent> got(events.size());
     std::size_t calls = 0;
     EXPECT_THROW(d.process_in_chunks(events, 4096, got, [&](std::size_t) { ++calls; }), std::invalid_argument);
     EXPECT_EQ(calls, 7u) << "21000 events: chunks 0 .. 5, and beside(6) after them";
+    got.resize(21000);
     expect_identical(got, want, "prefix before the bad event");
+    // One thread: the chunks before the bad event's, and its events before it.
+    auto one = make_one_thread_cpu_detector(g, {});
+    std::vector<CornerEvent> one_got(events.size());
+    EXPECT_THROW(one->process_in_chunks(events, 4096, one_got, [](std::size_t) {}), std::invalid_argument);
+    one_got.resize(21000);
+    expect_identical(one_got, want, "one thread, prefix before the bad event");
   }
   // Work beside that throws ends the call with its exception, the workers stopped.
   StripThreadedDetector d(g, {}, 2);
-  std::vector<CornerEvent> got;
+  std::vector<CornerEvent> got(20000);
   EXPECT_THROW(d.process_in_chunks(EventSpan(events).first(20000), 2048, got,
                                    [](std::size_t k) {
                                      if (k == 3) throw std::runtime_error("beside failed");
