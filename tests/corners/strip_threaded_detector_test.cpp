@@ -41,13 +41,47 @@ void expect_identical(const std::vector<CornerEvent>& got, const std::vector<Cor
   EXPECT_EQ(differ, 0u) << what << ": first difference at event " << first;
 }
 
+// Runs d in chunks over events in packets, checking at each beside(k) that it is the next call,
+// on the caller's thread, with chunks 0 .. k - 1 of the packet in `out` and equal to `want`.
+// `out` is written over where it holds the packet before.
+std::vector<CornerEvent> in_chunks(CornerDetector& d, const EventBuffer& events, std::size_t packet, std::size_t chunk,
+                                   const std::vector<CornerEvent>& want, const std::string& what) {
+  std::vector<CornerEvent> out(events.size()), room;
+  const std::thread::id caller = std::this_thread::get_id();
+  for (std::size_t i = 0; i <= events.size(); i += packet) {
+    const EventSpan p = EventSpan(events).subspan(i, std::min(packet, events.size() - i));
+    const std::size_t chunks = (p.size() + chunk - 1) / chunk;
+    if (room.size() < p.size()) room.resize(p.size());
+    const std::span<CornerEvent> r(room.data(), p.size());
+    std::size_t next = 0;
+    bool in_order = true, on_caller = true, corners_in = true;
+    d.process_in_chunks(p, chunk, r, [&](std::size_t k) {
+      in_order = in_order && k == next++;
+      on_caller = on_caller && std::this_thread::get_id() == caller;
+      const std::size_t ready = std::min(k * chunk, p.size());
+      corners_in = corners_in && std::equal(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(ready), want.begin() + static_cast<std::ptrdiff_t>(i));
+    });
+    std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(i));
+    EXPECT_EQ(next, chunks + 1) << what << ", packet at " << i;
+    EXPECT_TRUE(in_order && on_caller && corners_in) << what << ", packet at " << i << ": in order " << in_order << ", on the caller "
+                                                     << on_caller << ", chunks before k scored " << corners_in;
+    if (p.empty()) break;
+  }
+  return out;
+}
+
 void expect_every_split_identical(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events, const std::string& what,
                                   std::initializer_list<std::size_t> packets) {
   const auto want = one_thread(g, p, events);
-  for (const unsigned threads : {1u, 2u, 3u, 5u, 8u})
+  for (const unsigned threads : {1u, 2u, 3u, 5u, 8u}) {
     for (const std::size_t packet : packets)
       expect_identical(in_strips(g, p, events, threads, packet), want,
                        what + ", " + std::to_string(threads) + " threads, packets of " + std::to_string(packet));
+    // And the whole input in chunks, the threads taking the strips' chunks.
+    StripThreadedDetector d(g, p, threads);
+    const std::string in = what + ", " + std::to_string(threads) + " threads, in chunks of 4096";
+    expect_identical(in_chunks(d, events, events.size(), 4096, want, in), want, in);
+  }
 }
 
 TEST(StripThreadedDetector, IdenticalToOneThreadOnSimulatedEventsForAnyThreadsAndPacketSize) {
@@ -88,35 +122,6 @@ TEST(StripThreadedDetector, IdenticalForOtherParametersAndNarrowSensors) {
   const EventBuffer few = test::synthetic_events(5000, narrow, 9);
   const auto want = one_thread(narrow, {}, few);
   expect_identical(in_strips(narrow, {}, few, 8, few.size()), want, "5 columns, 8 threads asked");
-}
-
-// Runs d in chunks over events in packets, checking at each beside(k) that it is the next call,
-// on the caller's thread, with chunks 0 .. k - 1 of the packet in `out` and equal to `want`.
-// `out` is written over where it holds the packet before.
-std::vector<CornerEvent> in_chunks(CornerDetector& d, const EventBuffer& events, std::size_t packet, std::size_t chunk,
-                                   const std::vector<CornerEvent>& want, const std::string& what) {
-  std::vector<CornerEvent> out(events.size()), room;
-  const std::thread::id caller = std::this_thread::get_id();
-  for (std::size_t i = 0; i <= events.size(); i += packet) {
-    const EventSpan p = EventSpan(events).subspan(i, std::min(packet, events.size() - i));
-    const std::size_t chunks = (p.size() + chunk - 1) / chunk;
-    if (room.size() < p.size()) room.resize(p.size());
-    const std::span<CornerEvent> r(room.data(), p.size());
-    std::size_t next = 0;
-    bool in_order = true, on_caller = true, corners_in = true;
-    d.process_in_chunks(p, chunk, r, [&](std::size_t k) {
-      in_order = in_order && k == next++;
-      on_caller = on_caller && std::this_thread::get_id() == caller;
-      const std::size_t ready = std::min(k * chunk, p.size());
-      corners_in = corners_in && std::equal(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(ready), want.begin() + static_cast<std::ptrdiff_t>(i));
-    });
-    std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(i));
-    EXPECT_EQ(next, chunks + 1) << what << ", packet at " << i;
-    EXPECT_TRUE(in_order && on_caller && corners_in) << what << ", packet at " << i << ": in order " << in_order << ", on the caller "
-                                                     << on_caller << ", chunks before k scored " << corners_in;
-    if (p.empty()) break;
-  }
-  return out;
 }
 
 TEST(StripThreadedDetector, InChunksRunsBesideInOrderOnTheCallingThreadOnceTheChunksBeforeAreScored) {
