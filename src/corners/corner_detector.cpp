@@ -1,6 +1,7 @@
 #include "corners/corner_detector.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -9,10 +10,20 @@ namespace imd {
 void CornerDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
                                        const std::function<void(std::size_t)>& beside) {
   check_chunks(events, chunk_events, out);
+  // After beside throws, the rest of the packet's corners are still found, then it goes on.
+  std::exception_ptr beside_error;
+  const auto run_beside = [&](std::size_t k) {
+    if (beside_error) return;
+    try {
+      beside(k);
+    } catch (...) {
+      beside_error = std::current_exception();
+    }
+  };
   std::vector<CornerEvent> chunk;
   std::size_t k = 0;
   for (std::size_t first = 0; first < events.size(); first += chunk_events, ++k) {
-    beside(k);
+    run_beside(k);
     chunk.clear();
     const auto keep = [&] { std::copy(chunk.begin(), chunk.end(), out.begin() + static_cast<std::ptrdiff_t>(first)); };
     try {
@@ -23,7 +34,8 @@ void CornerDetector::process_in_chunks(EventSpan events, std::size_t chunk_event
     }
     keep();
   }
-  beside(k);
+  run_beside(k);
+  if (beside_error) std::rethrow_exception(beside_error);
 }
 
 void CornerDetector::check_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out) {

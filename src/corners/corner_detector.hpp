@@ -26,8 +26,9 @@ class CornerDetector {
   // stage's work, sharing no state with this one): beside(0) first, and beside(k) once the
   // corners of chunks 0 .. k - 1 are all in `out`, which it may read. One thread runs them in
   // turn; a detector with threads of its own finds the chunks' corners meanwhile, the calling
-  // thread helping while beside has nothing to do. Throws std::invalid_argument for
-  // chunk_events 0 or an `out` of another length.
+  // thread helping while beside has nothing to do. An exception from beside ends the call, the
+  // packet's corners still all found. Throws std::invalid_argument for chunk_events 0 or an
+  // `out` of another length.
   virtual void process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
                                  const std::function<void(std::size_t)>& beside);
   // The threads it runs on, the caller's included.

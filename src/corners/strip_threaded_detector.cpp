@@ -146,7 +146,10 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
   } else {
     const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
     CornerEvent* written = out.data();
-    for (std::size_t s = 0; s < n; ++s) progress_[s].chunks.store(0, std::memory_order_relaxed);
+    for (std::size_t s = 0; s < n; ++s) {
+      progress_[s].chunks.store(0, std::memory_order_relaxed);
+      progress_[s].taken.store(false, std::memory_order_relaxed);  // a strip that threw last time kept it
+    }
     std::atomic<bool> failed{false};
     // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.
     // Taking the strip orders this thread's work on its surface after the last one's.
@@ -173,17 +176,29 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
         if (progress_[s].chunks.load(std::memory_order_acquire) < k) return false;
       return true;
     };
+    // Scores strips' chunks until chunks 0 .. k - 1 are in every strip; false if a thread failed.
+    const auto score_until = [&](std::size_t k, unsigned own) {
+      while (!complete(k)) {
+        if (failed.load(std::memory_order_relaxed)) return false;
+        if (!run_any(own)) std::this_thread::yield();  // every strip left is being scored: the wait is short
+      }
+      return true;
+    };
     pool_.run([&](unsigned worker) {
       try {
-        for (std::size_t k = 0; k <= chunks; ++k) {
-          // The other workers have no work beside: they wait for every chunk.
-          const std::size_t wait_for = worker == 0 ? k : chunks;
-          while (!complete(wait_for)) {
-            if (failed.load(std::memory_order_relaxed)) return;
-            if (!run_any(worker)) std::this_thread::yield();  // every strip left is being scored: the wait is short
+        if (worker != 0) {  // no work beside: every chunk
+          score_until(chunks, worker);
+          return;
+        }
+        for (std::size_t k = 0; k <= chunks && score_until(k, 0); ++k) {
+          try {
+            beside(k);
+          } catch (...) {
+            // The packet's corners are still all found, so that the strips' surfaces stay the
+            // one-thread path's; then the work's exception goes on.
+            score_until(chunks, 0);
+            throw;
           }
-          if (worker != 0) return;
-          beside(k);
         }
       } catch (...) {
         failed.store(true, std::memory_order_relaxed);

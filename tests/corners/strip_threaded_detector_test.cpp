@@ -150,7 +150,7 @@ TEST(StripThreadedDetector, InChunksRunsBesideInOrderOnTheCallingThreadOnceTheCh
   EXPECT_THROW(d.process_in_chunks(events, 16384, out, [](std::size_t) {}), std::invalid_argument) << "room for one event less";
 }
 
-TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideStopsTheCall) {
+TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideEndsTheCallAsOneThreadWould) {
   const SensorGeometry g{64, 48};
   EventBuffer events = test::synthetic_events(30000, g, 3);
   const auto want = one_thread(g, {}, EventSpan(events).first(21000));
@@ -171,14 +171,24 @@ TEST(StripThreadedDetector, InChunksAnEventOutsideTheSensorOrAFailureBesideStops
     one_got.resize(21000);
     expect_identical(one_got, want, "one thread, prefix before the bad event");
   }
-  // Work beside that throws ends the call with its exception, the workers stopped.
-  StripThreadedDetector d(g, {}, 2);
-  std::vector<CornerEvent> got(20000);
-  EXPECT_THROW(d.process_in_chunks(EventSpan(events).first(20000), 2048, got,
-                                   [](std::size_t k) {
-                                     if (k == 3) throw std::runtime_error("beside failed");
-                                   }),
-               std::runtime_error);
+  // Work beside that throws ends the call with its exception, once the packet's corners are all
+  // found: the detector goes on as one thread would, on 2 threads and on one.
+  const auto all = one_thread(g, {}, EventSpan(events).first(20000));
+  auto one = make_one_thread_cpu_detector(g, {});
+  StripThreadedDetector two(g, {}, 2);
+  for (CornerDetector* d : {static_cast<CornerDetector*>(&two), static_cast<CornerDetector*>(one.get())}) {
+    std::vector<CornerEvent> got(12000);
+    std::size_t calls = 0;
+    EXPECT_THROW(d->process_in_chunks(EventSpan(events).first(12000), 2048, got,
+                                      [&](std::size_t k) {
+                                        ++calls;
+                                        if (k == 3) throw std::runtime_error("beside failed");
+                                      }),
+                 std::runtime_error);
+    EXPECT_EQ(calls, 4u) << "no call after the one that threw";
+    d->process(EventSpan(events).subspan(12000, 8000), got);
+    expect_identical(got, all, std::to_string(d->threads()) + " threads, after beside threw");
+  }
 }
 
 TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
