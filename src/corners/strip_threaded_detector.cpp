@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 #include <thread>
-#include <utility>
 
 #include "corners/cpu_detector.hpp"
 
