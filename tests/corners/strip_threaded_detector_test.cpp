@@ -209,6 +209,71 @@ TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
   expect_identical(out, one_thread(g, {}, events), "balanced strips");
 }
 
+// Events in columns [x0, x0 + width) of a 10-row sensor, spread evenly over them, from t0 on.
+EventBuffer columns_band(std::size_t n, int x0, int width, std::int64_t t0) {
+  EventBuffer events;
+  for (std::size_t i = 0; i < n; ++i)
+    events.push_back(make_event(t0 + static_cast<std::int64_t>(i), static_cast<std::uint16_t>(x0 + static_cast<int>(i % width)),
+                                static_cast<std::uint16_t>((i / width * 7 + i) % 10), 1));
+  return events;
+}
+
+TEST(StripThreadedDetector, CutsFollowThePacketsColumnsWithinTheirSlack) {
+  // The first packet, even over 100 columns, cuts at 50; its strips are 50 wide, so the cut may
+  // move by (50 - 1) / 3 = 16 columns either way: to [34, 66].
+  const SensorGeometry g{100, 10};
+  StripThreadedDetector d(g, {}, 2);
+  const auto cut = [&] { return d.boundaries().at(1); };
+  EventBuffer all;
+  std::vector<CornerEvent> got;
+  const auto feed = [&](int x0, int width) {
+    const EventBuffer p = columns_band(8000, x0, width, static_cast<std::int64_t>(all.size()));
+    all.insert(all.end(), p.begin(), p.end());
+    d.process(p, got);
+  };
+  feed(0, 100);
+  EXPECT_EQ(cut(), 50);
+  feed(20, 80);  // half of the events left of column 60
+  EXPECT_EQ(cut(), 60);
+  feed(80, 20);  // all of them right of the slack
+  EXPECT_EQ(cut(), 66);
+  feed(0, 30);
+  EXPECT_EQ(cut(), 34);
+  feed(0, 100);
+  EXPECT_EQ(cut(), 50);
+  expect_identical(got, one_thread(g, {}, all), "cuts moved packet by packet");
+}
+
+// Events that sweep across the sensor and back, so the cuts move from packet to packet: the
+// scores stay the one-thread path's, whole packets and in chunks, for any number of threads.
+TEST(StripThreadedDetector, IdenticalToOneThreadWhileTheCutsFollowTheEvents) {
+  // The first packet over the whole sensor, which sets the strips' surfaces; then a band of 40
+  // columns that moves right by 11 a packet and back.
+  const SensorGeometry band{40, 48}, g{128, 48};
+  EventBuffer events = test::synthetic_events(5000, g, 99);
+  for (int k = 0; k < 16; ++k) {
+    EventBuffer p = test::synthetic_events(5000, band, static_cast<std::uint32_t>(k + 1), static_cast<std::int64_t>(events.size()));
+    const int offset = 11 * (k < 8 ? k : 15 - k);  // 0 .. 77 and back
+    for (Event& e : p) e.x = static_cast<std::uint16_t>(e.x + offset);
+    events.insert(events.end(), p.begin(), p.end());
+  }
+  const auto want = one_thread(g, {}, events);
+  for (const unsigned threads : {2u, 3u, 5u, 8u}) {
+    StripThreadedDetector d(g, {}, threads);
+    std::vector<CornerEvent> got;
+    std::vector<std::vector<int>> cuts;
+    for (std::size_t i = 0; i < events.size(); i += 5000) {
+      d.process(EventSpan(events).subspan(i, 5000), got);
+      if (cuts.empty() || cuts.back() != d.boundaries()) cuts.push_back(d.boundaries());
+    }
+    const std::string what = std::to_string(threads) + " threads";
+    EXPECT_GT(cuts.size(), 8u) << what << ": the cuts moved with the events";
+    expect_identical(got, want, what + ", packets of 5000");
+    StripThreadedDetector chunked(g, {}, threads);
+    expect_identical(in_chunks(chunked, events, 5000, 1024, want, what + " in chunks"), want, what + ", packets of 5000 in chunks of 1024");
+  }
+}
+
 // As on one thread, an event outside the sensor stops the packet there: the events before it
 // are scored, the call throws.
 TEST(StripThreadedDetector, AnEventOutsideTheSensorScoresThoseBeforeItAndThrows) {
