@@ -1,7 +1,11 @@
 #pragma once
 // A fixed set of worker threads that run one task each per call, the caller being worker 0, and
 // return when all are done. Made once and reused, so a call costs a wake-up, not a thread start.
+// Waits spin for a short while before they sleep: calls come in quick succession (a packet
+// after another), and waking a sleeping thread costs a fifth of a millisecond on a virtual
+// machine, as much as a small packet's work.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -32,9 +36,10 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable start_, done_;
   const std::function<void(unsigned)>* task_ = nullptr;
-  std::uint64_t generation_ = 0;
-  unsigned running_ = 0;
-  bool stopping_ = false;
+  // Written under the mutex; read without it by the spinning waits.
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<unsigned> running_{0};
+  std::atomic<bool> stopping_{false};
   std::vector<std::exception_ptr> errors_;
 };
 
