@@ -15,10 +15,6 @@ namespace {
 constexpr std::size_t kThreadedPacketEvents = 4096;
 // Strips number a run's events in 32 bits.
 constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
-// A cut may move by up to a third of the narrowest first strip's width either way (no two cuts'
-// ranges meet). More slack follows the scene farther but has the strips apply more events they do
-// not score (docs/benchmarks.md: a half, a third, a quarter, an eighth, measured).
-constexpr int kSlackDivisor = 3;
 
 }  // namespace
 
@@ -37,63 +33,34 @@ std::vector<int> StripThreadedDetector::boundaries() const {
   return b;
 }
 
-namespace {
-
-// Column x + 1 of `cumulative` (w + 1 long): the packet's events left of column x + 1. With too
-// few events to go by, every column counts as one event, so that strips come out equally wide.
-void count_columns(EventSpan packet, int w, unsigned strips, std::vector<std::size_t>& cumulative) {
-  cumulative.assign(static_cast<std::size_t>(w) + 1, 0);
-  const bool by_events = packet.size() >= 64 * static_cast<std::size_t>(strips);
-  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] = by_events ? 0 : 1;
-  if (by_events)
-    for (const Event& e : packet) ++cumulative[static_cast<std::size_t>(e.x) + 1];
-  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] += cumulative[static_cast<std::size_t>(x)];
-}
-
-// The first column of strip k of n that leaves as many of the counted events left of it as k
-// strips should have, within [lowest, highest].
-int cut_at(const std::vector<std::size_t>& cumulative, int k, int n, int lowest, int highest) {
-  const std::size_t target = cumulative.back() * static_cast<std::size_t>(k) / static_cast<std::size_t>(n);
-  const int x = static_cast<int>(std::lower_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin());
-  return std::clamp(x, lowest, highest);
-}
-
-}  // namespace
-
 void StripThreadedDetector::cut_strips(EventSpan first_packet) {
   const int w = static_cast<int>(geometry_.width), l = parameters_.radius;
   const auto n = static_cast<int>(pool_.size());
-  count_columns(first_packet, w, pool_.size(), cumulative_);
+  // Column k + 1 of `cumulative`: the packet's events left of column k + 1. Too few events to
+  // go by: every column counts as one event, so the strips are equally wide.
+  std::vector<std::size_t> cumulative(static_cast<std::size_t>(w) + 1, 0);
+  const bool by_events = first_packet.size() >= 64 * static_cast<std::size_t>(n);
+  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] = by_events ? 0 : 1;
+  if (by_events)
+    for (const Event& e : first_packet) ++cumulative[static_cast<std::size_t>(e.x) + 1];
+  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] += cumulative[static_cast<std::size_t>(x)];
   std::vector<int> cuts{0};
-  // At least one column per strip, leaving one for each strip still to come.
-  for (int k = 1; k < n; ++k) cuts.push_back(cut_at(cumulative_, k, n, cuts.back() + 1, w - (n - k)));
+  for (int k = 1; k < n; ++k) {
+    const std::size_t target = cumulative.back() * static_cast<std::size_t>(k) / static_cast<std::size_t>(n);
+    int x = static_cast<int>(std::lower_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin());
+    // At least one column per strip, leaving one for each strip still to come.
+    x = std::clamp(x, cuts.back() + 1, w - (n - k));
+    cuts.push_back(x);
+  }
   cuts.push_back(w);
-  int slack = w;
-  for (int k = 0; k < n; ++k) slack = std::min(slack, (cuts[static_cast<std::size_t>(k) + 1] - cuts[static_cast<std::size_t>(k)] - 1) / kSlackDivisor);
   strips_.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     Strip& s = strips_[static_cast<std::size_t>(k)];
     s.x0 = cuts[static_cast<std::size_t>(k)];
     s.x1 = cuts[static_cast<std::size_t>(k) + 1];
-    s.first = std::max(0, s.x0 - l - slack);
-    s.end = std::min(w, s.x1 + l + slack);
+    s.first = std::max(0, s.x0 - l);
+    s.end = std::min(w, s.x1 + l);
     s.detector = make_one_thread_cpu_detector({static_cast<std::uint32_t>(s.end - s.first), geometry_.height}, parameters_);
-  }
-}
-
-void StripThreadedDetector::balance(EventSpan packet) {
-  const int w = static_cast<int>(geometry_.width), l = parameters_.radius;
-  const auto n = static_cast<int>(strips_.size());
-  if (n < 2 || packet.size() < 64 * strips_.size()) return;  // too few events to go by: the cuts stay
-  count_columns(packet, w, static_cast<unsigned>(strips_.size()), cumulative_);
-  for (int k = 1; k < n; ++k) {
-    Strip& left = strips_[static_cast<std::size_t>(k) - 1];
-    Strip& right = strips_[static_cast<std::size_t>(k)];
-    // The cut's column must have its window in the right strip's surface, the column before it
-    // in the left one's; the slacks keep this range clear of the neighbouring cuts'.
-    const int x = cut_at(cumulative_, k, n, std::max(left.x0, right.first == 0 ? 0 : right.first + l), left.end == w ? w : left.end - l);
-    left.x1 = x;
-    right.x0 = x;
   }
 }
 
@@ -161,7 +128,6 @@ void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& 
     if (run.size() < kThreadedPacketEvents) {
       for (Strip& s : strips_) run_strip(s, run, written);
     } else {
-      balance(run);
       pool_.run([&](unsigned k) { run_strip(strips_[k], run, written); });
     }
     written += run.size();
@@ -177,7 +143,6 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
   if (valid.size() < kThreadedPacketEvents || chunk_events > kMostPerRun || strips_.size() < 2) {
     CornerDetector::process_in_chunks(valid, chunk_events, out.first(valid.size()), beside);  // in turn, on this thread
   } else {
-    balance(valid);
     const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
     CornerEvent* written = out.data();
     for (std::size_t s = 0; s < n; ++s) {

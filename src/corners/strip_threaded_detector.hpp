@@ -4,10 +4,8 @@
 // applies every event that falls there in time order, and scores only the events of its own
 // columns. An event's window never leaves its strip and halo, and a strip sees the events there
 // in their order, so each score is the one-thread path's; the results are written back in input
-// order. Each strip's surface holds a slack of columns beyond its halo on either side, so that
-// the cuts can follow the events across the sensor: before each packet they are moved, within
-// the slack, so that the strips get about as many of its events each. A strip applies every
-// event its surface holds whichever columns it scores, so moving a cut changes no score.
+// order. Strip widths are set once, from the first packet's columns, so that the strips get
+// about as many events each.
 //
 // In chunks (process_in_chunks), a strip is a task that any thread may run, one chunk at a time
 // and in order: each thread runs its own strip's next chunk where it can, else another's, and
@@ -42,9 +40,8 @@ class StripThreadedDetector : public CornerDetector {
 
  private:
   struct Strip {
-    int x0 = 0, x1 = 0;        // its own columns for this packet: [x0, x1)
-    int first = 0, end = 0;    // the columns its surface holds, set with the first packet's cut:
-                               // the first own columns, the halo and the slack, within the sensor
+    int x0 = 0, x1 = 0;        // its own columns: [x0, x1)
+    int first = 0, end = 0;    // the columns its surface holds: [x0 - l, x1 + l) within the sensor
     std::unique_ptr<CpuCornerDetector> detector;
     // The packet's events in [first, end), shifted by -first, whether each is the strip's own,
     // and each own event's position in the packet. Reused from packet to packet.
@@ -60,9 +57,6 @@ class StripThreadedDetector : public CornerDetector {
     std::atomic<bool> taken{false};
   };
   void cut_strips(EventSpan first_packet);
-  // Moves the cuts so that the strips get about as many of the packet's events each, each cut
-  // within its strips' surfaces (its own column's window in both).
-  void balance(EventSpan packet);
   void run_strip(Strip& s, EventSpan events, CornerEvent* out);
   // Events up to the first outside the sensor, after cutting the strips if not yet cut.
   EventSpan valid_prefix(EventSpan events);
@@ -71,7 +65,6 @@ class StripThreadedDetector : public CornerDetector {
   HarrisParameters parameters_;
   std::int64_t threshold_;
   std::vector<Strip> strips_;
-  std::vector<std::size_t> cumulative_;  // balance's column counts, reused
   std::unique_ptr<StripProgress[]> progress_;  // one per strip
   WorkerPool pool_;
 };
