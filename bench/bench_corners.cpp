@@ -4,7 +4,10 @@
 // run is process() from host events to host scores; detectors are made before the timing.
 //
 // The CPU path in strips runs on 1, 2, 4 ... threads up to all cores; its scaling is reported as
-// the ratio to the one-thread path of the same run.
+// the ratio to the one-thread path of the same run, twice: with the workers woken by an untimed
+// packet just before each timed one (a stream's steady state: its workers never sleep long), and
+// from idle (the timed packet wakes them, after the one-thread candidates left the other cores
+// idle for a second; on a virtual machine that wake can take a fraction of a millisecond).
 //
 //   build/bin/bench_corners [--data DIR] [--seconds S] [--rounds R] [--cpu-only] [--json FILE]
 
@@ -73,10 +76,11 @@ int main(int argc, char** argv) {
   // input again, onto the surface the previous run left, which costs the same as a fresh one.
   std::vector<std::unique_ptr<CornerDetector>> detectors;
   std::vector<Candidate> candidates;
-  const auto strips_name = [&](unsigned threads) {
-    return "cpu " + cpu_path(p) + " strips, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
+  const auto strips_name = [&](unsigned threads, bool from_idle) {
+    return "cpu " + cpu_path(p) + " strips, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "") + (from_idle ? ", from idle" : "");
   };
-  const auto add = [&](const Input& in, const std::string& name, std::unique_ptr<CornerDetector> detector, bool baseline) {
+  const auto add = [&](const Input& in, const std::string& name, std::unique_ptr<CornerDetector> detector, bool baseline,
+                       bool wake_first = false) {
     CornerDetector* d = detector.get();
     detectors.push_back(std::move(detector));
     const Input* input = &in;
@@ -86,14 +90,22 @@ int main(int argc, char** argv) {
                             d->process(input->events, out);
                             return static_cast<std::uint64_t>(out.size());
                           }, in.name, baseline});
+    // A packet large enough for the workers (8192 events; the surface takes them as the run's would).
+    if (wake_first)
+      candidates.back().prepare = [d, input] {
+        std::vector<CornerEvent> out;
+        d->process(EventSpan(input->events).first(std::min<std::size_t>(input->events.size(), 8192)), out);
+      };
   };
   for (const Input& in : inputs) {
     add(in, "cpu reference", std::make_unique<CpuReferenceDetector>(in.geometry, p), true);
     add(in, "cpu portable", std::make_unique<CpuFastDetector>(in.geometry, p), false);
     if (CpuAvx512Detector::supported(p)) add(in, "cpu avx-512", std::make_unique<CpuAvx512Detector>(in.geometry, p), false);
     // The fastest path in strips: 1 thread (the strips' bookkeeping alone) and up to all cores.
-    for (unsigned threads = 1; threads <= std::max(2u, all_cores()); threads *= 2)
-      add(in, strips_name(threads), std::make_unique<StripThreadedDetector>(in.geometry, p, threads), false);
+    for (unsigned threads = 1; threads <= std::max(2u, all_cores()); threads *= 2) {
+      if (threads > 1) add(in, strips_name(threads, true), std::make_unique<StripThreadedDetector>(in.geometry, p, threads), false);
+      add(in, strips_name(threads, false), std::make_unique<StripThreadedDetector>(in.geometry, p, threads), false, threads > 1);
+    }
     if (!context) continue;
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
       add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(*context, in.geometry, p, vk::VulkanCornerOptions{.batch_size = batch}), false);
@@ -121,9 +133,16 @@ int main(int argc, char** argv) {
     };
     const double one = rate("cpu " + cpu_path(p));
     for (unsigned threads = 1; threads <= std::max(2u, all_cores()); threads *= 2) {
-      const double ratio = rate(strips_name(threads)) / one;
-      std::printf("  %-24s %2u thread%s %6.2fx\n", in.name.c_str(), threads, threads > 1 ? "s" : " ", ratio);
-      scaling.push_back({{"input", in.name}, {"threads", threads}, {"ratio_to_one_thread", ratio}});
+      const double ratio = rate(strips_name(threads, false)) / one;
+      nlohmann::json row = {{"input", in.name}, {"threads", threads}, {"ratio_to_one_thread", ratio}};
+      std::printf("  %-24s %2u thread%s %6.2fx", in.name.c_str(), threads, threads > 1 ? "s" : " ", ratio);
+      if (threads > 1) {
+        const double from_idle = rate(strips_name(threads, true)) / one;
+        std::printf("   from idle %6.2fx", from_idle);
+        row["ratio_to_one_thread_from_idle"] = from_idle;
+      }
+      std::printf("\n");
+      scaling.push_back(row);
     }
   }
   if (!json_path.empty())

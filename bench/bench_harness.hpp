@@ -22,6 +22,7 @@ struct Candidate {
   std::function<std::uint64_t()> run;  // returns the number of items (events) it processed
   std::string group;                   // candidates of one group share the group's baseline
   bool baseline = false;
+  std::function<void()> prepare = {};  // if set, run untimed just before each timed run
 };
 
 struct Result {
@@ -42,6 +43,7 @@ inline std::vector<Result> run_interleaved(const std::vector<Candidate>& candida
   }
   for (int r = 0; r < rounds; ++r)
     for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (candidates[i].prepare) candidates[i].prepare();
       const auto start = std::chrono::steady_clock::now();
       const std::uint64_t n = candidates[i].run();
       results[i].seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -61,9 +63,9 @@ inline std::vector<Result> run_interleaved(const std::vector<Candidate>& candida
 }
 
 inline void print_results(const std::vector<Result>& results, const char* unit) {
-  std::printf("%-52s %12s %12s %10s\n", "candidate", "items", unit, "vs base");
+  std::printf("%-64s %12s %12s %10s\n", "candidate", "items", unit, "vs base");
   for (const auto& r : results)
-    std::printf("%-52s %12llu %12.2f %9.2fx\n", r.name.c_str(), static_cast<unsigned long long>(r.items), r.mitems_per_s,
+    std::printf("%-64s %12llu %12.2f %9.2fx\n", r.name.c_str(), static_cast<unsigned long long>(r.items), r.mitems_per_s,
                 r.ratio_to_baseline);
 }
 
