@@ -29,6 +29,13 @@ struct RegionOfInterest {
   friend bool operator==(const RegionOfInterest&, const RegionOfInterest&) = default;  // field by field
 };
 
+// One object's box at time t: objects.txt's line (several objects, each with its number).
+struct ObjectBox {
+  std::uint32_t id = 0;   // the object, 1..N (its ObjectId in object_ids.imdarr)
+  RegionOfInterest box;   // its time and bounding box
+  friend bool operator==(const ObjectBox&, const ObjectBox&) = default;  // field by field
+};
+
 // A corner of the scene where it projects at some time: `id` names the same scene corner at
 // every time, (x, y) in pixel coordinates (pixel (i, j) covers [i, i+1) x [j, j+1)).
 struct TrueCorner {

@@ -11,7 +11,8 @@
 //                   cluster size uint32, fit span float32 s, fit covariance var_vx, cov_vxvy,
 //                   var_vy float32 (px/s)², 8 zero bytes): a flow file carries its events itself,
 //                 7 labelled event (64 bytes: the flow event, Mahalanobis distance float32,
-//                   independent uint32 0/1)
+//                   independent uint32 0/1),
+//                 8 object id (uint32: 0 none, else the object's number; events/object_id.hpp)
 //               (kinds 4 and 5 were the 32- and 40-byte records of imd before the fit's span
 //               and covariance; they are refused by name.)
 //   16      8     element count
@@ -26,6 +27,7 @@
 #include "events/flow_event.hpp"
 #include "events/ground_truth.hpp"
 #include "events/labelled_event.hpp"
+#include "events/object_id.hpp"
 #include "io/atomic_output.hpp"
 #include "io/binary_input.hpp"
 #include "io/format_error.hpp"
@@ -72,6 +74,13 @@ struct ArrayKind<LabelledEvent> {
   static constexpr std::uint32_t code = 7;  // the header's element kind
   static constexpr std::uint32_t old_code = 5;  // the 40-byte layout before the fit's span and covariance, refused by name
   static constexpr const char* name = "labelled events";  // for messages
+};
+
+// Object ids: kind 8.
+template <>
+struct ArrayKind<ObjectId> {
+  static constexpr std::uint32_t code = 8;  // the header's element kind
+  static constexpr const char* name = "object ids";  // for messages
 };
 
 // Writes a per-event array file of T under a temporary name; commit() puts it in place.

@@ -44,4 +44,31 @@ std::vector<RegionOfInterest> read_roi_log(const std::string& path) {
   return out;
 }
 
+void write_object_boxes(const std::string& path, const std::vector<ObjectBox>& boxes) {
+  std::string text = "# t_us id x_min y_min x_max y_max (pixels, inclusive): each moving object's bounding box\n";
+  for (const ObjectBox& o : boxes)
+    text += std::to_string(o.box.t) + " " + std::to_string(o.id) + " " + std::to_string(o.box.x_min) + " " +
+            std::to_string(o.box.y_min) + " " + std::to_string(o.box.x_max) + " " + std::to_string(o.box.y_max) + "\n";
+  write_file_atomically(path, text);
+}
+
+std::vector<ObjectBox> read_object_boxes(const std::string& path) {
+  LineReader lines(path);
+  std::vector<ObjectBox> out;
+  std::string_view line, f[6];
+  while (lines.next(line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::int64_t v[6];
+    bool ok = split_fields(line, f, 6) == 6;
+    for (int i = 0; ok && i < 6; ++i) ok = parse_int(f[i], v[i]);
+    if (!ok) throw FormatError::at_line(path, lines.line_number(), "expected `t_us id x_min y_min x_max y_max` (integers)");
+    if (v[1] < 1 || v[1] > 0xffffffffLL) throw FormatError::at_line(path, lines.line_number(), "object id must be 1 to 4294967295");
+    if (v[2] > v[4] || v[3] > v[5]) throw FormatError::at_line(path, lines.line_number(), "box with min > max");
+    if (!out.empty() && v[0] < out.back().box.t) throw FormatError::at_line(path, lines.line_number(), "time goes back");
+    out.push_back({static_cast<std::uint32_t>(v[1]),
+                   {v[0], static_cast<int>(v[2]), static_cast<int>(v[3]), static_cast<int>(v[4]), static_cast<int>(v[5])}});
+  }
+  return out;
+}
+
 }  // namespace imd
