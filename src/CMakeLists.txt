@@ -15,6 +15,7 @@ add_library(imd_io STATIC
   io/evt3_format.cpp
   io/line_reader.cpp
   io/native_format.cpp
+  io/object_tracks_file.cpp
   io/prophesee_header.cpp
   io/png_file.cpp
   io/proprioception_logs.cpp

@@ -22,6 +22,7 @@ add_executable(imd_tests
   io/dsec_hdf5_test.cpp
   io/event_files_test.cpp
   io/native_format_test.cpp
+  io/object_tracks_file_test.cpp
   io/prophesee_test.cpp
   io/proprioception_logs_test.cpp
   io/read_ahead_stream_test.cpp
