@@ -92,11 +92,13 @@ target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_eg
 
 add_library(imd_eval STATIC
   eval/corner_quality.cpp
+  eval/dense_label_evaluation.cpp
   eval/distance_timeline.cpp
   eval/flow_quality.cpp
   eval/frame_canvas.cpp
   eval/gnuplot_figure.cpp
   eval/label_evaluation.cpp
+  eval/object_matching.cpp
   eval/precision_recall.cpp
   eval/window_detection.cpp)
 target_link_libraries(imd_eval PUBLIC imd_io nlohmann_json::nlohmann_json)

@@ -12,8 +12,11 @@ add_executable(imd_tests
   egomotion/flow_field_model_test.cpp
   egomotion/velocity_history_test.cpp
   eval/corner_quality_test.cpp
+  eval/dense_label_evaluation_test.cpp
   eval/distance_timeline_test.cpp
   eval/even_sample_test.cpp
+  eval/event_scores_test.cpp
+  eval/object_matching_test.cpp
   eval/precision_recall_test.cpp
   eval/quantile_test.cpp
   eval/window_detection_test.cpp
