@@ -6,13 +6,24 @@
 # configuration, train a model on that seed's `train` and run and score every test preset with
 # it. Reports, per configuration and preset, the mean and minimum over seeds of the precision at
 # 20/40/60 % recall, the average precision, the detection rate (10 ms windows) and the flow's
-# relative velocity error (background median and 90th percentile, object median); overall,
-# the mean and minimum over every (preset, seed). Writes OUT/accuracy.json, OUT/accuracy.md
-# and OUT/precision_recall.png (each configuration's mean curve over every run, with the band
-# between the lowest and highest per-preset mean curve), plus each run's eval folder (Figs. 4, 7).
+# relative velocity error (background median and 90th percentile, object median); and over
+# every event (imd eval's dense scores: event_labels.imdarr, or where a run has none its flow
+# labels alone, "corner labels only"): precision, recall, F1 and IoU, the 10 and 30 ms windows'
+# success and false-alarm rate, and with the run's tracks (objects.csv) the per-object success,
+# false tracks and identity switches per 10 s (for those three kinds of error the worst seed is
+# the maximum); overall, the mean and minimum over every (preset, seed). Writes
+# OUT/accuracy.json, OUT/accuracy.md and OUT/precision_recall.png (each configuration's mean
+# curve over every run, with the band between the lowest and highest per-preset mean curve),
+# plus each run's eval folder (Figs. 4, 7).
 #
 #   bench/accuracy.sh [--seeds "301 302 303"] [--train-s 20] [--test-s 5] [--jobs 2] [--out DIR]
 #                     [--presets "test-hand-120 ..."] [--config 'NAME|TRAIN OPTIONS|RUN OPTIONS']...
+#                     [--baseline time-image]
+#
+# --baseline time-image: also runs build/bin/time_image_baseline (the ego-motion-compensated time
+# image) on every (seed, preset) with the model of imd's default training, scored by the same
+# imd eval (its event_labels.imdarr alone), as the configuration `time-image` of the tables;
+# skipped, saying so, when that binary is not built.
 #
 # Without --config: paper ("--preset paper --window-events 36" for both: the paper's method with
 # the authors' code's q = 36 corner patch, what imd ran before its tracking additions; the
@@ -31,6 +42,7 @@ jobs=2
 out=accuracy
 presets="test-hand-120 test-hand-130 test-hand-140 test-hand-150 test-head-3 test-head-5 test-head-10"
 configs=()
+baseline=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds="$2"; shift 2 ;;
@@ -40,12 +52,20 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --presets) presets="$2"; shift 2 ;;
     --config) configs+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    --baseline) baseline="$2"; shift 2 ;;
+    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
     *) echo "accuracy: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 [ ${#configs[@]} -gt 0 ] || configs=("paper|--preset paper --window-events 36|--preset paper --window-events 36" "imd||")
 [ -x "$imd" ] || { echo "accuracy: $imd missing: run make build first" >&2; exit 1; }
+baseline_bin="$PWD/build/bin/time_image_baseline"
+case "$baseline" in
+  "") ;;
+  time-image)
+    if [ ! -x "$baseline_bin" ]; then echo "accuracy: $baseline_bin not built: --baseline time-image skipped" >&2; baseline=""; fi ;;
+  *) echo "accuracy: unknown baseline $baseline (time-image)" >&2; exit 2 ;;
+esac
 mkdir -p "$out"/{recordings,models,runs,logs}
 out="$(cd "$out" && pwd)"
 started=$(date +%s)
@@ -76,12 +96,14 @@ done | parallel
 
 say "training ${#names[@]} configuration(s) x $(wc -w <<< "$seeds") seed(s)"
 declare -A seen=()
-for i in "${!names[@]}"; do
-  k=$(model_key "${train_opts[$i]}")
+model_opts=("${train_opts[@]}")
+[ -z "$baseline" ] || model_opts+=("")  # the baseline's model: imd's default training
+for i in "${!model_opts[@]}"; do
+  k=$(model_key "${model_opts[$i]}")
   for s in $seeds; do
     [ -z "${seen[$k-$s]:-}" ] && [ ! -s "$out/models/$k-$s.json" ] || continue
     seen[$k-$s]=1
-    echo "'$imd' train '$recordings/$s/train' --out '$out/models/$k-$s' ${train_opts[$i]} --threads 1 --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
+    echo "'$imd' train '$recordings/$s/train' --out '$out/models/$k-$s' ${model_opts[$i]} --threads 1 --json --quiet > '$out/models/$k-$s.json' 2> '$out/logs/train-$k-$s.log'"
   done
 done | parallel
 
@@ -91,12 +113,28 @@ for i in "${!names[@]}"; do
   for s in $seeds; do
     for p in $presets; do
       r="$out/runs/${names[$i]}/$s/$p"
-      echo "mkdir -p '$r' && '$imd' run '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu --threads 1 ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm '$r/labelled.imdlab'"
+      echo "mkdir -p '$r' && '$imd' run '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --backend cpu --threads 1 ${run_opts[$i]} --quiet > '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && '$imd' eval '$r/labelled.imdlab' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s (${names[$i]})' >> '$out/logs/run-${names[$i]}-$s-$p.log' 2>&1 && rm -f '$r/labelled.imdlab' '$r/event_labels.imdarr' '$r/event_objects.imdarr'"
     done
   done
 done | parallel
+if [ -n "$baseline" ]; then
+  say "running and scoring the baseline $baseline"
+  k=$(model_key "")
+  for s in $seeds; do
+    for p in $presets; do
+      r="$out/runs/$baseline/$s/$p"
+      echo "mkdir -p '$r' && '$baseline_bin' '$recordings/$s/$p' --model '$out/models/$k-$s' --out '$r' --quiet > '$out/logs/run-$baseline-$s-$p.log' 2>&1 && '$imd' eval --event-labels '$r/event_labels.imdarr' --truth '$recordings/$s/$p' --out '$r/eval' --name '$p seed $s ($baseline)' >> '$out/logs/run-$baseline-$s-$p.log' 2>&1 && rm '$r/event_labels.imdarr'"
+    done
+  done | parallel
+fi
 
 say "summarising"
+# eval.json's figures over every event (null where a run has none, e.g. no objects.csv).
+dense='def dense: {labels: .events.source, ev_precision: .events.precision, ev_recall: .events.recall, ev_f1: .events.f1,
+  ev_iou: .events.iou, win10_success: .event_windows["10ms"].success_rate, win10_false_alarms: .event_windows["10ms"].false_alarm_rate,
+  win30_success: .event_windows["30ms"].success_rate, win30_false_alarms: .event_windows["30ms"].false_alarm_rate,
+  object_success: .objects.success_rate, object_window10_success: .objects.windows["10ms"].success_rate,
+  false_tracks_per_10s: .objects.false_tracks_per_10s, identity_switches_per_10s: .objects.identity_switches_per_10s};'
 rows=()
 for i in "${!names[@]}"; do
   k=$(model_key "${train_opts[$i]}")
@@ -104,23 +142,39 @@ for i in "${!names[@]}"; do
     for p in $presets; do
       r="$out/runs/${names[$i]}/$s/$p"
       rows+=("$(jq -c -n --slurpfile d "$r/run.json" --slurpfile e "$r/eval/eval.json" --slurpfile m "$out/models/$k-$s.json" \
-        --arg c "${names[$i]}" --arg p "$p" --argjson s "$s" '{
+        --arg c "${names[$i]}" --arg p "$p" --argjson s "$s" "$dense"'{
           config: $c, preset: $p, seed: $s, flow_events: $d[0].flow_events, object_flow_events: $e[0].positives,
           p20: $e[0].precision_at_recall["0.2"], p40: $e[0].precision_at_recall["0.4"], p60: $e[0].precision_at_recall["0.6"],
           ap: $e[0].average_precision, detection_rate: $e[0].windows.detection_rate,
           bg_err_median: $d[0].truth.flow_error.background_median, bg_err_p90: $d[0].truth.flow_error.background_p90,
           obj_err_median: $d[0].truth.flow_error.object_median,
           training_samples: ($m[0].training.samples // 0), curve: [$e[0].interpolated_precision[] | .precision],
-          tracking_mev_per_s: $d[0].stages.tracking.mev_per_s}')")
+          tracking_mev_per_s: $d[0].stages.tracking.mev_per_s} + ($e[0] | dense)')")
     done
   done
 done
-configs_json=$(for i in "${!names[@]}"; do jq -c -n --arg n "${names[$i]}" --arg t "${train_opts[$i]}" --arg r "${run_opts[$i]}" '{name: $n, train: $t, run: $r}'; done | jq -s -c .)
+if [ -n "$baseline" ]; then
+  for s in $seeds; do
+    for p in $presets; do
+      r="$out/runs/$baseline/$s/$p"
+      rows+=("$(jq -c -n --slurpfile e "$r/eval/eval.json" --arg c "$baseline" --arg p "$p" --argjson s "$s" \
+        "$dense"' {config: $c, preset: $p, seed: $s} + ($e[0] | dense)')")
+    done
+  done
+fi
+configs_json=$({ for i in "${!names[@]}"; do jq -c -n --arg n "${names[$i]}" --arg t "${train_opts[$i]}" --arg r "${run_opts[$i]}" '{name: $n, train: $t, run: $r}'; done
+  [ -z "$baseline" ] || jq -c -n --arg n "$baseline" '{name: $n, train: "", run: "build/bin/time_image_baseline (its defaults)"}'; } | jq -s -c .)
 printf '%s\n' "${rows[@]}" | jq -s --argjson configs "$configs_json" --arg seeds "$seeds" --argjson train_s "$train_s" --argjson test_s "$test_s" '
-  def stats(f): (map(f) | {mean: (add / length), min: min});
+  def stats(f): (map(f) | map(select(. != null)) | if length == 0 then null else {mean: (add / length), min: min, max: max} end);
   def summary: {p20: stats(.p20), p40: stats(.p40), p60: stats(.p60), ap: stats(.ap), detection_rate: stats(.detection_rate),
-                bg_err_median: stats(.bg_err_median), bg_err_p90: stats(.bg_err_p90), obj_err_median: stats(.obj_err_median)};
-  def mean_curve: (map(.curve) | transpose | map(add / length));
+                bg_err_median: stats(.bg_err_median), bg_err_p90: stats(.bg_err_p90), obj_err_median: stats(.obj_err_median),
+                labels: (map(.labels) | unique | if . == ["event_labels"] then "every event" elif . == ["flow_labels"] then "corner labels only" else join("+") end),
+                ev_precision: stats(.ev_precision), ev_recall: stats(.ev_recall), ev_f1: stats(.ev_f1), ev_iou: stats(.ev_iou),
+                win10_success: stats(.win10_success), win10_false_alarms: stats(.win10_false_alarms),
+                win30_success: stats(.win30_success), win30_false_alarms: stats(.win30_false_alarms),
+                object_success: stats(.object_success), object_window10_success: stats(.object_window10_success),
+                false_tracks_per_10s: stats(.false_tracks_per_10s), identity_switches_per_10s: stats(.identity_switches_per_10s)};
+  def mean_curve: (map(.curve // empty) | if length == 0 then null else transpose | map(add / length) end);
   {seeds: ($seeds | split(" ") | map(tonumber)), train_s: $train_s, test_s: $test_s, configs: $configs, runs: .,
    summary: (group_by(.config) | map({config: .[0].config, overall: summary, curve: mean_curve,
      presets: (group_by(.preset) | map({preset: .[0].preset} + summary + {curve: mean_curve}))}))}' > "$out/accuracy.json"
@@ -134,11 +188,23 @@ printf '%s\n' "${rows[@]}" | jq -s --argjson configs "$configs_json" --arg seeds
   echo
   echo "| preset | configuration | P@20 | P@40 | P@60 | AP | detection rate | background flow error | object flow error |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  jq -r 'def c(x): "\(x.mean * 100 | round) (\(x.min * 100 | round))";
-         def e(x): "\(x.mean * 100 | round) %";
+  jq -r 'def c(x): if x == null then "–" else "\(x.mean * 100 | round) (\(x.min * 100 | round))" end;
+         def e(x): if x == null then "–" else "\(x.mean * 100 | round) %" end;
          [.summary[] as $s | ($s.presets[] | {preset, config: $s.config} + .), ({preset: "**all**", config: $s.config} + $s.overall)]
          | group_by(.preset) | .[] | .[] |
+         select(.p20 != null) |
          "| \(.preset) | \(.config) | \(c(.p20)) | \(c(.p40)) | \(c(.p60)) | \(.ap.mean * 1000 | round / 1000) (\(.ap.min * 1000 | round / 1000)) | \(.detection_rate.mean * 1000 | round / 1000) | \(e(.bg_err_median)) (\(e(.bg_err_p90))) | \(e(.obj_err_median)) |"' "$out/accuracy.json"
+  echo
+  echo "Every event (imd eval's dense scores; labels: every event from event_labels.imdarr, or corner labels only, each flow event's label at its event and every other event 0). Cells: mean over seeds (worst seed: minimum, or maximum for false alarms, false tracks and identity switches), percent; false tracks and identity switches per 10 s."
+  echo
+  echo "| preset | configuration | labels | precision | recall | F1 | IoU | 10 ms success | 10 ms false alarms | 30 ms success | 30 ms false alarms | object success | false tracks / 10 s | identity switches / 10 s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  jq -r 'def c(x): if x == null then "–" else "\(x.mean * 100 | round) (\(x.min * 100 | round))" end;
+         def w(x): if x == null then "–" else "\(x.mean * 100 | round) (\(x.max * 100 | round))" end;
+         def n(x): if x == null then "–" else "\(x.mean * 10 | round / 10) (\(x.max * 10 | round / 10))" end;
+         [.summary[] as $s | ($s.presets[] | {preset, config: $s.config} + .), ({preset: "**all**", config: $s.config} + $s.overall)]
+         | group_by(.preset) | .[] | .[] |
+         "| \(.preset) | \(.config) | \(.labels) | \(c(.ev_precision)) | \(c(.ev_recall)) | \(c(.ev_f1)) | \(c(.ev_iou)) | \(c(.win10_success)) | \(w(.win10_false_alarms)) | \(c(.win30_success)) | \(w(.win30_false_alarms)) | \(c(.object_success)) | \(n(.false_tracks_per_10s)) | \(n(.identity_switches_per_10s)) |"' "$out/accuracy.json"
 } > "$out/accuracy.md"
 
 # The curves: per configuration the mean over every run, with the band between the lowest and
