@@ -9,6 +9,7 @@ namespace imd::sim {
 
 namespace {
 constexpr double kNear = 0.05;  // m: nothing closer is drawn
+const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
 }
 
 // A quad in camera coordinates, set up so that for the ray d = (x, y, 1) through a sample,
@@ -18,6 +19,7 @@ struct Renderer::QuadInCamera {
   double n_o, o_us, o_vt;
   int x0, x1, y0, y1;  // sample bounding box, inclusive-exclusive
   std::int32_t index;
+  bool disc;
 };
 
 Renderer::Renderer(const Scene& scene, const PinholeCamera& camera, int supersampling, int threads)
@@ -30,13 +32,14 @@ Renderer::Renderer(const Scene& scene, const PinholeCamera& camera, int supersam
   t_.resize(samples);
 }
 
-void Renderer::render(const CameraPose& pose, double object_angle_deg, RenderedFrame& out) {
-  const Eigen::Isometry3d object = scene_.object_transform(object_angle_deg);
+void Renderer::render(const CameraPose& pose, const ObjectPoses& objects, RenderedFrame& out) {
   std::vector<QuadInCamera> quads;
   quads.reserve(scene_.quads.size());
   for (std::size_t i = 0; i < scene_.quads.size(); ++i) {
     const Quad& q = scene_.quads[i];
-    const bool moves = q.body == Body::object;
+    const bool moves = q.body != kBackground;
+    if (moves && !objects.at(q.body - 1u)) continue;  // out of the world
+    const Eigen::Isometry3d& object = moves ? *objects[q.body - 1u] : kIdentity;
     const Eigen::Vector3d origin_world = moves ? Eigen::Vector3d(object * q.origin) : q.origin;
     const Eigen::Vector3d a = pose.rotation.transpose() * (moves ? Eigen::Vector3d(object.linear() * q.axis_u) : q.axis_u);
     const Eigen::Vector3d b = pose.rotation.transpose() * (moves ? Eigen::Vector3d(object.linear() * q.axis_v) : q.axis_v);
@@ -50,6 +53,7 @@ void Renderer::render(const CameraPose& pose, double object_angle_deg, RenderedF
     c.o_us = o.dot(c.us);
     c.o_vt = o.dot(c.vt);
     c.index = static_cast<std::int32_t>(i);
+    c.disc = q.disc;
     // Screen bounds from the corners; a quad reaching behind the camera gets the whole screen.
     double u0 = 1e18, u1 = -1e18, v0 = 1e18, v1 = -1e18;
     bool behind = false, all_behind = true;
@@ -107,7 +111,8 @@ void Renderer::shade_rows(RenderedFrame& out, int row_begin, int row_end) const 
   for (int y = row_begin; y < row_end; ++y)
     for (int x = 0; x < w; ++x) {
       float sum = 0;
-      std::uint8_t object_seen = 0;
+      BodyId object_seen = kBackground;
+      float object_depth = std::numeric_limits<float>::infinity();
       for (int sy = 0; sy < ss_; ++sy)
         for (int sx = 0; sx < ss_; ++sx) {
           const std::size_t k = static_cast<std::size_t>(y * ss_ + sy) * sample_width_ + (x * ss_ + sx);
@@ -115,7 +120,7 @@ void Renderer::shade_rows(RenderedFrame& out, int row_begin, int row_end) const 
           if (q < 0) continue;
           const Quad& quad = scene_.quads[static_cast<std::size_t>(q)];
           sum += scene_.textures[static_cast<std::size_t>(quad.texture)].sample(s_[k], t_[k]);
-          object_seen |= quad.body == Body::object;
+          if (quad.body != kBackground && depth_[k] < object_depth) object_seen = quad.body, object_depth = depth_[k];
         }
       const std::size_t p = static_cast<std::size_t>(y) * w + x;
       out.log_intensity[p] = std::log(sum * inverse + scene_.ambient);
@@ -148,6 +153,7 @@ void Renderer::rasterize_rows(const std::vector<QuadInCamera>& quads, int row_be
         const double s = depth * (q.us.x() * dx + us_row) - q.o_us;
         const double t = depth * (q.vt.x() * dx + vt_row) - q.o_vt;
         if (s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0) continue;
+        if (q.disc && (s - 0.5) * (s - 0.5) + (t - 0.5) * (t - 0.5) > 0.25) continue;
         depth_[k] = static_cast<float>(depth);
         quad_[k] = q.index;
         s_[k] = static_cast<float>(s);

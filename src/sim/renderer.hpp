@@ -15,7 +15,7 @@ namespace imd::sim {
 struct RenderedFrame {
   int width = 0, height = 0;
   std::vector<float> log_intensity;        // per pixel, natural log
-  std::vector<std::uint8_t> sees_object;   // per pixel: 1 if any sample hit the object
+  std::vector<BodyId> sees_object;         // per pixel: the nearest moving object any sample hit, 0 none
   std::vector<std::int32_t> centre_quad;   // per pixel: quad seen by the sample nearest the centre, -1 none
   std::vector<float> centre_s, centre_t;   // and where on it (quad coordinates in [0, 1])
 };
@@ -23,7 +23,9 @@ struct RenderedFrame {
 class Renderer {
  public:
   Renderer(const Scene& scene, const PinholeCamera& camera, int supersampling = 2, int threads = 2);
-  void render(const CameraPose& pose, double object_angle_deg, RenderedFrame& out);
+  // The scene from `pose` with the moving objects where `objects` puts them (one per object,
+  // at least as many as the scene has).
+  void render(const CameraPose& pose, const ObjectPoses& objects, RenderedFrame& out);
 
  private:
   struct QuadInCamera;

@@ -53,9 +53,9 @@ Texture checker_texture(int size, int squares, float dark, float light) {
 }
 
 // A wall-parallel rectangle facing the camera (−z), centre c, width w, height h.
-Quad facing_quad(const Eigen::Vector3d& c, double w, double h, int texture, Body body = Body::background) {
+Quad facing_quad(const Eigen::Vector3d& c, double w, double h, int texture, BodyId body = kBackground) {
   // u runs to the right, v downwards, as the texture's rows do.
-  return {c + Eigen::Vector3d(-w / 2, h / 2, 0), Eigen::Vector3d(w, 0, 0), Eigen::Vector3d(0, -h, 0), texture, body};
+  return {c + Eigen::Vector3d(-w / 2, h / 2, 0), Eigen::Vector3d(w, 0, 0), Eigen::Vector3d(0, -h, 0), texture, body, false};
 }
 
 int add_texture(Scene& s, Texture t) {
@@ -102,13 +102,17 @@ Scene make_scene(const SceneParameters& p, const HandObject& hand, std::uint64_t
   const Eigen::Vector3d o = hand.offset;
   const auto face_texture = [&] { return add_texture(s, painted_texture(rng, n / 2, 14, static_cast<float>(uniform(rng, 0.3, 0.95)))); };
   const double w = hand.size.x(), h = hand.size.y(), dz = hand.size.z();
-  const Body b = Body::object;
+  const BodyId b = 1;
   s.quads.push_back({o + Eigen::Vector3d(-half.x(), half.y(), -half.z()), {w, 0, 0}, {0, -h, 0}, face_texture(), b});   // front
   s.quads.push_back({o + Eigen::Vector3d(half.x(), half.y(), half.z()), {-w, 0, 0}, {0, -h, 0}, face_texture(), b});   // back
   s.quads.push_back({o + Eigen::Vector3d(half.x(), half.y(), -half.z()), {0, 0, dz}, {0, -h, 0}, face_texture(), b});  // right
   s.quads.push_back({o + Eigen::Vector3d(-half.x(), half.y(), half.z()), {0, 0, -dz}, {0, -h, 0}, face_texture(), b}); // left
   s.quads.push_back({o + Eigen::Vector3d(-half.x(), half.y(), half.z()), {w, 0, 0}, {0, 0, -dz}, face_texture(), b});  // top
   s.quads.push_back({o + Eigen::Vector3d(-half.x(), -half.y(), -half.z()), {w, 0, 0}, {0, 0, dz}, face_texture(), b}); // bottom
+  std::vector<Eigen::Vector3d> hull;
+  for (int k = 0; k < 8; ++k)
+    hull.push_back(o + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z()));
+  s.hulls.push_back(std::move(hull));
   return s;
 }
 

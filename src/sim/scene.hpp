@@ -1,8 +1,10 @@
 #pragma once
 // The simulated world: textured rectangles (walls, posters, shelves, a table) that never move,
-// and a textured box held by the hand that turns about a vertical axis through the wrist.
+// and moving objects: a textured box held by the hand that turns about a vertical axis through
+// the wrist (object 1), and any others the simulation adds.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,15 +21,20 @@ struct Texture {
   float sample(double u, double v) const;
 };
 
-enum class Body : std::uint8_t { background = 0, object = 1 };
+// Which body a quad belongs to: 0 the background (never moves), else the moving object of that
+// number (1..N: the box is 1), as object_ids.imdarr numbers them.
+using BodyId = std::uint8_t;
+inline constexpr BodyId kBackground = 0;
 
-// A rectangle origin + s·axis_u + t·axis_v, s, t in [0, 1], in its body's frame.
+// A rectangle origin + s·axis_u + t·axis_v, s, t in [0, 1], in its body's frame; a disc quad is
+// only the disc inscribed in it ((s − ½)² + (t − ½)² ≤ ¼).
 struct Quad {
   Eigen::Vector3d origin;
   Eigen::Vector3d axis_u;
   Eigen::Vector3d axis_v;
   int texture = 0;
-  Body body = Body::background;
+  BodyId body = kBackground;
+  bool disc = false;
 };
 
 // The hand-held box: its quads are given in the wrist frame, whose origin is the pivot and whose
@@ -43,10 +50,17 @@ struct Scene {
   std::vector<Quad> quads;
   HandObject hand;
   float ambient = 0.02f;  // light added to every reflectance, so that log intensity stays finite
+  // Per moving object (element k − 1 for object k): points in its body frame whose images
+  // bound its image (the box's eight corners).
+  std::vector<std::vector<Eigen::Vector3d>> hulls;
 
   // The object's quads' transform (wrist frame → world) when the hand is turned by `angle_deg`.
   Eigen::Isometry3d object_transform(double angle_deg) const;
 };
+
+// Where each moving object is at some time: element k − 1 for object k, its quads' transform
+// (body frame → world), or nothing while it is out of the world (a ball between throws).
+using ObjectPoses = std::vector<std::optional<Eigen::Isometry3d>>;
 
 struct SceneParameters {
   double wall_distance = 2.5;   // m, the back wall

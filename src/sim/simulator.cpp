@@ -7,6 +7,7 @@
 #include <random>
 
 #include "events/ground_truth.hpp"
+#include "events/object_id.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/native_format.hpp"
@@ -55,17 +56,23 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
   NativeWriter events_out(paths.events(), {static_cast<std::uint32_t>(camera.width), static_cast<std::uint32_t>(camera.height)});
   EventArrayWriter<EventLabel> labels_out(paths.labels());
   EventArrayWriter<ImageVelocity> velocity_out(paths.velocity());
+  EventArrayWriter<ObjectId> ids_out(paths.object_ids());
 
   SimulationSummary summary;
   summary.duration_s = c.duration_s;
   RenderedFrame previous, current;
-  renderer.render(world.pose(0), world.hand_angle(0), previous);
+  renderer.render(world.pose(0), world.object_poses(0), previous);
   pixels.start(previous.log_intensity);
   std::vector<PixelEvent> step_events;
   EventBuffer events;
   std::vector<EventLabel> labels;
   std::vector<ImageVelocity> velocities;
+  std::vector<ObjectId> ids;
   std::vector<RegionOfInterest> roi;
+  std::vector<ObjectBox> boxes;
+  const std::size_t objects = world.object_count();
+  std::vector<std::uint8_t> moving(objects + 1, 0);  // per object in this step; [0] the background
+  summary.events_by_object.assign(objects + 1, 0);
   const double period_s = c.roi_period_us * 1e-6;
   std::int64_t next_roi = 0;
   double t = 0, last_report = 0;
@@ -77,35 +84,51 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
     if (shift > c.max_shift_px) dt = std::max(dt * c.max_shift_px / shift, 1e-6);
     const double t1 = std::min(t + dt, c.duration_s);
     const CameraPose p0 = world.pose(t), p1 = world.pose(t1);
-    renderer.render(p1, world.hand_angle(t1), current);
+    renderer.render(p1, world.object_poses(t1), current);
     step_events.clear();
     pixels.step(current.log_intensity, t * 1e6, t1 * 1e6, step_events);
     events.clear();
     labels.clear();
     velocities.clear();
-    // The box is independent motion only while the hand turns it; paused, its events come
-    // from the head's motion like the room's.
-    const bool box_moving = world.hand_angle(t1) != world.hand_angle(t);
+    ids.clear();
+    // An object is independent motion only while it moves (the box while the hand turns it);
+    // paused, its events come from the head's motion like the room's. An event is the object's
+    // the pixel sees now if that one moves, else the one it saw at the last frame if that one does.
+    for (std::size_t k = 1; k <= objects; ++k) moving[k] = world.object_moves(static_cast<BodyId>(k), t, t1);
     for (const PixelEvent& pe : step_events) {
       const auto pixel = static_cast<std::size_t>(pe.pixel);
       const auto x = static_cast<std::uint16_t>(pixel % static_cast<std::size_t>(camera.width));
       const auto y = static_cast<std::uint16_t>(pixel / static_cast<std::size_t>(camera.width));
       events.push_back(make_event(static_cast<std::int64_t>(std::floor(pe.t_us)), x, y, pe.p));
-      const bool object = box_moving && !pe.noise && (previous.sees_object[pixel] || current.sees_object[pixel]);
+      BodyId id = kBackground;
+      if (!pe.noise) {
+        if (moving[current.sees_object[pixel]]) id = current.sees_object[pixel];
+        else if (moving[previous.sees_object[pixel]]) id = previous.sees_object[pixel];
+      }
+      const bool object = id != kBackground;
       labels.push_back(object ? EventLabel::object : EventLabel::background);
+      ids.push_back(static_cast<ObjectId>(id));
       velocities.push_back(world.velocity(previous, pixel, t, t1, p0, p1));
       summary.object_events += object;
+      ++summary.events_by_object[id];
       summary.noise_events += pe.noise;
     }
     events_out.write(events);
     labels_out.write(labels);
     velocity_out.write(velocities);
+    ids_out.write(ids);
     summary.events += events.size();
     ++summary.frames;
     for (; static_cast<double>(next_roi) * period_s <= t1 && static_cast<double>(next_roi) * period_s < c.duration_s; ++next_roi) {
       const double t_roi = static_cast<double>(next_roi) * period_s;
-      if (world.hand_angle(t_roi) == world.hand_angle(t_roi + period_s)) continue;  // the box rests
-      if (const auto r = world.roi(t_roi)) roi.push_back(*r);
+      for (std::size_t k = 1; k <= objects; ++k) {
+        const auto id = static_cast<BodyId>(k);
+        if (!world.object_moves(id, t_roi, t_roi + period_s)) continue;  // it rests
+        if (const auto r = world.object_box(id, t_roi)) {
+          if (id == 1) roi.push_back(*r);
+          boxes.push_back({static_cast<std::uint32_t>(id), *r});
+        }
+      }
     }
     std::swap(previous, current);
     t = t1;
@@ -116,7 +139,11 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
   }
   write_joint_log(paths.joints(), encoder_log(world, c));
   write_roi_log(paths.roi(), roi);
+  write_object_boxes(paths.objects(), boxes);
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json object_list = nlohmann::json::array();
+  for (std::size_t k = 1; k <= objects; ++k)
+    object_list.push_back({{"id", k}, {"name", world.object_name(static_cast<BodyId>(k))}, {"events", summary.events_by_object[k]}});
   const nlohmann::json meta = {
       {"format", "imd recording"},
       {"version", 1},
@@ -129,6 +156,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       {"object_events", summary.object_events},
       {"noise_events", summary.noise_events},
       {"frames", summary.frames},
+      {"objects", object_list},
       {"duration_s", c.duration_s},
       {"config", to_json(c)}};
   AtomicOutput meta_out(paths.meta());
@@ -136,6 +164,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
   events_out.commit();
   labels_out.commit();
   velocity_out.commit();
+  ids_out.commit();
   meta_out.commit();
   return summary;
 }

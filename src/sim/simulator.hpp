@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "sim/simulation_config.hpp"
 
@@ -15,7 +16,8 @@ namespace imd::sim {
 // What a simulation wrote.
 struct SimulationSummary {
   std::uint64_t events = 0;         // all events
-  std::uint64_t object_events = 0;  // of those, the box's
+  std::uint64_t object_events = 0;  // of those, the moving objects'
+  std::vector<std::uint64_t> events_by_object;  // [k]: object k's ([0] the background's)
   std::uint64_t noise_events = 0;   // of those, background activity
   std::uint64_t frames = 0;         // frames rendered
   double duration_s = 0;            // simulated seconds

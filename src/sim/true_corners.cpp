@@ -13,8 +13,9 @@ constexpr double kHiddenMargin = 2e-3;  // m: a quad this much nearer than the c
 std::vector<SceneCorner> scene_corners(const Scene& scene, double min_log_contrast) {
   std::vector<SceneCorner> corners;
   for (const Quad& q : scene.quads) {
-    for (const double s : {0.0, 1.0})
-      for (const double t : {0.0, 1.0}) corners.push_back({q.origin + s * q.axis_u + t * q.axis_v, q.body});
+    if (!q.disc)  // a disc's outline has no corners
+      for (const double s : {0.0, 1.0})
+        for (const double t : {0.0, 1.0}) corners.push_back({q.origin + s * q.axis_u + t * q.axis_v, q.body});
     const Texture& tex = scene.textures[static_cast<std::size_t>(q.texture)];
     const auto level = [&](int x, int y) {
       return std::log(static_cast<double>(tex.texels[static_cast<std::size_t>(y) * tex.width + x]) + scene.ambient);
@@ -30,6 +31,7 @@ std::vector<SceneCorner> scene_corners(const Scene& scene, double min_log_contra
         const bool vertical_edge = !differ(a, c) && !differ(b, d);
         if (uniform || horizontal_edge || vertical_edge) continue;
         const double u = (i - 0.5) / (tex.width - 1), v = (j - 0.5) / (tex.height - 1);
+        if (q.disc && (u - 0.5) * (u - 0.5) + (v - 0.5) * (v - 0.5) > 0.25) continue;
         corners.push_back({q.origin + u * q.axis_u + v * q.axis_v, q.body});
       }
   }
@@ -37,7 +39,7 @@ std::vector<SceneCorner> scene_corners(const Scene& scene, double min_log_contra
 }
 
 std::vector<TrueCorner> visible_corners(const Scene& scene, const PinholeCamera& camera, const CameraPose& pose,
-                                        const Eigen::Isometry3d& object, const std::vector<SceneCorner>& corners) {
+                                        const ObjectPoses& objects, const std::vector<SceneCorner>& corners) {
   // The quads in world coordinates at t, with what a ray test needs.
   struct Plane {
     Eigen::Vector3d origin, u, v, normal;
@@ -46,14 +48,18 @@ std::vector<TrueCorner> visible_corners(const Scene& scene, const PinholeCamera&
   std::vector<Plane> planes;
   planes.reserve(scene.quads.size());
   for (const Quad& q : scene.quads) {
-    const bool moves = q.body == Body::object;
-    const Eigen::Vector3d o = moves ? object * q.origin : q.origin;
-    const Eigen::Vector3d u = moves ? object.linear() * q.axis_u : q.axis_u, v = moves ? object.linear() * q.axis_v : q.axis_v;
+    const bool moves = q.body != kBackground;
+    if (moves && !(q.body <= objects.size() && objects[q.body - 1u])) continue;  // out of the world
+    const Eigen::Vector3d o = moves ? *objects[q.body - 1u] * q.origin : q.origin;
+    const Eigen::Vector3d u = moves ? objects[q.body - 1u]->linear() * q.axis_u : q.axis_u,
+                          v = moves ? objects[q.body - 1u]->linear() * q.axis_v : q.axis_v;
     planes.push_back({o, u, v, u.cross(v), u.squaredNorm(), v.squaredNorm()});
   }
   std::vector<TrueCorner> seen;
   for (std::size_t id = 0; id < corners.size(); ++id) {
-    const Eigen::Vector3d p = corners[id].body == Body::object ? object * corners[id].point : corners[id].point;
+    const BodyId body = corners[id].body;
+    if (body != kBackground && !(body <= objects.size() && objects[body - 1u])) continue;
+    const Eigen::Vector3d p = body != kBackground ? *objects[body - 1u] * corners[id].point : corners[id].point;
     const auto image = camera.project(pose, p);
     if (!image || image->x() < 0 || image->y() < 0 || image->x() >= camera.width || image->y() >= camera.height) continue;
     // Along the ray from the optical centre, p is at λ = 1; any quad crossing it nearer hides p.
@@ -77,8 +83,7 @@ std::vector<TrueCorner> visible_corners(const Scene& scene, const PinholeCamera&
 }
 
 std::vector<TrueCorner> visible_corners(const World& world, const std::vector<SceneCorner>& corners, double t_s) {
-  return visible_corners(world.scene(), world.camera(), world.pose(t_s), world.scene().object_transform(world.hand_angle(t_s)),
-                         corners);
+  return visible_corners(world.scene(), world.camera(), world.pose(t_s), world.object_poses(t_s), corners);
 }
 
 }  // namespace imd::sim

@@ -20,17 +20,17 @@ namespace imd::sim {
 
 struct SceneCorner {
   Eigen::Vector3d point;  // in the frame of its quad's body (the wrist frame for the box)
-  Body body = Body::background;
+  BodyId body = kBackground;
 };
 
 // The corners of the scene's textures and quads; regions differ when their log reflectances
 // (with the scene's ambient term) differ by at least `min_log_contrast`.
 std::vector<SceneCorner> scene_corners(const Scene& scene, double min_log_contrast);
 
-// The corners seen from `pose` with the box turned by `object`: in front of the camera, on the
-// sensor, and not hidden behind a nearer quad; ids index `corners`.
+// The corners seen from `pose` with the moving objects at `objects`: in front of the camera, on
+// the sensor, and not hidden behind a nearer quad; ids index `corners`.
 std::vector<TrueCorner> visible_corners(const Scene& scene, const PinholeCamera& camera, const CameraPose& pose,
-                                        const Eigen::Isometry3d& object, const std::vector<SceneCorner>& corners);
+                                        const ObjectPoses& objects, const std::vector<SceneCorner>& corners);
 // The same at time t of a simulated world.
 std::vector<TrueCorner> visible_corners(const World& world, const std::vector<SceneCorner>& corners, double t_s);
 

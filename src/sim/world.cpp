@@ -36,21 +36,43 @@ World::World(const SimulationConfig& c)
 
 std::array<Eigen::Vector3d, 8> World::object_corners(double t) const {
   const Eigen::Isometry3d o = scene_.object_transform(hand_angle(t));
-  const Eigen::Vector3d half = scene_.hand.size / 2;
   std::array<Eigen::Vector3d, 8> corners;
-  for (int k = 0; k < 8; ++k)
-    corners[static_cast<std::size_t>(k)] =
-        o * (scene_.hand.offset + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
-                                                   k & 4 ? half.z() : -half.z()));
+  for (std::size_t k = 0; k < 8; ++k) corners[k] = o * scene_.hulls.front()[k];
   return corners;
+}
+
+std::optional<Eigen::Isometry3d> World::object_pose(BodyId id, double t) const {
+  if (id == 1) return scene_.object_transform(hand_angle(t));
+  return std::nullopt;
+}
+
+std::string World::object_name(BodyId id) const { return id == 1 ? "box" : "object " + std::to_string(id); }
+
+ObjectPoses World::object_poses(double t) const {
+  ObjectPoses poses;
+  for (std::size_t k = 1; k <= object_count(); ++k) poses.push_back(object_pose(static_cast<BodyId>(k), t));
+  return poses;
+}
+
+bool World::object_moves(BodyId id, double t0, double t1) const {
+  if (id == 1) return hand_angle(t1) != hand_angle(t0);
+  return false;
 }
 
 double World::max_displacement(double t0, double t1) const {
   const CameraPose p0 = pose(t0), p1 = pose(t1);
   double worst = 0;
-  const auto track = [&](const Eigen::Vector3d& world0, const Eigen::Vector3d& world1) {
+  const auto track = [&](const Eigen::Vector3d& world0, const Eigen::Vector3d& world1, bool near_sensor_only = false) {
     const auto a = camera_.project(p0, world0), b = camera_.project(p1, world1);
-    if (a && b) worst = std::max(worst, (*a - *b).norm());
+    if (!a || !b) return;
+    if (near_sensor_only) {
+      const auto off = [&](const Eigen::Vector2d& q) {
+        constexpr double margin = 16;  // px
+        return q.x() < -margin || q.y() < -margin || q.x() > camera_.width + margin || q.y() > camera_.height + margin;
+      };
+      if (off(*a) && off(*b)) return;
+    }
+    worst = std::max(worst, (*a - *b).norm());
   };
   for (const double u : {0.0, camera_.cx, double(camera_.width)})
     for (const double v : {0.0, camera_.cy, double(camera_.height)})
@@ -60,14 +82,22 @@ double World::max_displacement(double t0, double t1) const {
       }
   const auto c0 = object_corners(t0), c1 = object_corners(t1);
   for (std::size_t k = 0; k < 8; ++k) track(c0[k], c1[k]);
+  for (std::size_t id = 2; id <= object_count(); ++id) {
+    const auto o0 = object_pose(static_cast<BodyId>(id), t0), o1 = object_pose(static_cast<BodyId>(id), t1);
+    if (!o0 || !o1) continue;
+    for (const Eigen::Vector3d& point : scene_.hulls[id - 1]) track(*o0 * point, *o1 * point, true);
+  }
   return worst;
 }
 
-std::optional<RegionOfInterest> World::roi(double t) const {
+std::optional<RegionOfInterest> World::object_box(BodyId id, double t) const {
+  if (id < 1 || id > object_count()) return std::nullopt;
+  const auto o = object_pose(id, t);
+  if (!o) return std::nullopt;
   const CameraPose p = pose(t);
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-  for (const Eigen::Vector3d& corner : object_corners(t)) {
-    const auto q = camera_.project(p, corner);
+  for (const Eigen::Vector3d& point : scene_.hulls[id - 1u]) {
+    const auto q = camera_.project(p, *o * point);
     if (!q) return std::nullopt;
     x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x()), y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
   }
@@ -88,9 +118,11 @@ ImageVelocity World::velocity(const RenderedFrame& frame, std::size_t pixel, dou
   const Quad& quad = scene_.quads[static_cast<std::size_t>(q)];
   const Eigen::Vector3d local = quad.origin + quad.axis_u * frame.centre_s[pixel] + quad.axis_v * frame.centre_t[pixel];
   Eigen::Vector3d w0 = local, w1 = local;
-  if (quad.body == Body::object) {
-    w0 = scene_.object_transform(hand_angle(t0)) * local;
-    w1 = scene_.object_transform(hand_angle(t1)) * local;
+  if (quad.body != kBackground) {
+    const auto o0 = object_pose(quad.body, t0), o1 = object_pose(quad.body, t1);
+    if (!o0 || !o1) return {};
+    w0 = *o0 * local;
+    w1 = *o1 * local;
   }
   const auto a = camera_.project(p0, w0), b = camera_.project(p1, w1);
   if (!a || !b) return {};

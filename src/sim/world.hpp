@@ -1,9 +1,11 @@
 #pragma once
-// The simulated world at any time: where the camera is, how the box is turned, what the box's
-// image bounding box is, and how fast the surface seen at a pixel moves across the image.
+// The simulated world at any time: where the camera is, where each moving object is (the box,
+// object 1, turned by the hand) and whether it moves, each object's image bounding box, and how
+// fast the surface seen at a pixel moves across the image.
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "events/ground_truth.hpp"
 #include "sim/head_kinematics.hpp"
@@ -30,11 +32,23 @@ class World {
   // World positions of the box's eight corners at time t.
   std::array<Eigen::Vector3d, 8> object_corners(double t_s) const;
 
+  // The moving objects, numbered 1..object_count().
+  std::size_t object_count() const { return scene_.hulls.size(); }
+  std::string object_name(BodyId id) const;  // "box", …
+  // Object `id`'s transform (body frame → world) at t, nothing while it is out of the world.
+  std::optional<Eigen::Isometry3d> object_pose(BodyId id, double t_s) const;
+  ObjectPoses object_poses(double t_s) const;  // every object's
+  // Whether object `id` moves between t0 and t1 (its events are independent motion then).
+  bool object_moves(BodyId id, double t0_s, double t1_s) const;
+
   // The largest image displacement between t0 and t1 of probe points: rays through the image
-  // corners and centre at the nearest and farthest depths (camera motion), and the box's corners.
+  // corners and centre at the nearest and farthest depths (camera motion), and the objects'
+  // hulls (the box's always, the others' while near the sensor).
   double max_displacement(double t0_s, double t1_s) const;
-  // The box's bounding box in the image, if all of it is in front of the camera and some on the sensor.
-  std::optional<RegionOfInterest> roi(double t_s) const;
+  // Object `id`'s bounding box in the image, if all of its hull is in front of the camera and
+  // some of the box on the sensor.
+  std::optional<RegionOfInterest> object_box(BodyId id, double t_s) const;
+  std::optional<RegionOfInterest> roi(double t_s) const { return object_box(1, t_s); }  // the box's
   // Image velocity (px/s) of the surface point seen at a pixel's centre in `frame` (rendered at
   // t0 with pose p0), followed to t1.
   ImageVelocity velocity(const RenderedFrame& frame, std::size_t pixel, double t0_s, double t1_s, const CameraPose& p0,

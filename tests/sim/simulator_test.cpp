@@ -4,10 +4,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "events/object_id.hpp"
 #include "io/event_array_format.hpp"
 #include "io/native_format.hpp"
 #include "io/proprioception_logs.hpp"
@@ -44,7 +46,8 @@ TEST(Simulator, TheSameSeedGivesTheSameBytesAndAnotherSeedAnotherWorld) {
   simulate(config(5), a);
   simulate(config(5), b);
   simulate(config(6), c);
-  for (const char* file : {"events.imdev", "labels.imdarr", "velocity.imdarr", "joints.txt", "roi.txt", "meta.json"}) {
+  for (const char* file : {"events.imdev", "labels.imdarr", "velocity.imdarr", "object_ids.imdarr", "joints.txt", "roi.txt",
+                           "objects.txt", "meta.json"}) {
     EXPECT_EQ(test::read_bytes(a + "/" + file), test::read_bytes(b + "/" + file)) << file;
     if (std::string(file) != "meta.json") {
       EXPECT_NE(test::read_bytes(a + "/" + file), test::read_bytes(c + "/" + file)) << file;
@@ -85,6 +88,70 @@ TEST(Simulator, OnlyTheObjectMovingGivesOnlyObjectEventsInsideItsBox) {
     outside += !grown.contains(e.x, e.y);
   }
   EXPECT_EQ(outside, 0u);
+}
+
+// The share of object events outside their object's objects.txt box of that 10 ms period
+// (grown by `margin` px). A frame step may end a little after an object stopped (or begin a
+// little before it started), so events in a period without their object's box count only where
+// no period within a step (20 ms) has one either.
+double share_outside_boxes(const EventBuffer& events, const std::vector<ObjectId>& ids, const std::vector<ObjectBox>& boxes,
+                           std::int64_t period_us, int margin, std::size_t* object_events = nullptr) {
+  std::map<std::pair<std::int64_t, std::uint32_t>, RegionOfInterest> by_period;
+  for (const ObjectBox& b : boxes) by_period[{b.box.t / period_us, b.id}] = b.box;
+  std::size_t outside = 0, total = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (ids[i] == ObjectId::none) continue;
+    ++total;
+    const std::int64_t period = events[i].t / period_us;
+    const auto id = static_cast<std::uint32_t>(ids[i]);
+    const auto it = by_period.find({period, id});
+    if (it == by_period.end()) {
+      bool near = false;  // a frame step is at most 20 ms: two periods
+      for (const std::int64_t d : {-2, -1, 1, 2}) near = near || by_period.contains({period + d, id});
+      outside += !near;
+      continue;
+    }
+    RegionOfInterest grown = it->second;
+    grown.x_min -= margin, grown.y_min -= margin, grown.x_max += margin, grown.y_max += margin;
+    outside += !grown.contains(events[i].x, events[i].y);
+  }
+  if (object_events) *object_events = total;
+  return total == 0 ? 0.0 : static_cast<double>(outside) / static_cast<double>(total);
+}
+
+TEST(Simulator, ObjectIdsAreTheLabelsAndObjectsTxtHoldsEachObjectsEvents) {
+  SimulationConfig c = short_config("test-hand-150", 0.8, 4);
+  c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.1;
+  test::TempDir dir;
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto labels = read_array<EventLabel>(rec.labels());
+  const auto ids = read_array<ObjectId>(rec.object_ids());
+  ASSERT_EQ(ids.size(), events.size());
+  ASSERT_EQ(labels.size(), events.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    ASSERT_EQ(labels[i] == EventLabel::object, ids[i] != ObjectId::none) << "event " << i;
+    ASSERT_LE(static_cast<std::uint32_t>(ids[i]), 1u) << "one object: ids 0 or 1";
+  }
+  ASSERT_EQ(summary.events_by_object.size(), 2u);
+  EXPECT_EQ(summary.events_by_object[1], summary.object_events);
+  EXPECT_GT(summary.object_events, 5000u);
+  // With one object, objects.txt is roi.txt with the object's number.
+  const auto boxes = read_object_boxes(rec.objects());
+  const auto roi = read_roi_log(rec.roi());
+  ASSERT_EQ(boxes.size(), roi.size());
+  ASSERT_GT(boxes.size(), 30u);
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    EXPECT_EQ(boxes[k].id, 1u);
+    EXPECT_EQ(boxes[k].box, roi[k]);
+  }
+  std::size_t object_events = 0;
+  // The box turns at 150 °/s: its edges move a few pixels in 10 ms.
+  EXPECT_LT(share_outside_boxes(events, ids, boxes, 10000, 2, &object_events), 0.005);
+  EXPECT_EQ(share_outside_boxes(events, ids, boxes, 10000, 5), 0.0);
+  EXPECT_EQ(object_events, summary.object_events);
 }
 
 TEST(Simulator, RoiContainsTheProjectedCornersOfTheBox) {

@@ -9,7 +9,7 @@ namespace imd::sim {
 namespace {
 
 // A 1 m square quad at depth z facing the camera, texture `texture`.
-Quad square(double z, int texture, Body body = Body::background) {
+Quad square(double z, int texture, BodyId body = kBackground) {
   return {Eigen::Vector3d(-0.5, 0.5, z), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0), texture, body};
 }
 
@@ -57,9 +57,9 @@ TEST(VisibleCorners, ProjectsCornersAndHidesThoseBehindANearerQuad) {
   s.quads.push_back({Eigen::Vector3d(-0.1, 0.1, 1.0), Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d(0, -0.2, 0), 0});  // near, covers the centre
   const PinholeCamera camera = PinholeCamera::with_fov(200, 200, 90);  // f = 100
   std::vector<SceneCorner> corners = scene_corners(s, 0.2);
-  corners.push_back({Eigen::Vector3d(0, 0, 2.0), Body::background});      // behind the near quad
-  corners.push_back({Eigen::Vector3d(0.3, 0.0, 2.0), Body::background});   // beside it
-  const auto seen = visible_corners(s, camera, CameraPose{}, Eigen::Isometry3d::Identity(), corners);
+  corners.push_back({Eigen::Vector3d(0, 0, 2.0), kBackground});      // behind the near quad
+  corners.push_back({Eigen::Vector3d(0.3, 0.0, 2.0), kBackground});   // beside it
+  const auto seen = visible_corners(s, camera, CameraPose{}, ObjectPoses{}, corners);
   // The far quad's corners (±0.5, ±0.5) at z 2 project to 100 ± 25; the near one's to 100 ± 10.
   std::vector<int> ids;
   for (const TrueCorner& c : seen) ids.push_back(c.id);
