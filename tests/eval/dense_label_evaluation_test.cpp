@@ -175,6 +175,45 @@ TEST_F(DenseLabelEvaluation, TracksAgainstObjectsAndPerObjectWindows) {
   EXPECT_EQ(j["windows"]["10ms"]["success_rate"], 0.5);
 }
 
+TEST_F(DenseLabelEvaluation, RoiTxtIsObjectOneOfAnOlderRecording) {
+  // No objects.txt or object_ids.imdarr: roi.txt's boxes are object 1's, labels.imdarr its events.
+  std::filesystem::remove(rec() + "/object_ids.imdarr");
+  write_roi_log(rec() + "/roi.txt", {{0, 10, 10, 12, 14}, {10000, 10, 10, 19, 19}});
+  ObjectTrack a;
+  a.t = 10000, a.id = 3, a.state = TrackState::confirmed, a.x_min = 10, a.y_min = 10, a.x_max = 12, a.y_max = 14;
+  ObjectTrack b = a;
+  b.t = 20000, b.x_max = 19, b.y_max = 19;
+  ObjectTracksWriter tracks(run("objects.csv"));
+  tracks.write(std::vector<ObjectTrack>{a, b});
+  tracks.commit();
+  DenseEvaluationInputs in = inputs();
+  in.tracks = run("objects.csv");
+  in.event_objects = run("event_objects.imdarr");
+  DenseEvaluation d = evaluate_dense_labels(in);
+  ASSERT_TRUE(d.objects);
+  EXPECT_EQ(d.objects->truth_file, rec() + "/roi.txt");
+  EXPECT_EQ(d.objects->matching.matched_periods, 2u);
+  EXPECT_TRUE(d.objects->matching.false_tracks.empty());
+  EXPECT_DOUBLE_EQ(d.objects->windows[0].success_rate, 0.5);
+  // With --roi the truth is the events inside the box of their period: here the same events.
+  in.roi = true;
+  std::filesystem::remove(rec() + "/labels.imdarr");
+  d = evaluate_dense_labels(in);
+  EXPECT_EQ(d.scores.true_positives, 3u);
+  EXPECT_EQ(d.scores.false_positives(), 1u);
+  EXPECT_EQ(d.scores.false_negatives(), 1u);
+  // Tracks with no truth of objects to match them to are refused.
+  std::filesystem::remove(rec() + "/roi.txt");
+  in.roi = false;
+  write_array(rec() + "/labels.imdarr", std::vector<EventLabel>(7));
+  try {
+    evaluate_dense_labels(in);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("neither objects.txt nor roi.txt"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(DenseLabelEvaluation, RefusesArraysThatDoNotFitTheRecording) {
   DenseEvaluationInputs in = inputs();
   write_array(run("short.imdarr"), std::vector<EventLabel>(6));
