@@ -81,6 +81,13 @@ target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_
 add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
 target_link_libraries(imd_classify PUBLIC imd_egomotion)
 
+add_library(imd_objects STATIC
+  objects/normal_flow.cpp
+  objects/object_segmenter.cpp
+  objects/object_tracker.cpp
+  objects/support_grid.cpp)
+target_link_libraries(imd_objects PUBLIC imd_events)
+
 add_library(imd_pipeline STATIC
   pipeline/flow_oracle.cpp
   pipeline/independent_motion_pipeline.cpp
@@ -88,7 +95,7 @@ add_library(imd_pipeline STATIC
   pipeline/recording_velocities.cpp
   pipeline/training_samples.cpp
   pipeline/velocity_schedule.cpp)
-target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_egomotion imd_classify)
+target_link_libraries(imd_pipeline PUBLIC imd_io imd_corners imd_tracking imd_egomotion imd_classify imd_objects)
 
 add_library(imd_eval STATIC
   eval/corner_quality.cpp
@@ -113,6 +120,7 @@ add_executable(imd
   cli/eval_command.cpp
   cli/harris_options.cpp
   cli/info_command.cpp
+  cli/object_options.cpp
   cli/interruption.cpp
   cli/progress.cpp
   cli/read_options.cpp

@@ -11,6 +11,7 @@
 #include "cli/classifier_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
+#include "cli/object_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/threads_option.hpp"
 #include "cli/tracker_options.hpp"
@@ -21,6 +22,7 @@
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
+#include "io/object_tracks_file.hpp"
 #include "io/read_ahead_stream.hpp"
 #include "pipeline/flow_oracle.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
@@ -38,6 +40,7 @@ struct RunArgs {
   HarrisArgs harris;
   TrackerArgs tracker;
   ClassifierArgs classifier;
+  ObjectArgs objects;
   AdaptiveWindowParameters estimator;
   std::string overlap = "on";
   bool json = false, quiet = false;
@@ -55,8 +58,24 @@ class TruthScore {
     velocity_block_.resize(n);
     if (labels_.read(labels_block_) != n) throw std::runtime_error(labels_path_ + ": ends before the events");
     if (velocities_.read(velocity_block_) != n) throw std::runtime_error(velocity_path_ + ": ends before the events");
+    all_labels_.insert(all_labels_.end(), labels_block_.begin(), labels_block_.end());
+    // The labels already matched to events are dropped now and then, so memory stays bounded.
+    if (next_ > (1u << 20)) {
+      all_labels_.erase(all_labels_.begin(), all_labels_.begin() + static_cast<std::ptrdiff_t>(next_));
+      next_ = 0;
+    }
   }
   std::span<const ImageVelocity> velocities() const { return velocity_block_; }
+  // Every event's label against the truth.
+  void add_events(std::span<const SegmentedEvent> events) {
+    for (const SegmentedEvent& e : events) {
+      if (next_ >= all_labels_.size()) throw std::logic_error("run: more labelled events than truth read");
+      const bool object = all_labels_[next_++] == EventLabel::object;
+      event_true_positive_ += object && e.independent;
+      event_false_positive_ += !object && e.independent;
+      event_false_negative_ += object && !e.independent;
+    }
+  }
   void add(std::span<const CornerEvent> corner_events, std::span<const LabelledEvent> labelled) {
     for_each_source(corner_events, labelled, [](const LabelledEvent& l) { return l.flow.event; },
                     [&](std::size_t i, const LabelledEvent& l) {
@@ -84,6 +103,16 @@ class TruthScore {
             {"precision", positive ? static_cast<double>(true_positive_) / static_cast<double>(positive) : 0.0},
             {"recall", object_flow_ ? static_cast<double>(true_positive_) / static_cast<double>(object_flow_) : 0.0}};
   }
+  // Over every event (the object stage's labels), where it ran.
+  nlohmann::json event_summary() const {
+    const double tp = static_cast<double>(event_true_positive_), fp = static_cast<double>(event_false_positive_),
+                 fn = static_cast<double>(event_false_negative_);
+    const double precision = tp + fp > 0 ? tp / (tp + fp) : 0, recall = tp + fn > 0 ? tp / (tp + fn) : 0;
+    return {{"precision", precision},
+            {"recall", recall},
+            {"f1", precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0},
+            {"iou", tp + fp + fn > 0 ? tp / (tp + fp + fn) : 0.0}};
+  }
 
  private:
   std::string labels_path_, velocity_path_;
@@ -94,6 +123,9 @@ class TruthScore {
   std::vector<float> background_d_, object_d_;
   FlowQualityMeter flow_quality_;
   std::uint64_t flow_ = 0, object_flow_ = 0, true_positive_ = 0, false_positive_ = 0;
+  std::vector<EventLabel> all_labels_;  // the truth of events read and not yet matched to labels, from next_
+  std::size_t next_ = 0;
+  std::uint64_t event_true_positive_ = 0, event_false_positive_ = 0, event_false_negative_ = 0;
 };
 
 // "avx-512 on 2 threads", "vulkan on NVIDIA ...".
@@ -120,6 +152,8 @@ void run_pipeline(const RunArgs& a) {
     std::fprintf(stderr, "imd run: warning: no Vulkan device (%s); corners on the CPU (%s)\n", backend.fallback_reason.c_str(),
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
+  const bool objects = a.objects.enabled(a.harris.paper());
+  if (objects) pipeline.set_objects(a.objects.parameters);
   // Overlapping pays everywhere: on a GPU or on fewer threads than cores tracking takes a free
   // core, and with strips on all cores the other threads score the strips while this one tracks
   // (measured: docs/benchmarks.md). Reading ahead comes with it: reading is a stage too.
@@ -144,9 +178,34 @@ void run_pipeline(const RunArgs& a) {
   pipeline.set_deferred(deferred);
   std::filesystem::create_directories(a.out);
   EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
+  // The object stage's files, written beside it where it runs.
+  std::optional<EventArrayWriter<EventLabel>> event_labels;
+  std::optional<EventArrayWriter<ObjectId>> event_objects;
+  std::optional<ObjectTracksWriter> tracks;
+  if (objects) {
+    event_labels.emplace(a.out + "/event_labels.imdarr");
+    event_objects.emplace(a.out + "/event_objects.imdarr");
+    tracks.emplace(a.out + "/objects.csv");
+  }
+  std::vector<EventLabel> label_block;
+  std::vector<ObjectId> object_block;
+  const auto write_output = [&](const PipelineOutput& o) {
+    writer.write(o.flow);
+    if (!objects) return;
+    label_block.resize(o.events.size());
+    object_block.resize(o.events.size());
+    for (std::size_t i = 0; i < o.events.size(); ++i) {
+      label_block[i] = o.events[i].independent ? EventLabel::object : EventLabel::background;
+      object_block[i] = o.events[i].object;
+    }
+    event_labels->write(label_block);
+    event_objects->write(object_block);
+    tracks->write(o.objects);
+    if (truth) truth->add_events(o.events);
+  };
   Progress progress("run", a.quiet || a.json);
   EventBuffer block(1 << 16);
-  std::vector<LabelledEvent> labelled;
+  PipelineOutput labelled;
   double reading_seconds = 0;
   const Stopwatch wall;
   while (true) {
@@ -160,14 +219,19 @@ void run_pipeline(const RunArgs& a) {
       oracle.begin_packet(truth->velocities());
     }
     pipeline.process(EventSpan(block.data(), n), labelled);
-    if (truth) truth->add(pipeline.corner_events(), labelled);
-    writer.write(labelled);
+    if (truth) truth->add(pipeline.corner_events(), labelled.flow);
+    write_output(labelled);
     progress.update(pipeline.statistics().events, events->fraction_done());
   }
   labelled.clear();
   pipeline.finish(labelled);
-  writer.write(labelled);
+  write_output(labelled);
   writer.commit();
+  if (objects) {
+    event_labels->commit();
+    event_objects->commit();
+    tracks->commit();
+  }
   progress.finish();
   const PipelineStatistics& s = pipeline.statistics();
   nlohmann::json j = {{"recording", a.recording},
@@ -185,6 +249,7 @@ void run_pipeline(const RunArgs& a) {
                       {"threads", backend.threads},
                       {"overlap", overlap},
                       {"deferred", deferred},
+                      {"objects", objects},
                       {"backend_reason", backend.reason},
                       {"events", s.events},
                       {"corner_events", s.corner_events},
@@ -199,7 +264,19 @@ void run_pipeline(const RunArgs& a) {
                         {"corners", stage(s.corner_seconds, s.events)},
                         {"tracking", stage(s.tracking_seconds, s.corner_events)},
                         {"classification", stage(s.classification_seconds, s.flow_events)}}}};
-  if (truth) j["truth"] = truth->summary();
+  if (const ObjectStatistics* o = pipeline.object_statistics()) {
+    j["stages"]["objects"] = stage(s.object_seconds, s.events);
+    j["event_labels"] = a.out + "/event_labels.imdarr";
+    j["event_objects"] = a.out + "/event_objects.imdarr";
+    j["objects_csv"] = a.out + "/objects.csv";
+    j["evidence_events"] = o->evidence_events;
+    j["event_independent"] = o->independent_events;
+    j["tracks"] = o->tracks;
+  }
+  if (truth) {
+    j["truth"] = truth->summary();
+    if (objects) j["truth"]["events"] = truth->event_summary();
+  }
   write_file_atomically(a.out + "/run.json", j.dump(2) + "\n");
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
@@ -241,6 +318,7 @@ void add_run_command(CLI::App& app) {
                   "for attribution on a simulated recording: flow (its true velocities in place of the tracked ones); none (default)")
       ->check(CLI::IsMember({"none", "flow"}));
   add_classifier_options(*sub, args->classifier);
+  add_object_options(*sub, args->objects);
   add_velocity_options(*sub, args->velocity, args->estimator);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);

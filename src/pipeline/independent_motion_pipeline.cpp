@@ -45,13 +45,26 @@ void IndependentMotionPipeline::set_flow_hook(std::function<void(std::span<FlowE
   flow_hook_ = std::move(hook);
 }
 
+void IndependentMotionPipeline::set_objects(const ObjectParameters& parameters) {
+  if (statistics_.events > 0) throw std::logic_error("pipeline: the object stage must be set before the first packet");
+  objects_.emplace(geometry_, parameters);
+}
+
 void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEvent>& out) {
+  if (objects_) throw std::logic_error("pipeline: with the object stage on, process(events, PipelineOutput&) takes its labels");
+  PipelineOutput o;
+  o.flow.swap(out);
+  process(events, o);
+  out.swap(o.flow);
+}
+
+void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out) {
   if (std::any_of(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); }))
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
   // The held-back chunk lies in the last packet's corner events: they are kept aside until it is run.
   std::swap(corner_events_, previous_corner_events_);
   corner_events_ready_ = 0;
-  const std::size_t first = out.size();
+  const std::size_t first = out.flow.size();
   if (overlap_ && events.size() >= 2 * kOverlapChunkEvents) {
     process_overlapped(events, out);
   } else {
@@ -67,13 +80,13 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
   count_labels(out, first);
 }
 
-void IndependentMotionPipeline::count_labels(const std::vector<LabelledEvent>& out, std::size_t first) {
+void IndependentMotionPipeline::count_labels(const PipelineOutput& out, std::size_t first) {
   statistics_.corner_events = tracker_.statistics().corner_events;
   statistics_.flow_events = tracker_.statistics().flow_events;
-  for (std::size_t i = first; i < out.size(); ++i) statistics_.independent_events += out[i].independent;
+  for (std::size_t i = first; i < out.flow.size(); ++i) statistics_.independent_events += out.flow[i].independent;
 }
 
-void IndependentMotionPipeline::run_held_back(std::vector<LabelledEvent>& out) {
+void IndependentMotionPipeline::run_held_back(PipelineOutput& out) {
   if (held_back_.empty()) return;
   run_downstream(std::exchange(held_back_, {}), out);
 }
@@ -81,7 +94,7 @@ void IndependentMotionPipeline::run_held_back(std::vector<LabelledEvent>& out) {
 // Chunk k + 1's corners are found while this thread runs chunk k downstream: beside the corner
 // stage's own threads where it has them, else on a second worker. The corner stage sees the
 // chunks in order, so its output is the whole packet's.
-void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector<LabelledEvent>& out) {
+void IndependentMotionPipeline::process_overlapped(EventSpan events, PipelineOutput& out) {
   const std::size_t chunks = (events.size() + kOverlapChunkEvents - 1) / kOverlapChunkEvents;
   const auto chunk = [&](std::size_t k) {
     return events.subspan(k * kOverlapChunkEvents, std::min(kOverlapChunkEvents, events.size() - k * kOverlapChunkEvents));
@@ -142,7 +155,7 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, std::vector
   }
 }
 
-void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corners, std::vector<LabelledEvent>& out) {
+void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out) {
   schedule_.run(
       corners,
       [&](std::span<const CornerEvent> run) {
@@ -152,20 +165,36 @@ void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corn
         statistics_.tracking_seconds += seconds_since(start);
         if (flow_hook_) flow_hook_(flow_);
         start = std::chrono::steady_clock::now();
-        classifier_.process(flow_, out);
+        const std::size_t first = out.flow.size();
+        classifier_.process(flow_, out.flow);
         statistics_.classification_seconds += seconds_since(start);
+        if (objects_) {
+          start = std::chrono::steady_clock::now();
+          objects_->process(run, std::span<const LabelledEvent>(out.flow).subspan(first), out.events, out.objects);
+          statistics_.object_seconds += seconds_since(start);
+        }
       },
       [&](const VelocitySample& v) { apply(v); });
 }
 
 void IndependentMotionPipeline::finish(std::vector<LabelledEvent>& out) {
-  const std::size_t first = out.size();
+  if (objects_) throw std::logic_error("pipeline: with the object stage on, finish(PipelineOutput&) takes its labels");
+  PipelineOutput o;
+  o.flow.swap(out);
+  finish(o);
+  out.swap(o.flow);
+}
+
+void IndependentMotionPipeline::finish(PipelineOutput& out) {
+  const std::size_t first = out.flow.size();
   run_held_back(out);
   count_labels(out, first);
   schedule_.finish([&](const VelocitySample& v) { apply(v); });
+  if (objects_) objects_->finish(out.objects);
 }
 
 void IndependentMotionPipeline::finish() {
+  if (objects_) throw std::logic_error("pipeline: with the object stage on, finish(PipelineOutput&) takes the last objects");
   if (!held_back_.empty()) throw std::logic_error("pipeline: labels are held back (set_deferred); finish(out) takes them");
   schedule_.finish([&](const VelocitySample& v) { apply(v); });
 }
@@ -176,6 +205,11 @@ void IndependentMotionPipeline::apply(const VelocitySample& v) {
   const auto start = std::chrono::steady_clock::now();
   classifier_.push_velocity(v);
   statistics_.classification_seconds += seconds_since(start);
+  if (objects_) {
+    const auto objects_start = std::chrono::steady_clock::now();
+    objects_->set_prediction(model_->field(v.v));
+    statistics_.object_seconds += seconds_since(objects_start);
+  }
 }
 
 }  // namespace imd

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -15,7 +16,10 @@
 #include "corners/corner_detector.hpp"
 #include "egomotion/flow_predictor.hpp"
 #include "events/labelled_event.hpp"
+#include "events/object_track.hpp"
+#include "events/segmented_event.hpp"
 #include "events/sensor_geometry.hpp"
+#include "objects/object_segmenter.hpp"
 #include "parallel/worker_pool.hpp"
 #include "pipeline/velocity_schedule.hpp"
 #include "tracking/corner_tracker.hpp"
@@ -33,6 +37,20 @@ struct PipelineStatistics {
   double corner_seconds = 0;
   double tracking_seconds = 0;        // in tracking, s
   double classification_seconds = 0;  // in classification, s
+  double object_seconds = 0;          // in the object stage (set_objects), s
+};
+
+// What a packet gives: the labelled flow events (corner level) and, with set_objects, a label
+// and object for every event of the packet, in order, and the objects' rows (objects.csv).
+struct PipelineOutput {
+  std::vector<LabelledEvent> flow;     // one per flow event
+  std::vector<SegmentedEvent> events;  // one per input event (set_objects)
+  std::vector<ObjectTrack> objects;    // one per live track per report period (set_objects)
+  void clear() {
+    flow.clear();
+    events.clear();
+    objects.clear();
+  }
 };
 
 // The whole method as one streaming stage: events and velocity samples in, labelled flow events out.
@@ -53,6 +71,15 @@ class IndependentMotionPipeline {
   // same either way and all are returned by this call. Throws std::invalid_argument, before
   // anything of the packet is run, if an event lies outside the sensor.
   void process(EventSpan events, std::vector<LabelledEvent>& out);
+  // The same, and with set_objects every event's label and the objects' rows appended to `out`:
+  // the events' labels of a packet come with it (with set_deferred, those of the held-back chunk
+  // with the next call, as its flow labels do). The object stage is causal, so no label waits
+  // for later events.
+  void process(EventSpan events, PipelineOutput& out);
+  // On: every event is labelled and the moving objects tracked (the object stage,
+  // objects/object_segmenter.hpp), before the first packet. Then process(events, out) with a
+  // vector of flow labels alone throws std::logic_error.
+  void set_objects(const ObjectParameters& parameters);
   // On (default): the corners of a packet's next chunk are found on a second thread while this
   // one tracks and classifies the chunk before. Off: one stage after the other.
   void set_overlap(bool on) { overlap_ = on; }
@@ -68,7 +95,10 @@ class IndependentMotionPipeline {
   // Hands out the velocity samples after the last event (end of a recording), and appends the
   // held-back chunk's labels (set_deferred).
   void finish(std::vector<LabelledEvent>& out);
-  // As finish(out) where no labels are held back; throws std::logic_error if some are.
+  // As finish(out), with the held-back chunk's events and the last period's objects.
+  void finish(PipelineOutput& out);
+  // As finish(out) where no labels are held back; throws std::logic_error if some are, or with
+  // the object stage on.
   void finish();
 
   // The last packet's corner events, one per input event (to pair the labels with per-event truth);
@@ -76,6 +106,8 @@ class IndependentMotionPipeline {
   // belong to the packet before too.
   std::span<const CornerEvent> corner_events() const { return std::span<const CornerEvent>(corner_events_).first(corner_events_ready_); }
   const PipelineStatistics& statistics() const { return statistics_; }  // so far
+  // The object stage's, with set_objects (else nullptr).
+  const ObjectStatistics* object_statistics() const { return objects_ ? &objects_->statistics() : nullptr; }
   int input_dimensions() const { return model_->input_dimensions(); }   // the model's: values per velocity sample
   // The flow events of a packet pass through this, if set, between tracking and classification
   // (an evaluation's oracle replaces their velocities with the truth).
@@ -85,11 +117,11 @@ class IndependentMotionPipeline {
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.
   void apply(const VelocitySample& v);
   // Tracking and classification of corner events, and the velocity samples among them.
-  void run_downstream(std::span<const CornerEvent> corners, std::vector<LabelledEvent>& out);
-  void process_overlapped(EventSpan events, std::vector<LabelledEvent>& out);
+  void run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out);
+  void process_overlapped(EventSpan events, PipelineOutput& out);
   // The held-back chunk, tracked and classified (nothing if none is held back).
-  void run_held_back(std::vector<LabelledEvent>& out);
-  void count_labels(const std::vector<LabelledEvent>& out, std::size_t first);
+  void run_held_back(PipelineOutput& out);
+  void count_labels(const PipelineOutput& out, std::size_t first);
 
   SensorGeometry geometry_;
   bool overlap_ = true;
@@ -103,6 +135,7 @@ class IndependentMotionPipeline {
   CornerTracker tracker_;
   std::unique_ptr<FlowPredictor> model_;
   MahalanobisClassifier classifier_;  // refers to *model_
+  std::optional<ObjectSegmenter> objects_;
   std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
   std::vector<CornerEvent> corner_events_, previous_corner_events_;

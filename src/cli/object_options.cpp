@@ -1,0 +1,40 @@
+#include "cli/object_options.hpp"
+
+namespace imd::cli {
+
+bool ObjectArgs::enabled(bool paper) const {
+  parameters.validate();
+  return mode == "on" || (mode == "auto" && !paper);
+}
+
+void add_object_options(CLI::App& sub, ObjectArgs& a) {
+  ObjectParameters& p = a.parameters;
+  sub.add_option("--objects", a.mode,
+                 "every event labelled and the moving objects tracked (event_labels.imdarr, event_objects.imdarr, objects.csv): "
+                 "auto (default: on, off with --preset paper), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  sub.add_option("--evidence-z", p.z_threshold,
+                 "an event is evidence of independent motion when its normal flow departs from the prediction by this many "
+                 "standard deviations");
+  sub.add_option("--evidence-sigma", p.sigma_px_s, "the normal flow's own noise in that test, px/s");
+  sub.add_option("--evidence-span", p.normal_flow.span_s, "neighbour timestamps fitted for the normal flow, s back");
+  sub.add_option("--burst-gap", p.normal_flow.burst_gap_s, "a pixel's events closer than this are one burst, whose first the normal flow keeps, s");
+  sub.add_option("--flow-label-weight", p.flow_label_weight, "evidence an independent flow event adds, in events");
+  sub.add_option("--fill-boxes", p.fill_boxes, "a confirmed track's events: all in its blobs' boxes (true, default) or in its cells");
+  sub.add_option("--cell", p.cell_px, "the support grid's cell, px");
+  sub.add_option("--support-radius", p.support_radius_cells, "cells around a cell counted in its support");
+  sub.add_option("--support-window", p.window_s, "evidence counted over this much time, s");
+  sub.add_option("--support-events", p.min_support, "evidence events a cell's neighbourhood needs to be part of an object");
+  sub.add_option("--support-fraction", p.min_fraction, "and the fraction of its events they must be");
+  sub.add_option("--cell-evidence", p.min_cell_evidence, "and the cell's own evidence events");
+  sub.add_option("--confirm", p.confirm_s, "a track is confirmed after this long supported, s");
+  sub.add_option("--confirm-flow", p.confirm_flow_events, "and once this many independent flow events fell in it (0: none needed)");
+  sub.add_option("--confirm-flow-window", p.confirm_flow_window_s, "within this long, s");
+  sub.add_option("--hold", p.hold_s, "a confirmed track is lost after this long without an independent flow event in it, s");
+  sub.add_option("--gap", p.gap_s, "support gaps a track bridges, s");
+  sub.add_option("--coast", p.coast_s, "a confirmed track without support ends after this long, s");
+  sub.add_option("--gate", p.gate_px, "a blob joins a track whose predicted box grown by this much it overlaps, px");
+  sub.add_option("--report-period", p.report_s, "objects.csv's period, s");
+}
+
+}  // namespace imd::cli

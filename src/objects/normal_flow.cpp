@@ -1,0 +1,102 @@
+#include "objects/normal_flow.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace imd {
+
+namespace {
+
+struct Sample {
+  float dx, dy, dt;  // px, px, s (dt <= 0: before the event)
+};
+
+// Least squares of dt = a + gx·dx + gy·dy over the samples not marked out; false if degenerate.
+bool fit_plane(const std::array<Sample, 25>& s, int n, const std::array<bool, 25>& out, double& a, double& gx, double& gy) {
+  double s1 = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, st = 0, sxt = 0, syt = 0;
+  for (int i = 0; i < n; ++i) {
+    if (out[static_cast<std::size_t>(i)]) continue;
+    const Sample& p = s[static_cast<std::size_t>(i)];
+    s1 += 1;
+    sx += p.dx;
+    sy += p.dy;
+    sxx += p.dx * p.dx;
+    syy += p.dy * p.dy;
+    sxy += p.dx * p.dy;
+    st += p.dt;
+    sxt += p.dx * p.dt;
+    syt += p.dy * p.dt;
+  }
+  // Cramer's rule on the 3×3 normal equations.
+  const double m00 = s1, m01 = sx, m02 = sy, m11 = sxx, m12 = sxy, m22 = syy;
+  const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
+  const double det = m00 * c00 + m01 * c01 + m02 * c02;
+  if (!(std::abs(det) > 1e-6 * s1 * s1 * s1)) return false;
+  const double c11 = m00 * m22 - m02 * m02, c12 = m01 * m02 - m00 * m12, c22 = m00 * m11 - m01 * m01;
+  a = (c00 * st + c01 * sxt + c02 * syt) / det;
+  gx = (c01 * st + c11 * sxt + c12 * syt) / det;
+  gy = (c02 * st + c12 * sxt + c22 * syt) / det;
+  return true;
+}
+
+}  // namespace
+
+NormalFlowEstimator::NormalFlowEstimator(SensorGeometry geometry, const NormalFlowParameters& parameters)
+    : width_(geometry.width), height_(geometry.height), parameters_(parameters),
+      span_us_(static_cast<std::int64_t>(std::llround(parameters.span_s * 1e6))),
+      burst_gap_us_(static_cast<std::int64_t>(std::llround(parameters.burst_gap_s * 1e6))) {
+  if (!geometry.valid()) throw std::invalid_argument("normal flow: invalid sensor size");
+  if (!(parameters.span_s > 0) || parameters.min_points < 3 || parameters.min_points > 25 || !(parameters.outlier_factor > 0) ||
+      !(parameters.burst_gap_s >= 0))
+    throw std::invalid_argument("normal flow: span must be > 0, min points 3 to 25, outlier factor > 0, burst gap >= 0");
+  for (auto& s : surface_) s.assign(static_cast<std::size_t>(width_) * height_, std::numeric_limits<std::int64_t>::min());
+  for (auto& s : last_) s.assign(static_cast<std::size_t>(width_) * height_, std::numeric_limits<std::int64_t>::min());
+}
+
+std::optional<NormalFlow> NormalFlowEstimator::update(const Event& e) {
+  std::vector<std::int64_t>& surface = surface_[e.p ? 1 : 0];
+  const std::size_t pixel = static_cast<std::size_t>(e.y) * width_ + e.x;
+  std::int64_t& last = last_[e.p ? 1 : 0][pixel];
+  const bool starts_burst = last == std::numeric_limits<std::int64_t>::min() || e.t - last > burst_gap_us_;
+  last = e.t;
+  if (!starts_burst) return std::nullopt;
+  surface[pixel] = e.t;
+  std::array<Sample, 25> samples;
+  int n = 0;
+  const int x0 = e.x, y0 = e.y;
+  for (int y = std::max(0, y0 - 2); y <= std::min<int>(static_cast<int>(height_) - 1, y0 + 2); ++y) {
+    const std::int64_t* row = surface.data() + static_cast<std::size_t>(y) * width_;
+    for (int x = std::max(0, x0 - 2); x <= std::min<int>(static_cast<int>(width_) - 1, x0 + 2); ++x) {
+      const std::int64_t age = e.t - row[x];  // row[x] <= e.t: events come in time order
+      if (age > span_us_ || row[x] == std::numeric_limits<std::int64_t>::min()) continue;
+      samples[static_cast<std::size_t>(n++)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), static_cast<float>(-1e-6 * static_cast<double>(age))};
+    }
+  }
+  if (n < parameters_.min_points) return std::nullopt;
+  std::array<bool, 25> out{};
+  double a = 0, gx = 0, gy = 0;
+  if (!fit_plane(samples, n, out, a, gx, gy)) return std::nullopt;
+  double sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const Sample& p = samples[static_cast<std::size_t>(i)];
+    const double r = p.dt - (a + gx * p.dx + gy * p.dy);
+    sum2 += r * r;
+  }
+  const double limit = std::max(parameters_.outlier_factor * std::sqrt(sum2 / n), 1e-3);
+  int kept = 0;
+  for (int i = 0; i < n; ++i) {
+    const Sample& p = samples[static_cast<std::size_t>(i)];
+    out[static_cast<std::size_t>(i)] = std::abs(p.dt - (a + gx * p.dx + gy * p.dy)) > limit;
+    kept += !out[static_cast<std::size_t>(i)];
+  }
+  if (kept < n) {
+    if (kept < parameters_.min_points || !fit_plane(samples, n, out, a, gx, gy)) return std::nullopt;
+  }
+  const double g = std::hypot(gx, gy);
+  if (!(g > 1e-7)) return std::nullopt;  // faster than 10^7 px/s: a plane with no slope
+  return NormalFlow{static_cast<float>(gx / g), static_cast<float>(gy / g), static_cast<float>(1 / g)};
+}
+
+}  // namespace imd

@@ -1,0 +1,122 @@
+#include "objects/object_segmenter.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace imd {
+
+namespace {
+
+std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
+
+// The first multiple of `period` after t (periods count from time 0, so labels do not depend
+// on where a packet starts).
+std::int64_t next_multiple(std::int64_t t, std::int64_t period) {
+  const std::int64_t q = t >= 0 ? t / period : -((-t + period - 1) / period);
+  return (q + 1) * period;
+}
+
+}  // namespace
+
+void ObjectParameters::validate() const {
+  const auto fail = [](const char* what) { throw std::invalid_argument(std::string("objects: ") + what); };
+  if (!(z_threshold > 0)) fail("the evidence threshold must be > 0");
+  if (!(sigma_px_s >= 0)) fail("sigma must be >= 0 px/s");
+  if (!(flow_label_weight >= 0)) fail("the flow label weight must be >= 0");
+  if (cell_px < 1 || cell_px > 256) fail("the cell size must be 1 to 256 px");
+  if (support_radius_cells < 0 || support_radius_cells > 64) fail("the support radius must be 0 to 64 cells");
+  if (!(bin_s > 0) || !(window_s >= bin_s) || window_s / bin_s > 1000) fail("need 0 < bin <= window <= 1000 bins");
+  if (!(min_support >= 0) || !(min_fraction >= 0 && min_fraction <= 1) || !(min_cell_evidence >= 0))
+    fail("min support and min cell evidence must be >= 0, min fraction in [0, 1]");
+  if (!(refresh_s > 0) || !(report_s > 0)) fail("the refresh and report periods must be > 0");
+  if (!(confirm_s >= 0) || !(gap_s >= 0) || !(coast_s >= 0)) fail("confirm, gap and coast times must be >= 0");
+  if (confirm_flow_events < 0 || confirm_flow_events > 1000 || !(confirm_flow_window_s > 0))
+    fail("the confirming flow events must be 0 to 1000, their window > 0");
+  if (!(hold_s > 0)) fail("the hold time must be > 0");
+  if (gate_px < 0) fail("the gate must be >= 0 px");
+}
+
+ObjectSegmenter::ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters)
+    : parameters_((parameters.validate(), parameters)), normal_flow_(geometry, parameters.normal_flow), grid_(geometry, parameters),
+      tracker_(parameters), refresh_us_(std::max<std::int64_t>(1, microseconds(parameters.refresh_s))),
+      report_us_(std::max<std::int64_t>(1, microseconds(parameters.report_s))) {}
+
+void ObjectSegmenter::set_prediction(const FlowField& field) {
+  field_ = field;
+  has_field_ = true;
+}
+
+float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
+  float w = label && label->independent ? static_cast<float>(parameters_.flow_label_weight) : 0.0f;
+  const std::optional<NormalFlow> n = normal_flow_.update(e);
+  if (!n || !has_field_) return w;
+  const FlowPrediction p = field_.at(e.x, e.y);
+  const double along = p.mu_vx * n->nx + p.mu_vy * n->ny;
+  const double variance = n->nx * n->nx * p.s_vx + 2 * n->nx * n->ny * p.s_vxvy + n->ny * n->ny * p.s_vy +
+                          parameters_.sigma_px_s * parameters_.sigma_px_s;
+  const double z = (n->speed - along) / std::sqrt(std::max(variance, 1e-12));
+  if (std::abs(z) >= parameters_.z_threshold) w += 1;
+  return w;
+}
+
+void ObjectSegmenter::step_to(std::int64_t t, std::vector<ObjectTrack>& objects) {
+  if (!started_) {
+    started_ = true;
+    next_refresh_ = next_multiple(t, refresh_us_);
+    next_report_ = next_multiple(t, report_us_);
+    grid_.advance_to(t);
+    return;
+  }
+  // Report periods and refreshes that end before this event, in time order.
+  while (next_report_ <= t || next_refresh_ <= t) {
+    if (next_refresh_ <= next_report_) {
+      grid_.advance_to(next_refresh_ - 1);
+      grid_.refresh();
+      tracker_.update(grid_, next_refresh_);
+      next_refresh_ += refresh_us_;
+      if (next_refresh_ <= t - 1000 * refresh_us_) next_refresh_ = next_multiple(t - refresh_us_, refresh_us_);  // a long gap
+    } else {
+      tracker_.report(next_report_, objects);
+      next_report_ += report_us_;
+      if (next_report_ <= t - 1000 * report_us_) next_report_ = next_multiple(t - report_us_, report_us_);
+    }
+  }
+  grid_.advance_to(t);
+}
+
+void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels,
+                              std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
+  std::size_t next_label = 0;
+  for (const CornerEvent& c : events) {
+    const Event& e = c.event;
+    step_to(e.t, objects);
+    last_t_ = e.t;
+    const LabelledEvent* label = nullptr;
+    if (next_label < labels.size() && c.corner && labels[next_label].flow.event == e) label = &labels[next_label++];
+    const int cell = grid_.cell_of(e.x, e.y);
+    const float w = evidence(e, label);
+    grid_.add(cell, w);
+    if (label && label->independent) tracker_.count_flow_label(cell, e.t);
+    statistics_.evidence_events += w > 0;
+    SegmentedEvent s;
+    s.event = e;
+    const std::uint32_t track = tracker_.track_of_cell(cell);
+    if (track != 0) {
+      s.object = static_cast<ObjectId>(track);
+      s.independent = 1;
+      tracker_.count_event(track, e.x, e.y);
+      ++statistics_.independent_events;
+    }
+    out.push_back(s);
+  }
+  statistics_.events += events.size();
+  statistics_.tracks = tracker_.tracks_started();
+}
+
+void ObjectSegmenter::finish(std::vector<ObjectTrack>& objects) {
+  if (!started_) return;
+  tracker_.report(last_t_, objects);
+  started_ = false;
+}
+
+}  // namespace imd

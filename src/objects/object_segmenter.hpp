@@ -1,0 +1,67 @@
+#pragma once
+// The object stage: every event labelled ego-motion or independent motion, and the moving
+// objects tracked. Each event's own evidence (its normal flow against the ego-motion model's
+// prediction at its pixel; an independent flow event's label too, if weighted) is counted on a
+// grid over a sliding window; where it is dense, cells become blobs, blobs become tracks; an event
+// is independent when its cell belongs to a confirmed track. Causal: an event's label depends on
+// the events before it only, so each packet's labels are final when it returns.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "egomotion/flow_field.hpp"
+#include "events/corner_event.hpp"
+#include "events/labelled_event.hpp"
+#include "events/object_track.hpp"
+#include "events/segmented_event.hpp"
+#include "events/sensor_geometry.hpp"
+#include "objects/normal_flow.hpp"
+#include "objects/object_parameters.hpp"
+#include "objects/object_tracker.hpp"
+#include "objects/support_grid.hpp"
+
+namespace imd {
+
+// What the object stage has done so far.
+struct ObjectStatistics {
+  std::uint64_t events = 0;            // events labelled
+  std::uint64_t evidence_events = 0;   // of those, with evidence of independent motion
+  std::uint64_t independent_events = 0;  // of those, labelled independent
+  std::uint64_t tracks = 0;            // tracks started
+};
+
+class ObjectSegmenter {
+ public:
+  // Throws std::invalid_argument for impossible parameters.
+  ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters);
+  // The ego-motion model's flow field from now on (none before the first: no evidence).
+  void set_prediction(const FlowField& field);
+  // Appends one SegmentedEvent per event of `events`, in order; `labels` are the classifier's
+  // labels of some of those events (a subsequence, in order), and rows of objects.csv for each
+  // report period that ends among them go to `objects`.
+  void process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels, std::vector<SegmentedEvent>& out,
+               std::vector<ObjectTrack>& objects);
+  // Ends the last report period at the last event's time (or nothing if no event came).
+  void finish(std::vector<ObjectTrack>& objects);
+  const ObjectStatistics& statistics() const { return statistics_; }
+  const ObjectParameters& parameters() const { return parameters_; }
+
+ private:
+  // Evidence weight of one event: its normal flow's departure from the prediction, and its label.
+  float evidence(const Event& e, const LabelledEvent* label);
+  void step_to(std::int64_t t, std::vector<ObjectTrack>& objects);
+
+  ObjectParameters parameters_;
+  NormalFlowEstimator normal_flow_;
+  SupportGrid grid_;
+  ObjectTracker tracker_;
+  FlowField field_;
+  bool has_field_ = false;
+  std::int64_t refresh_us_, report_us_;
+  bool started_ = false;
+  std::int64_t next_refresh_ = 0, next_report_ = 0, last_t_ = 0;
+  ObjectStatistics statistics_;
+};
+
+}  // namespace imd

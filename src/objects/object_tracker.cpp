@@ -1,0 +1,259 @@
+#include "objects/object_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imd {
+
+namespace {
+
+// The velocity follows the centroid's motion with this time constant: blobs change shape from
+// refresh to refresh, so one step's displacement is noisy.
+constexpr double kVelocityTimeConstantS = 0.03;
+
+std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
+
+double overlap(double ax0, double ay0, double ax1, double ay1, double bx0, double by0, double bx1, double by1) {
+  const double w = std::min(ax1, bx1) - std::max(ax0, bx0) + 1, h = std::min(ay1, by1) - std::max(ay0, by0) + 1;
+  return w > 0 && h > 0 ? w * h : 0;
+}
+
+}  // namespace
+
+ObjectTracker::ObjectTracker(const ObjectParameters& parameters)
+    : parameters_(parameters), confirm_us_(microseconds(parameters.confirm_s)), gap_us_(microseconds(parameters.gap_s)),
+      coast_us_(microseconds(parameters.coast_s)), flow_window_us_(microseconds(parameters.confirm_flow_window_s)),
+      hold_us_(microseconds(parameters.hold_s)) {}
+
+void ObjectTracker::count_flow_label(int cell, std::int64_t t) {
+  if (static_cast<std::size_t>(cell) >= cell_any_track_.size() || cell_any_track_[static_cast<std::size_t>(cell)] == 0) return;
+  Track* tr = find(cell_any_track_[static_cast<std::size_t>(cell)]);
+  if (!tr) return;
+  tr->flow_labels.push_back(t);
+  // Only the latest confirm_flow_events are ever needed.
+  const auto keep = static_cast<std::size_t>(std::max(1, parameters_.confirm_flow_events));
+  if (tr->flow_labels.size() > keep) tr->flow_labels.erase(tr->flow_labels.begin());
+}
+
+ObjectTracker::Track* ObjectTracker::find(std::uint32_t id) {
+  for (Track& t : tracks_)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+void ObjectTracker::find_blobs(const SupportGrid& grid) {
+  const int columns = grid.columns(), rows = grid.rows();
+  rows_ = rows;
+  const std::vector<std::uint8_t>& active = grid.active();
+  cell_blob_.assign(active.size(), -1);
+  blobs_.clear();
+  const double cell = parameters_.cell_px;
+  for (int start = 0; start < static_cast<int>(active.size()); ++start) {
+    if (!active[static_cast<std::size_t>(start)] || cell_blob_[static_cast<std::size_t>(start)] >= 0) continue;
+    Blob b{start % columns, start / columns, start % columns, start / columns};
+    const int index = static_cast<int>(blobs_.size());
+    stack_.assign(1, start);
+    cell_blob_[static_cast<std::size_t>(start)] = index;
+    while (!stack_.empty()) {
+      const int c = stack_.back();
+      stack_.pop_back();
+      const int col = c % columns, row = c / columns;
+      b.c_min = std::min(b.c_min, col);
+      b.c_max = std::max(b.c_max, col);
+      b.r_min = std::min(b.r_min, row);
+      b.r_max = std::max(b.r_max, row);
+      const double w = grid.cell_evidence(c);
+      b.evidence += w;
+      b.sum_x += w * (col + 0.5) * cell;
+      b.sum_y += w * (row + 0.5) * cell;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int r2 = row + dr, c2 = col + dc;
+          if (r2 < 0 || r2 >= rows || c2 < 0 || c2 >= columns) continue;
+          const int n = r2 * columns + c2;
+          if (!active[static_cast<std::size_t>(n)] || cell_blob_[static_cast<std::size_t>(n)] >= 0) continue;
+          cell_blob_[static_cast<std::size_t>(n)] = index;
+          stack_.push_back(n);
+        }
+    }
+    blobs_.push_back(b);
+  }
+}
+
+void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
+  find_blobs(grid);
+  const double cell = parameters_.cell_px, gate = parameters_.gate_px;
+  // Each blob joins the track whose predicted box, grown by the gate, it overlaps most.
+  for (Blob& b : blobs_) {
+    const double bx0 = b.c_min * cell, by0 = b.r_min * cell, bx1 = (b.c_max + 1) * cell - 1, by1 = (b.r_max + 1) * cell - 1;
+    double best = 0;
+    for (const Track& tr : tracks_) {
+      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      const double sx = tr.vx * dt, sy = tr.vy * dt;
+      const double o = overlap(bx0, by0, bx1, by1, tr.x_min + sx - gate, tr.y_min + sy - gate, tr.x_max + sx + gate, tr.y_max + sy + gate);
+      // Ties go to the older track (lower id): tracks_ is in id order.
+      if (o > best) {
+        best = o;
+        b.track = tr.id;
+      }
+    }
+    if (b.track == 0) {
+      Track tr;
+      tr.id = next_id_++;
+      tr.first_support = tr.last_support = tr.last_update = t;
+      tr.x_min = bx0;
+      tr.y_min = by0;
+      tr.x_max = bx1;
+      tr.y_max = by1;
+      tr.cx = b.evidence > 0 ? b.sum_x / b.evidence : (bx0 + bx1) / 2;
+      tr.cy = b.evidence > 0 ? b.sum_y / b.evidence : (by0 + by1) / 2;
+      tracks_.push_back(tr);
+      b.track = tr.id;
+      b.starts_track = true;
+    }
+  }
+  for (Track& tr : tracks_) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300, evidence = 0, sum_x = 0, sum_y = 0;
+    bool supported = false, created = false;
+    for (const Blob& b : blobs_) {
+      if (b.track != tr.id) continue;
+      if (b.starts_track) {
+        created = true;
+        break;
+      }
+      supported = true;
+      x0 = std::min(x0, b.c_min * cell);
+      y0 = std::min(y0, b.r_min * cell);
+      x1 = std::max(x1, (b.c_max + 1) * cell - 1);
+      y1 = std::max(y1, (b.r_max + 1) * cell - 1);
+      evidence += b.evidence;
+      sum_x += b.sum_x;
+      sum_y += b.sum_y;
+    }
+    if (created) continue;
+    const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+    if (supported) {
+      const double cx = evidence > 0 ? sum_x / evidence : (x0 + x1) / 2, cy = evidence > 0 ? sum_y / evidence : (y0 + y1) / 2;
+      if (dt > 0) {
+        const double vx = (cx - tr.cx) / dt, vy = (cy - tr.cy) / dt;
+        const double a = tr.has_velocity ? dt / (kVelocityTimeConstantS + dt) : 1.0;
+        tr.vx += a * (vx - tr.vx);
+        tr.vy += a * (vy - tr.vy);
+        tr.has_velocity = true;
+      }
+      tr.cx = cx;
+      tr.cy = cy;
+      tr.x_min = x0;
+      tr.y_min = y0;
+      tr.x_max = x1;
+      tr.y_max = y1;
+      tr.last_update = t;
+      tr.last_support = t;
+    }
+    // The corner labels' votes: enough of them recently to confirm, one within hold_s to stay.
+    const bool needs_votes = parameters_.confirm_flow_events > 0;
+    const bool voted = !needs_votes || (static_cast<int>(tr.flow_labels.size()) >= parameters_.confirm_flow_events &&
+                                        t - tr.flow_labels.front() <= flow_window_us_);
+    const bool held = !needs_votes || (!tr.flow_labels.empty() && t - tr.flow_labels.back() <= hold_us_);
+    const bool recent = t - tr.last_support <= gap_us_;
+    switch (tr.state) {
+      case TrackState::tentative:
+        if (supported && t - tr.first_support >= confirm_us_ && voted) tr.state = TrackState::confirmed;
+        break;
+      case TrackState::confirmed:
+        if (!recent || !held) {
+          tr.state = TrackState::lost;
+          tr.lost_since = t;
+        }
+        break;
+      case TrackState::lost:
+        if (supported && held) tr.state = TrackState::confirmed;
+        break;
+    }
+  }
+  // Tentative tracks end at their first gap, lost ones once they have coasted long enough.
+  // (A tentative track waiting for votes lives on while its support lasts.)
+  std::erase_if(tracks_, [&](const Track& tr) {
+    const std::int64_t unsupported = t - tr.last_support;
+    return (tr.state == TrackState::tentative && unsupported > gap_us_) || (tr.state == TrackState::lost && t - tr.lost_since > coast_us_);
+  });
+  cell_track_.assign(cell_blob_.size(), 0);
+  cell_any_track_.assign(cell_blob_.size(), 0);
+  for (std::size_t c = 0; c < cell_blob_.size(); ++c) {
+    if (cell_blob_[c] < 0) continue;
+    const std::uint32_t id = blobs_[static_cast<std::size_t>(cell_blob_[c])].track;
+    cell_any_track_[c] = id;
+    const Track* tr = find(id);
+    if (tr && tr->state == TrackState::confirmed) cell_track_[c] = id;
+  }
+  if (parameters_.fill_boxes) {
+    const int columns = static_cast<int>(cell_blob_.size()) / std::max(1, rows_);
+    for (const Blob& b : blobs_) {
+      const Track* tr = find(b.track);
+      if (!tr || tr->state != TrackState::confirmed) continue;
+      for (int r = b.r_min; r <= b.r_max; ++r)
+        for (int c = b.c_min; c <= b.c_max; ++c) {
+          std::uint32_t& owner = cell_track_[static_cast<std::size_t>(r * columns + c)];
+          if (owner == 0) owner = b.track;
+        }
+    }
+  }
+}
+
+void ObjectTracker::count_event(std::uint32_t id, int x, int y) {
+  Track* tr = find(id);
+  if (!tr) return;
+  if (tr->period_events == 0) {
+    tr->px_min = tr->px_max = x;
+    tr->py_min = tr->py_max = y;
+  } else {
+    tr->px_min = std::min(tr->px_min, x);
+    tr->px_max = std::max(tr->px_max, x);
+    tr->py_min = std::min(tr->py_min, y);
+    tr->py_max = std::max(tr->py_max, y);
+  }
+  ++tr->period_events;
+  tr->sum_x += x;
+  tr->sum_y += y;
+}
+
+void ObjectTracker::report(std::int64_t t, std::vector<ObjectTrack>& out) {
+  for (Track& tr : tracks_) {
+    ObjectTrack row;
+    row.t = t;
+    row.id = tr.id;
+    row.state = tr.state;
+    row.vx = static_cast<float>(tr.vx);
+    row.vy = static_cast<float>(tr.vy);
+    row.events = tr.period_events;
+    if (tr.period_events > 0) {
+      row.x_min = tr.px_min;
+      row.y_min = tr.py_min;
+      row.x_max = tr.px_max;
+      row.y_max = tr.py_max;
+      row.cx = static_cast<float>(tr.sum_x / tr.period_events);
+      row.cy = static_cast<float>(tr.sum_y / tr.period_events);
+    } else {
+      // No events of its own this period: where its motion has carried its last box.
+      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      row.x_min = static_cast<int>(std::lround(tr.x_min + tr.vx * dt));
+      row.y_min = static_cast<int>(std::lround(tr.y_min + tr.vy * dt));
+      row.x_max = static_cast<int>(std::lround(tr.x_max + tr.vx * dt));
+      row.y_max = static_cast<int>(std::lround(tr.y_max + tr.vy * dt));
+      row.cx = static_cast<float>(tr.cx + tr.vx * dt);
+      row.cy = static_cast<float>(tr.cy + tr.vy * dt);
+    }
+    // Confidence grows with how long the support has lasted (1 at three confirmation spans) and
+    // falls as a lost track coasts.
+    const double lasted = static_cast<double>(tr.last_support - tr.first_support) / static_cast<double>(std::max<std::int64_t>(1, 3 * confirm_us_));
+    double confidence = std::min(1.0, lasted);
+    if (tr.state == TrackState::lost)
+      confidence *= std::max(0.0, 1.0 - static_cast<double>(t - tr.lost_since) / static_cast<double>(std::max<std::int64_t>(1, coast_us_)));
+    row.confidence = static_cast<float>(confidence);
+    out.push_back(row);
+    tr.period_events = 0;
+    tr.sum_x = tr.sum_y = 0;
+  }
+}
+
+}  // namespace imd

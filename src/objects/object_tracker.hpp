@@ -1,0 +1,70 @@
+#pragma once
+// Moving objects as tracks over time: at each refresh the active cells of the support grid are
+// grouped into blobs (8-connected), each blob joins the track whose predicted box it overlaps
+// (or starts a tentative one), and a track's state follows its support with hysteresis:
+// confirmed only after lasting support, coasting on its velocity (lost) through short gaps. The
+// temporal support is what keeps a few stray background cells from becoming detections.
+
+#include <cstdint>
+#include <vector>
+
+#include "events/object_track.hpp"
+#include "objects/object_parameters.hpp"
+#include "objects/support_grid.hpp"
+
+namespace imd {
+
+class ObjectTracker {
+ public:
+  explicit ObjectTracker(const ObjectParameters& parameters);
+  // Regroups the grid's active cells at time t (µs) and updates the tracks.
+  void update(const SupportGrid& grid, std::int64_t t);
+  // The confirmed track a cell belongs to since the last update (0 none).
+  std::uint32_t track_of_cell(int cell) const {
+    return static_cast<std::size_t>(cell) < cell_track_.size() ? cell_track_[static_cast<std::size_t>(cell)] : 0;
+  }
+  std::uint32_t tracks_started() const { return next_id_ - 1; }  // tentative ones included
+  // An independent flow event at time t in `cell`: a vote for the track the cell is part of.
+  void count_flow_label(int cell, std::int64_t t);
+  // An event of track `id` at (x, y) in the current report period.
+  void count_event(std::uint32_t id, int x, int y);
+  // Appends one row per live track for the period ending at t, and starts the next period.
+  void report(std::int64_t t, std::vector<ObjectTrack>& out);
+
+ private:
+  struct Track {
+    std::uint32_t id = 0;
+    TrackState state = TrackState::tentative;
+    std::int64_t first_support = 0, last_support = 0, last_update = 0, lost_since = 0;
+    double x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // box at last_update, px
+    double cx = 0, cy = 0;                              // evidence centroid at last_update, px
+    double vx = 0, vy = 0;                              // px/s
+    bool has_velocity = false;
+    std::vector<std::int64_t> flow_labels;  // times of its latest independent flow events
+    // This report period's events.
+    std::uint32_t period_events = 0;
+    int px_min = 0, py_min = 0, px_max = -1, py_max = -1;
+    double sum_x = 0, sum_y = 0;
+  };
+  struct Blob {
+    int c_min, r_min, c_max, r_max;
+    double evidence = 0, sum_x = 0, sum_y = 0;
+    std::uint32_t track = 0;
+    bool starts_track = false;  // it started its track this refresh
+  };
+  Track* find(std::uint32_t id);
+  void find_blobs(const SupportGrid& grid);
+
+  ObjectParameters parameters_;
+  std::int64_t confirm_us_, gap_us_, coast_us_, flow_window_us_, hold_us_;
+  std::uint32_t next_id_ = 1;
+  std::vector<Track> tracks_;
+  std::vector<Blob> blobs_;
+  std::vector<int> cell_blob_;              // per cell: its blob's index, −1 none
+  std::vector<std::uint32_t> cell_track_;   // per cell: its confirmed track, 0 none
+  std::vector<std::uint32_t> cell_any_track_;  // per cell: its track, whatever its state, 0 none
+  std::vector<int> stack_;
+  int rows_ = 1;  // the grid's
+};
+
+}  // namespace imd

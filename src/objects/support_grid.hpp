@@ -1,0 +1,49 @@
+#pragma once
+// Where independent-motion evidence is dense: events and evidence counted on a coarse grid of
+// cells over a sliding time window (bins of a few ms), and each cell's neighbourhood sums. The
+// support is what turns scattered per-event evidence (a few per cent of the background's events
+// also look independent) into regions: a moving object carries evidence over all its edges.
+
+#include <cstdint>
+#include <vector>
+
+#include "events/sensor_geometry.hpp"
+#include "objects/object_parameters.hpp"
+
+namespace imd {
+
+class SupportGrid {
+ public:
+  SupportGrid(SensorGeometry geometry, const ObjectParameters& parameters);
+  int columns() const { return columns_; }
+  int rows() const { return rows_; }
+  int cell_of(int x, int y) const { return (y / cell_px_) * columns_ + x / cell_px_; }
+  // Moves the window to end at t (µs, never decreasing): bins that fall out are emptied.
+  void advance_to(std::int64_t t);
+  // An event at (x, y) in the current bin, with its evidence weight (0: none).
+  void add(int cell, float evidence) {
+    const std::size_t i = static_cast<std::size_t>(cell) * bins_ + current_bin_;
+    events_[i] += 1;
+    evidence_[i] += evidence;
+  }
+  // Marks each cell whose support makes it part of a moving object (active()).
+  void refresh();
+  const std::vector<std::uint8_t>& active() const { return active_; }
+  // The cell's own evidence over the window (as of the last refresh).
+  float cell_evidence(int cell) const { return cell_evidence_[static_cast<std::size_t>(cell)]; }
+
+ private:
+  int cell_px_, columns_, rows_;
+  std::size_t bins_;
+  std::int64_t bin_us_;
+  ObjectParameters parameters_;
+  bool started_ = false;
+  std::int64_t bin_index_ = 0;  // of the current bin, in bin_us_ since time 0
+  std::size_t current_bin_ = 0;
+  std::vector<float> events_, evidence_;  // [cell][bin]
+  std::vector<float> cell_events_, cell_evidence_;  // over the window
+  std::vector<double> integral_events_, integral_evidence_;  // (rows+1) × (columns+1)
+  std::vector<std::uint8_t> active_;
+};
+
+}  // namespace imd
