@@ -53,7 +53,8 @@ DenseEvaluationInputs eval_dense_inputs(const EvalArgs& a) {
 void print_dense_scores(const DenseEvaluation& d) {
   const EventScores& s = d.scores;
   std::printf("  all %llu events (%s): precision %.3f, recall %.3f, F1 %.3f, IoU %.3f\n", static_cast<unsigned long long>(s.events),
-              d.source == "event_labels" ? "event_labels.imdarr" : "corner labels only", s.precision(), s.recall(), s.f1(), s.iou());
+              d.source == "event_labels" ? std::filesystem::path(d.labels_file).filename().c_str() : "corner labels only", s.precision(),
+              s.recall(), s.f1(), s.iou());
   for (const DenseWindowScores& w : d.windows)
     std::printf("  %lld ms windows of all events: success %.3f (of %llu with the object), false alarms %.3f (%llu of %llu without)\n",
                 static_cast<long long>(w.window_us / 1000), w.success_rate, static_cast<unsigned long long>(w.summary.object_windows),
