@@ -45,6 +45,15 @@ void visit_fields(Config& c, Visitor&& v) {
   v("/pixels/contrast_sigma", c.pixels.contrast_sigma);
   v("/pixels/refractory_us", c.pixels.refractory_us);
   v("/pixels/noise_rate_hz", c.pixels.noise_rate_hz);
+  v("/pixels/hot_pixel_fraction", c.pixels.hot_pixel_fraction);
+  v("/pixels/hot_rate_min_hz", c.pixels.hot_rate_min_hz);
+  v("/pixels/hot_rate_max_hz", c.pixels.hot_rate_max_hz);
+  v("/flicker/frequency_hz", c.pixels.flicker.frequency_hz);
+  v("/flicker/depth", c.pixels.flicker.depth);
+  v("/flicker/x", c.pixels.flicker.x);
+  v("/flicker/y", c.pixels.flicker.y);
+  v("/flicker/width", c.pixels.flicker.width);
+  v("/flicker/height", c.pixels.flicker.height);
   v("/head/mode", c.head_mode);
   v("/head/speed_deg_s", c.head_speed_deg_s);
   v("/head/movement_durations_s", c.movement_durations_s);
@@ -131,6 +140,16 @@ void validate(const SimulationConfig& c) {
   require(c.pixels.contrast_on > 0 && c.pixels.contrast_off > 0 && c.pixels.contrast_sigma >= 0 &&
               c.pixels.refractory_us >= 0 && c.pixels.noise_rate_hz >= 0,
           "pixels: contrasts > 0, sigma, refractory and noise >= 0");
+  require(c.pixels.contrast_sigma <= std::min(c.pixels.contrast_on, c.pixels.contrast_off) && c.pixels.noise_rate_hz <= 1000,
+          "pixels: contrast_sigma at most the smaller contrast, noise_rate_hz at most 1000");
+  require(c.pixels.hot_pixel_fraction >= 0 && c.pixels.hot_pixel_fraction <= 0.1 && c.pixels.hot_rate_min_hz >= 0 &&
+              c.pixels.hot_rate_max_hz >= c.pixels.hot_rate_min_hz && c.pixels.hot_rate_max_hz <= 100000,
+          "pixels: hot_pixel_fraction within [0, 0.1], 0 <= hot_rate_min_hz <= hot_rate_max_hz <= 100000");
+  const FlickerParameters& f = c.pixels.flicker;
+  require(f.depth >= 0 && f.depth < 1 && f.frequency_hz > 0 && f.frequency_hz <= 10000,
+          "flicker: depth within [0, 1), frequency_hz within (0, 10000]");
+  require(f.x >= 0 && f.y >= 0 && f.width >= 0 && f.height >= 0 && f.x + f.width <= c.width && f.y + f.height <= c.height,
+          "flicker: the rectangle x, y, width, height must lie on the sensor");
   require(c.head_mode != HeadMode::constant_speed || c.head_speed_deg_s > 0, "head speed_deg_s must be positive");
   require(c.head_mode != HeadMode::point_to_point || !c.movement_durations_s.empty(), "head movement_durations_s is empty");
   for (const double d : c.movement_durations_s) require(d > 0, "head movement_durations_s must be positive");
@@ -142,7 +161,8 @@ void validate(const SimulationConfig& c) {
 }
 
 std::vector<std::string> preset_names() {
-  return {"train", "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150", "test-head-3", "test-head-5", "test-head-10"};
+  return {"train",       "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150",
+          "test-head-3", "test-head-5",   "test-head-10",  "test-noise"};
 }
 
 SimulationConfig preset_config(const std::string& name) {
@@ -162,6 +182,20 @@ SimulationConfig preset_config(const std::string& name) {
     return c;
   }
   const auto number_after = [&](const std::string& prefix) { return std::stod(name.substr(prefix.size())); };
+  if (name == "test-noise") {
+    // test-hand-130 with a poorer sensor: 2 Hz of background activity per pixel, 0.05 % hot
+    // pixels at 100-1000 Hz, and a 24 x 18 px rectangle (upper left) under a 100 Hz lamp (20 % depth).
+    c.duration_s = 20;
+    c.head_mode = HeadMode::constant_speed;
+    c.head_speed_deg_s = 5;
+    c.hand_motion.speed_deg_s = 130;
+    c.pixels.noise_rate_hz = 2;
+    c.pixels.hot_pixel_fraction = 0.0005;
+    c.pixels.hot_rate_min_hz = 100;
+    c.pixels.hot_rate_max_hz = 1000;
+    c.pixels.flicker = {100, 0.2, 24, 20, 24, 18};
+    return c;
+  }
   if (name.rfind("test-hand-", 0) == 0) {
     // Head moving randomly at one fixed speed, the hand turning the box at N °/s.
     c.duration_s = 20;

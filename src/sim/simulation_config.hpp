@@ -50,7 +50,8 @@ struct SimulationConfig {
   double roi_period_us = 10000;         // roi.txt's period
 };
 
-// "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10".
+// "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10",
+// "test-noise".
 SimulationConfig preset_config(const std::string& name);
 std::vector<std::string> preset_names();  // as preset_config takes them
 

@@ -101,7 +101,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       const auto y = static_cast<std::uint16_t>(pixel / static_cast<std::size_t>(camera.width));
       events.push_back(make_event(static_cast<std::int64_t>(std::floor(pe.t_us)), x, y, pe.p));
       BodyId id = kBackground;
-      if (!pe.noise) {
+      if (pe.source == EventSource::scene) {
         if (moving[current.sees_object[pixel]]) id = current.sees_object[pixel];
         else if (moving[previous.sees_object[pixel]]) id = previous.sees_object[pixel];
       }
@@ -111,7 +111,9 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       velocities.push_back(world.velocity(previous, pixel, t, t1, p0, p1));
       summary.object_events += object;
       ++summary.events_by_object[id];
-      summary.noise_events += pe.noise;
+      summary.noise_events += pe.source == EventSource::noise;
+      summary.hot_pixel_events += pe.source == EventSource::hot_pixel;
+      summary.flicker_events += pe.source == EventSource::flicker;
     }
     events_out.write(events);
     labels_out.write(labels);
@@ -155,6 +157,9 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       {"events", summary.events},
       {"object_events", summary.object_events},
       {"noise_events", summary.noise_events},
+      {"hot_pixel_events", summary.hot_pixel_events},
+      {"hot_pixels", pixels.hot_pixels().size()},
+      {"flicker_events", summary.flicker_events},
       {"frames", summary.frames},
       {"objects", object_list},
       {"duration_s", c.duration_s},

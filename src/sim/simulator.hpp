@@ -19,6 +19,8 @@ struct SimulationSummary {
   std::uint64_t object_events = 0;  // of those, the moving objects'
   std::vector<std::uint64_t> events_by_object;  // [k]: object k's ([0] the background's)
   std::uint64_t noise_events = 0;   // of those, background activity
+  std::uint64_t hot_pixel_events = 0;  // hot pixels'
+  std::uint64_t flicker_events = 0;    // the flickering rectangle's
   std::uint64_t frames = 0;         // frames rendered
   double duration_s = 0;            // simulated seconds
   double wall_s = 0;                // seconds it took

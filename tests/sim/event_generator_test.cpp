@@ -2,6 +2,7 @@
 
 #include "sim/event_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -114,11 +115,102 @@ TEST(EventGenerator, BackgroundActivityHasThePoissonRateAndMismatchSpreadsThresh
   EXPECT_NEAR(static_cast<double>(mismatched.size()) / static_cast<double>(flat.size()), 0.5, 0.05);
 }
 
+TEST(EventGenerator, HotPixelsFireAtTheirRatesBesideTheBackgroundActivitysRate) {
+  PixelParameters p = ideal(0.2);
+  p.noise_rate_hz = 2;
+  p.hot_pixel_fraction = 0.01;
+  p.hot_rate_min_hz = 100;
+  p.hot_rate_max_hz = 1000;
+  const int w = 100, h = 100;
+  EventGenerator g(w, h, p, 11);
+  ASSERT_EQ(g.hot_pixels().size(), 100u);
+  const std::vector<float> flat(static_cast<std::size_t>(w) * h, 0.0f);
+  g.start(flat);
+  std::vector<PixelEvent> events;
+  for (int k = 0; k < 100; ++k) g.step(flat, k * 1e4, (k + 1) * 1e4, events);  // 1 s
+  std::vector<int> hot_count(flat.size(), 0);
+  std::size_t noise = 0, on = 0, hot = 0;
+  for (const PixelEvent& e : events) {
+    ASSERT_NE(e.source, EventSource::scene) << "a flat scene fires nothing";
+    ASSERT_NE(e.source, EventSource::flicker);
+    if (e.source == EventSource::noise) ++noise;
+    if (e.source != EventSource::hot_pixel) continue;
+    ++hot_count[static_cast<std::size_t>(e.pixel)];
+    ++hot;
+    on += e.p;
+  }
+  // Background activity: 10,000 pixels x 2 Hz x 1 s = 20,000 (standard deviation 141).
+  EXPECT_NEAR(static_cast<double>(noise), 2e4, 600);
+  // Each hot pixel's count is Poisson with its rate (within 5 standard deviations), none elsewhere.
+  double rate_sum = 0;
+  for (const HotPixel& hp : g.hot_pixels()) {
+    EXPECT_GE(hp.rate_hz, 100);
+    EXPECT_LE(hp.rate_hz, 1000);
+    rate_sum += hp.rate_hz;
+    EXPECT_NEAR(hot_count[static_cast<std::size_t>(hp.pixel)], hp.rate_hz, 5 * std::sqrt(hp.rate_hz)) << "pixel " << hp.pixel;
+    hot_count[static_cast<std::size_t>(hp.pixel)] = 0;
+  }
+  for (const int c : hot_count) ASSERT_EQ(c, 0) << "only hot pixels fire hot";
+  EXPECT_NEAR(static_cast<double>(hot), rate_sum, 4 * std::sqrt(rate_sum));
+  EXPECT_NEAR(static_cast<double>(on) / static_cast<double>(hot), 0.5, 0.02) << "random polarity";
+}
+
+TEST(EventGenerator, AFlickeringRectangleFiresOnAndOffOncePerLampPeriod) {
+  for (const double frequency : {100.0, 120.0}) {
+    PixelParameters p = ideal(0.2);
+    p.contrast_sigma = 0.02;
+    p.refractory_us = 100;
+    p.flicker = {frequency, 0.2, 5, 5, 10, 10};
+    const int w = 40, h = 30;
+    EventGenerator g(w, h, p, 5);
+    // A slowly brightening scene: frames every 20 ms, two lamp periods apart.
+    const auto frame = [&](int k) { return std::vector<float>(static_cast<std::size_t>(w) * h, 0.002f * static_cast<float>(k)); };
+    g.start(frame(0));
+    std::vector<PixelEvent> events;
+    for (int k = 0; k < 50; ++k) g.step(frame(k + 1), k * 2e4, (k + 1) * 2e4, events);  // 1 s
+    // ON events in 0.25 ms bins: over 2-15 ms lags, their autocorrelation peaks at the lamp's period.
+    std::vector<double> bins(4000, 0.0);
+    std::size_t on = 0, flickered = 0;
+    for (const PixelEvent& e : events) {
+      const int x = e.pixel % w, y = e.pixel / w;
+      const bool inside = x >= 5 && x < 15 && y >= 5 && y < 15;
+      ASSERT_EQ(inside, e.source == EventSource::flicker) << "the rectangle's events are the lamp's";
+      if (!inside) continue;
+      ++flickered;
+      if (e.p == 0) continue;
+      ++on;
+      bins[std::min<std::size_t>(static_cast<std::size_t>(e.t_us / 250), bins.size() - 1)] += 1;
+    }
+    const double mean = static_cast<double>(on) / static_cast<double>(bins.size());
+    std::size_t best = 0;
+    double best_r = -1e18;
+    for (std::size_t lag = 8; lag <= 60; ++lag) {
+      double r = 0;
+      for (std::size_t b = 0; b + lag < bins.size(); ++b) r += (bins[b] - mean) * (bins[b + lag] - mean);
+      if (r > best_r) best_r = r, best = lag;
+    }
+    EXPECT_NEAR(static_cast<double>(best) * 0.25, 1000 / frequency, 0.3) << frequency << " Hz";
+    // 20 % depth swings log intensity by 0.41: one or two crossings of 0.2 each way per period
+    // (a pixel whose ON threshold is well above its OFF one may settle at fewer).
+    const double on_per_pixel = static_cast<double>(on) / 100;
+    EXPECT_GT(on_per_pixel, 0.75 * frequency) << frequency << " Hz";
+    EXPECT_LT(on_per_pixel, 2.1 * frequency) << frequency << " Hz";
+    EXPECT_NEAR(static_cast<double>(flickered - on), static_cast<double>(on), 0.1 * static_cast<double>(on)) << "as many OFF";
+  }
+}
+
 TEST(EventGenerator, RejectsImpossibleParameters) {
   PixelParameters p = ideal(0.2);
   p.contrast_on = 0;
   EXPECT_THROW(EventGenerator(10, 10, p, 1), std::invalid_argument);
   EXPECT_THROW(EventGenerator(0, 10, ideal(0.2), 1), std::invalid_argument);
+  PixelParameters hot = ideal(0.2);
+  hot.hot_pixel_fraction = 0.1;
+  hot.hot_rate_min_hz = 500, hot.hot_rate_max_hz = 100;
+  EXPECT_THROW(EventGenerator(10, 10, hot, 1), std::invalid_argument);
+  PixelParameters lamp = ideal(0.2);
+  lamp.flicker = {100, 1.0, 0, 0, 5, 5};
+  EXPECT_THROW(EventGenerator(10, 10, lamp, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -154,6 +154,41 @@ TEST(Simulator, ObjectIdsAreTheLabelsAndObjectsTxtHoldsEachObjectsEvents) {
   EXPECT_EQ(object_events, summary.object_events);
 }
 
+TEST(Simulator, TheNoisyPresetsBackgroundActivityHotPixelsAndLampAreBackground) {
+  const SimulationConfig c = short_config("test-noise", 0.3, 2);
+  test::TempDir dir;
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto labels = read_array<EventLabel>(rec.labels());
+  const auto ids = read_array<ObjectId>(rec.object_ids());
+  ASSERT_EQ(ids.size(), events.size());
+  const double pixels = 304.0 * 240.0;
+  // 2 Hz per pixel over 0.3 s: 43,776 expected (standard deviation 209).
+  EXPECT_NEAR(static_cast<double>(summary.noise_events), 2 * pixels * 0.3, 1000);
+  // 36 hot pixels at 100-1000 Hz (550 on average): about 5,900 events.
+  EXPECT_GT(summary.hot_pixel_events, 3000u);
+  EXPECT_LT(summary.hot_pixel_events, 9000u);
+  // The lamp's 24 x 18 px fire an ON and an OFF burst per 10 ms: 140-420 events per pixel-second.
+  EXPECT_GT(static_cast<double>(summary.flicker_events), 140 * 24 * 18 * 0.3);
+  EXPECT_LT(static_cast<double>(summary.flicker_events), 420 * 24 * 18 * 0.3);
+  std::ifstream meta_in(rec.meta());
+  const auto meta = nlohmann::json::parse(meta_in);
+  EXPECT_EQ(meta["hot_pixels"], 36);
+  EXPECT_EQ(meta["flicker_events"], summary.flicker_events);
+  EXPECT_EQ(meta["config"]["flicker"]["depth"], 0.2);
+  std::size_t in_lamp = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    ASSERT_EQ(labels[i] == EventLabel::object, ids[i] != ObjectId::none);
+    if (events[i].x >= 24 && events[i].x < 48 && events[i].y >= 20 && events[i].y < 38) {
+      ++in_lamp;
+      ASSERT_EQ(ids[i], ObjectId::none) << "the lamp's events are background";
+    }
+  }
+  EXPECT_GE(in_lamp, summary.flicker_events);
+}
+
 TEST(Simulator, RoiContainsTheProjectedCornersOfTheBox) {
   const SimulationConfig c = short_config("test-hand-120", 5);
   const World world(c);
@@ -230,6 +265,12 @@ TEST(Simulator, PresetsFollowThePaperProtocol) {
     EXPECT_GE(c.duration_s, 20);
   }
   EXPECT_THROW(preset_config("test-hand-999"), std::invalid_argument);
+  const auto noisy = preset_config("test-noise");
+  EXPECT_EQ(noisy.pixels.noise_rate_hz, 2);
+  EXPECT_GT(noisy.pixels.hot_pixel_fraction, 0);
+  EXPECT_TRUE(noisy.pixels.flicker.active());
+  EXPECT_EQ(noisy.hand_motion.speed_deg_s, 130);
+  for (const auto& name : preset_names()) EXPECT_NO_THROW(validate(preset_config(name))) << name;
 }
 
 TEST(Simulator, ConfigErrorsNameTheParameter) {
@@ -246,6 +287,9 @@ TEST(Simulator, ConfigErrorsNameTheParameter) {
   EXPECT_NE(message({{"head", {{"mode", "wobble"}}}}).find("config /head/mode: expected"), std::string::npos);
   EXPECT_NE(message({{"duration_s", -1}}).find("duration_s must be within"), std::string::npos);
   EXPECT_NE(message({{"pixels", {{"contrast_on", 0}}}}).find("pixels: contrasts > 0"), std::string::npos);
+  EXPECT_NE(message({{"pixels", {{"hot_pixel_fraction", 0.5}}}}).find("hot_pixel_fraction within"), std::string::npos);
+  EXPECT_NE(message({{"flicker", {{"x", 300}, {"width", 10}}}}).find("flicker: the rectangle"), std::string::npos);
+  EXPECT_NE(message({{"pixels", {{"contrast_sigma", 0.5}}}}).find("contrast_sigma at most"), std::string::npos);
   EXPECT_EQ(message({{"scene", {{"posters", 3}}}, {"hand", {{"pivot_m", {0.1, 0.0, 0.5}}}}}), "accepted");
 }
 
