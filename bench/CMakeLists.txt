@@ -23,3 +23,9 @@ target_link_libraries(bench_pipeline_memory PRIVATE imd_pipeline imd_vulkan CLI1
 add_executable(bench_soak bench_soak.cpp)
 target_link_libraries(bench_soak PRIVATE imd_sim imd_pipeline imd_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(bench_soak imd)
+
+add_executable(time_image_baseline time_image_baseline.cpp)
+target_link_libraries(time_image_baseline PRIVATE imd_io imd_egomotion imd_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(TARGET imd_tests)
+  add_dependencies(imd_tests time_image_baseline)  # tests/bench_baseline runs it
+endif()
