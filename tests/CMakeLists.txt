@@ -31,6 +31,8 @@ add_executable(imd_tests
   io/read_ahead_stream_test.cpp
   io/text_format_test.cpp
   io/yarp_log_test.cpp
+  objects/normal_flow_test.cpp
+  objects/object_segmenter_test.cpp
   parallel/worker_pool_test.cpp
   pipeline/independent_motion_pipeline_test.cpp
   pipeline/time_base_test.cpp

@@ -95,12 +95,12 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
     if (next_label < labels.size() && c.corner && labels[next_label].flow.event == e) label = &labels[next_label++];
     const int cell = grid_.cell_of(e.x, e.y);
     const float w = evidence(e, label);
-    grid_.add(cell, w);
-    if (label && label->independent) tracker_.count_flow_label(cell, e.t);
+    grid_.add(cell, w, e.x, e.y);
+    if (label && label->independent) tracker_.count_flow_label(cell, e.t, label->flow.vx, label->flow.vy);
     statistics_.evidence_events += w > 0;
     SegmentedEvent s;
     s.event = e;
-    const std::uint32_t track = tracker_.track_of_cell(cell);
+    const std::uint32_t track = tracker_.track_at(cell, e.x, e.y);
     if (track != 0) {
       s.object = static_cast<ObjectId>(track);
       s.independent = 1;

@@ -7,8 +7,8 @@ namespace imd {
 
 namespace {
 
-// The velocity follows the centroid's motion with this time constant: blobs change shape from
-// refresh to refresh, so one step's displacement is noisy.
+// A track's velocity follows its flow events' with this time constant (each event weighs at
+// least 5 %).
 constexpr double kVelocityTimeConstantS = 0.03;
 
 std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
@@ -25,10 +25,15 @@ ObjectTracker::ObjectTracker(const ObjectParameters& parameters)
       coast_us_(microseconds(parameters.coast_s)), flow_window_us_(microseconds(parameters.confirm_flow_window_s)),
       hold_us_(microseconds(parameters.hold_s)) {}
 
-void ObjectTracker::count_flow_label(int cell, std::int64_t t) {
+void ObjectTracker::count_flow_label(int cell, std::int64_t t, double vx, double vy) {
   if (static_cast<std::size_t>(cell) >= cell_any_track_.size() || cell_any_track_[static_cast<std::size_t>(cell)] == 0) return;
   Track* tr = find(cell_any_track_[static_cast<std::size_t>(cell)]);
   if (!tr) return;
+  const double dt = tr->flow_labels.empty() ? 0 : 1e-6 * static_cast<double>(t - tr->flow_labels.back());
+  const double a = tr->has_velocity ? std::min(1.0, dt / kVelocityTimeConstantS + 0.05) : 1.0;
+  tr->vx += a * (vx - tr->vx);
+  tr->vy += a * (vy - tr->vy);
+  tr->has_velocity = true;
   tr->flow_labels.push_back(t);
   // Only the latest confirm_flow_events are ever needed.
   const auto keep = static_cast<std::size_t>(std::max(1, parameters_.confirm_flow_events));
@@ -63,6 +68,13 @@ void ObjectTracker::find_blobs(const SupportGrid& grid) {
       b.r_min = std::min(b.r_min, row);
       b.r_max = std::max(b.r_max, row);
       const double w = grid.cell_evidence(c);
+      const SupportGrid::PixelBox& box = grid.evidence_box(c);
+      if (box.x1 >= box.x0) {
+        b.x0 = std::min<int>(b.x0, box.x0);
+        b.y0 = std::min<int>(b.y0, box.y0);
+        b.x1 = std::max<int>(b.x1, box.x1);
+        b.y1 = std::max<int>(b.y1, box.y1);
+      }
       b.evidence += w;
       b.sum_x += w * (col + 0.5) * cell;
       b.sum_y += w * (row + 0.5) * cell;
@@ -131,18 +143,9 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
       sum_y += b.sum_y;
     }
     if (created) continue;
-    const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
     if (supported) {
-      const double cx = evidence > 0 ? sum_x / evidence : (x0 + x1) / 2, cy = evidence > 0 ? sum_y / evidence : (y0 + y1) / 2;
-      if (dt > 0) {
-        const double vx = (cx - tr.cx) / dt, vy = (cy - tr.cy) / dt;
-        const double a = tr.has_velocity ? dt / (kVelocityTimeConstantS + dt) : 1.0;
-        tr.vx += a * (vx - tr.vx);
-        tr.vy += a * (vy - tr.vy);
-        tr.has_velocity = true;
-      }
-      tr.cx = cx;
-      tr.cy = cy;
+      tr.cx = evidence > 0 ? sum_x / evidence : (x0 + x1) / 2;
+      tr.cy = evidence > 0 ? sum_y / evidence : (y0 + y1) / 2;
       tr.x_min = x0;
       tr.y_min = y0;
       tr.x_max = x1;
@@ -177,24 +180,27 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
     const std::int64_t unsupported = t - tr.last_support;
     return (tr.state == TrackState::tentative && unsupported > gap_us_) || (tr.state == TrackState::lost && t - tr.lost_since > coast_us_);
   });
-  cell_track_.assign(cell_blob_.size(), 0);
+  cell_claim_.assign(cell_blob_.size(), -1);
   cell_any_track_.assign(cell_blob_.size(), 0);
+  const auto confirmed = [&](std::uint32_t id) {
+    const Track* tr = find(id);
+    return tr && tr->state == TrackState::confirmed;
+  };
   for (std::size_t c = 0; c < cell_blob_.size(); ++c) {
     if (cell_blob_[c] < 0) continue;
     const std::uint32_t id = blobs_[static_cast<std::size_t>(cell_blob_[c])].track;
     cell_any_track_[c] = id;
-    const Track* tr = find(id);
-    if (tr && tr->state == TrackState::confirmed) cell_track_[c] = id;
+    if (confirmed(id)) cell_claim_[c] = cell_blob_[c];
   }
   if (parameters_.fill_boxes) {
     const int columns = static_cast<int>(cell_blob_.size()) / std::max(1, rows_);
-    for (const Blob& b : blobs_) {
-      const Track* tr = find(b.track);
-      if (!tr || tr->state != TrackState::confirmed) continue;
+    for (std::size_t i = 0; i < blobs_.size(); ++i) {
+      const Blob& b = blobs_[i];
+      if (!confirmed(b.track)) continue;
       for (int r = b.r_min; r <= b.r_max; ++r)
         for (int c = b.c_min; c <= b.c_max; ++c) {
-          std::uint32_t& owner = cell_track_[static_cast<std::size_t>(r * columns + c)];
-          if (owner == 0) owner = b.track;
+          int& claim = cell_claim_[static_cast<std::size_t>(r * columns + c)];
+          if (claim < 0) claim = static_cast<int>(i);
         }
     }
   }

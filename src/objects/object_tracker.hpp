@@ -19,13 +19,18 @@ class ObjectTracker {
   explicit ObjectTracker(const ObjectParameters& parameters);
   // Regroups the grid's active cells at time t (µs) and updates the tracks.
   void update(const SupportGrid& grid, std::int64_t t);
-  // The confirmed track a cell belongs to since the last update (0 none).
-  std::uint32_t track_of_cell(int cell) const {
-    return static_cast<std::size_t>(cell) < cell_track_.size() ? cell_track_[static_cast<std::size_t>(cell)] : 0;
+  // The confirmed track an event at (x, y) in `cell` belongs to since the last update (0 none):
+  // its cell is one of the track's blobs', or with fill_boxes lies in a blob's box, and the
+  // event lies in the box of that blob's evidence.
+  std::uint32_t track_at(int cell, int x, int y) const {
+    if (static_cast<std::size_t>(cell) >= cell_claim_.size() || cell_claim_[static_cast<std::size_t>(cell)] < 0) return 0;
+    const Blob& b = blobs_[static_cast<std::size_t>(cell_claim_[static_cast<std::size_t>(cell)])];
+    return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1 ? b.track : 0;
   }
   std::uint32_t tracks_started() const { return next_id_ - 1; }  // tentative ones included
-  // An independent flow event at time t in `cell`: a vote for the track the cell is part of.
-  void count_flow_label(int cell, std::int64_t t);
+  // An independent flow event at time t in `cell` with its velocity (px/s): a vote for the track
+  // the cell is part of, and a measurement of that track's velocity.
+  void count_flow_label(int cell, std::int64_t t, double vx, double vy);
   // An event of track `id` at (x, y) in the current report period.
   void count_event(std::uint32_t id, int x, int y);
   // Appends one row per live track for the period ending at t, and starts the next period.
@@ -38,7 +43,9 @@ class ObjectTracker {
     std::int64_t first_support = 0, last_support = 0, last_update = 0, lost_since = 0;
     double x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // box at last_update, px
     double cx = 0, cy = 0;                              // evidence centroid at last_update, px
-    double vx = 0, vy = 0;                              // px/s
+    // px/s: its flow events' velocities, averaged over time (a blob's centroid moves with its
+    // shape, the flow events' line fits do not).
+    double vx = 0, vy = 0;
     bool has_velocity = false;
     std::vector<std::int64_t> flow_labels;  // times of its latest independent flow events
     // This report period's events.
@@ -49,6 +56,7 @@ class ObjectTracker {
   struct Blob {
     int c_min, r_min, c_max, r_max;
     double evidence = 0, sum_x = 0, sum_y = 0;
+    int x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;  // its evidence's box, pixels
     std::uint32_t track = 0;
     bool starts_track = false;  // it started its track this refresh
   };
@@ -61,7 +69,7 @@ class ObjectTracker {
   std::vector<Track> tracks_;
   std::vector<Blob> blobs_;
   std::vector<int> cell_blob_;              // per cell: its blob's index, −1 none
-  std::vector<std::uint32_t> cell_track_;   // per cell: its confirmed track, 0 none
+  std::vector<int> cell_claim_;             // per cell: the confirmed track's blob it belongs to, −1 none
   std::vector<std::uint32_t> cell_any_track_;  // per cell: its track, whatever its state, 0 none
   std::vector<int> stack_;
   int rows_ = 1;  // the grid's

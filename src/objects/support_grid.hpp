@@ -4,6 +4,7 @@
 // support is what turns scattered per-event evidence (a few per cent of the background's events
 // also look independent) into regions: a moving object carries evidence over all its edges.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -20,12 +21,23 @@ class SupportGrid {
   int cell_of(int x, int y) const { return (y / cell_px_) * columns_ + x / cell_px_; }
   // Moves the window to end at t (µs, never decreasing): bins that fall out are emptied.
   void advance_to(std::int64_t t);
-  // An event at (x, y) in the current bin, with its evidence weight (0: none).
-  void add(int cell, float evidence) {
+  // An event at (x, y) of `cell` in the current bin, with its evidence weight (0: none).
+  void add(int cell, float evidence, int x, int y) {
     const std::size_t i = static_cast<std::size_t>(cell) * bins_ + current_bin_;
     events_[i] += 1;
+    if (evidence <= 0) return;
     evidence_[i] += evidence;
+    PixelBox& b = evidence_box_[i];
+    b.x0 = std::min<std::int16_t>(b.x0, static_cast<std::int16_t>(x));
+    b.y0 = std::min<std::int16_t>(b.y0, static_cast<std::int16_t>(y));
+    b.x1 = std::max<std::int16_t>(b.x1, static_cast<std::int16_t>(x));
+    b.y1 = std::max<std::int16_t>(b.y1, static_cast<std::int16_t>(y));
   }
+  // Where a cell's evidence lies (pixels, inclusive; empty when x1 < x0), as of the last refresh.
+  struct PixelBox {
+    std::int16_t x0 = INT16_MAX, y0 = INT16_MAX, x1 = INT16_MIN, y1 = INT16_MIN;
+  };
+  const PixelBox& evidence_box(int cell) const { return cell_box_[static_cast<std::size_t>(cell)]; }
   // Marks each cell whose support makes it part of a moving object (active()).
   void refresh();
   const std::vector<std::uint8_t>& active() const { return active_; }
@@ -41,6 +53,8 @@ class SupportGrid {
   std::int64_t bin_index_ = 0;  // of the current bin, in bin_us_ since time 0
   std::size_t current_bin_ = 0;
   std::vector<float> events_, evidence_;  // [cell][bin]
+  std::vector<PixelBox> evidence_box_;    // [cell][bin]
+  std::vector<PixelBox> cell_box_;        // over the window
   std::vector<float> cell_events_, cell_evidence_;  // over the window
   std::vector<double> integral_events_, integral_evidence_;  // (rows+1) × (columns+1)
   std::vector<std::uint8_t> active_;
