@@ -117,6 +117,54 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
     EXPECT_THROW(deferred.set_flow_hook([](std::span<FlowEvent>) {}), std::logic_error);
   }
 
+  // The object stage: a label and object for every event, in order, the same whether fed from
+  // a file or deferred in packets of any size on two threads; its labels agree with the
+  // simulator's well above chance and its objects are confirmed tracks.
+  {
+    const auto objects_run = [&](unsigned threads, bool deferred_on, std::span<const std::size_t> sizes) {
+      IndependentMotionPipeline p(make_cpu_detector(g, {}, threads).detector, g, {}, load_flow_predictor(model_dir), {});
+      p.set_objects({});
+      p.set_deferred(deferred_on);
+      for (const VelocitySample& v : velocities) p.push_velocity(v);
+      PipelineOutput out;
+      for (std::size_t i = 0, k = 0, n = 0; i < events.size(); ++k, i += n) {
+        n = std::min(sizes[k % sizes.size()], events.size() - i);
+        p.process(EventSpan(events).subspan(i, n), out);
+      }
+      EXPECT_THROW(p.finish(), std::logic_error);
+      p.finish(out);
+      return out;
+    };
+    const std::size_t blocks[] = {65536}, mixed[] = {65536, 40000, 5000, 100000, 32768};
+    const PipelineOutput reference = objects_run(1, false, blocks), live = objects_run(2, true, mixed);
+    ASSERT_EQ(reference.events.size(), events.size());
+    EXPECT_EQ(reference.flow, from_file);
+    EXPECT_EQ(live.events, reference.events);
+    EXPECT_EQ(live.objects, reference.objects);
+    EventArrayReader<EventLabel> truth_reader(RecordingPaths{rec}.labels());
+    std::vector<EventLabel> truth(truth_reader.count());
+    truth_reader.read(truth);
+    ASSERT_EQ(truth.size(), events.size());
+    std::size_t tp = 0, fp = 0, fn = 0;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      ASSERT_EQ(reference.events[i].event, events[i]);
+      const bool object = truth[i] == EventLabel::object, independent = reference.events[i].independent != 0;
+      tp += object && independent;
+      fp += !object && independent;
+      fn += object && !independent;
+    }
+    // On these 2 s the box moves for a fraction of the time (under 4 % of the events are its):
+    // the labels are precise far beyond chance, and find part of it after the tracks' warm-up.
+    EXPECT_GT(static_cast<double>(tp) / static_cast<double>(tp + fp), 0.8) << tp << " " << fp << " " << fn;
+    EXPECT_GT(static_cast<double>(tp) / static_cast<double>(tp + fn), 0.1) << tp << " " << fp << " " << fn;
+    EXPECT_TRUE(std::any_of(reference.objects.begin(), reference.objects.end(),
+                            [](const ObjectTrack& r) { return r.state == TrackState::confirmed && r.events > 0; }));
+    std::vector<LabelledEvent> flow_only;
+    IndependentMotionPipeline refuses(make_cpu_detector(g, {}).detector, g, {}, load_flow_predictor(model_dir), {});
+    refuses.set_objects({});
+    EXPECT_THROW(refuses.process(events, flow_only), std::logic_error);
+  }
+
   // Dense fits only (--span-events 45 on imd run, the flow-accuracy option of docs/results.md):
   // the labelled events of the defaults whose fit counts at least 45 events within its span,
   // field for field, since the classifier labels each flow event by itself: a user can filter a
