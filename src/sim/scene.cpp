@@ -65,7 +65,7 @@ int add_texture(Scene& s, Texture t) {
 
 }  // namespace
 
-Scene make_scene(const SceneParameters& p, const HandObject& hand, std::uint64_t seed) {
+Scene make_scene(const SceneParameters& p, const HandObject& hand, std::uint64_t seed, const ExtraObjects& extras) {
   Rng rng(seed);
   Scene s;
   s.hand = hand;
@@ -113,6 +113,32 @@ Scene make_scene(const SceneParameters& p, const HandObject& hand, std::uint64_t
   for (int k = 0; k < 8; ++k)
     hull.push_back(o + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z()));
   s.hulls.push_back(std::move(hull));
+  if (extras.ball_radius_m > 0) {
+    // A disc, densely painted, bounded by 16 points on a polygon around its rim.
+    const double r = extras.ball_radius_m;
+    const auto body = static_cast<BodyId>(s.hulls.size() + 1);
+    const int texture = add_texture(s, painted_texture(rng, n / 4, 12, static_cast<float>(uniform(rng, 0.3, 0.9))));
+    s.quads.push_back({Eigen::Vector3d(-r, r, 0), {2 * r, 0, 0}, {0, -2 * r, 0}, texture, body, true});
+    std::vector<Eigen::Vector3d> rim;
+    const double outer = r / std::cos(M_PI / 16);
+    for (int k = 0; k < 16; ++k)
+      rim.emplace_back(outer * std::cos(2 * M_PI * k / 16), outer * std::sin(2 * M_PI * k / 16), 0.0);
+    s.hulls.push_back(std::move(rim));
+  }
+  if ((extras.slider_size_m.array() > 0).all()) {
+    const Eigen::Vector3d size = extras.slider_size_m, e = size / 2.0;
+    const auto body = static_cast<BodyId>(s.hulls.size() + 1);
+    const auto texture = [&] { return add_texture(s, painted_texture(rng, n / 2, 14, static_cast<float>(uniform(rng, 0.2, 0.9)))); };
+    s.quads.push_back({Eigen::Vector3d(-e.x(), e.y(), -e.z()), {size.x(), 0, 0}, {0, -size.y(), 0}, texture(), body});   // front
+    s.quads.push_back({Eigen::Vector3d(e.x(), e.y(), e.z()), {-size.x(), 0, 0}, {0, -size.y(), 0}, texture(), body});    // back
+    s.quads.push_back({Eigen::Vector3d(e.x(), e.y(), -e.z()), {0, 0, size.z()}, {0, -size.y(), 0}, texture(), body});    // right
+    s.quads.push_back({Eigen::Vector3d(-e.x(), e.y(), e.z()), {0, 0, -size.z()}, {0, -size.y(), 0}, texture(), body});   // left
+    s.quads.push_back({Eigen::Vector3d(-e.x(), e.y(), e.z()), {size.x(), 0, 0}, {0, 0, -size.z()}, texture(), body});    // top
+    s.quads.push_back({Eigen::Vector3d(-e.x(), -e.y(), -e.z()), {size.x(), 0, 0}, {0, 0, size.z()}, texture(), body});   // bottom
+    std::vector<Eigen::Vector3d> corners;
+    for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? e.x() : -e.x(), k & 2 ? e.y() : -e.y(), k & 4 ? e.z() : -e.z());
+    s.hulls.push_back(std::move(corners));
+  }
   return s;
 }
 

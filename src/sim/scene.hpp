@@ -70,8 +70,14 @@ struct SceneParameters {
   int texture_size = 512;       // texels per side of each texture
 };
 
+// Moving objects beside the box, each numbered after it in this order when present.
+struct ExtraObjects {
+  double ball_radius_m = 0;                                // a textured disc, centred on its frame's origin, facing −z; 0 none
+  Eigen::Vector3d slider_size_m = Eigen::Vector3d::Zero();  // a textured box centred on its frame's origin; zero none
+};
+
 // A room rich in corners: back wall with posters, shelves with boxes at 1.2–1.8 m, a table
-// below the hand, and the box. Everything random from `seed`.
-Scene make_scene(const SceneParameters& parameters, const HandObject& hand, std::uint64_t seed);
+// below the hand, and the box (object 1), then the extra objects. Everything random from `seed`.
+Scene make_scene(const SceneParameters& parameters, const HandObject& hand, std::uint64_t seed, const ExtraObjects& extras = {});
 
 }  // namespace imd::sim

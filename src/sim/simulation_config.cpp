@@ -40,6 +40,25 @@ void visit_fields(Config& c, Visitor&& v) {
   v("/hand/amplitude_deg", c.hand_motion.amplitude_deg);
   v("/hand/pause_min_s", c.hand_motion.pause_min_s);
   v("/hand/pause_max_s", c.hand_motion.pause_max_s);
+  v("/ball/enabled", c.ball.enabled);
+  v("/ball/radius_m", c.ball.radius_m);
+  v("/ball/depth_min_m", c.ball.depth_min_m);
+  v("/ball/depth_max_m", c.ball.depth_max_m);
+  v("/ball/speed_min_px_s", c.ball.speed_min_px_s);
+  v("/ball/speed_max_px_s", c.ball.speed_max_px_s);
+  v("/ball/gap_min_s", c.ball.gap_min_s);
+  v("/ball/gap_max_s", c.ball.gap_max_s);
+  v("/ball/spin_max_deg_s", c.ball.spin_max_deg_s);
+  v("/ball/gravity_m_s2", c.ball.gravity_m_s2);
+  v("/slider/enabled", c.slider.enabled);
+  v("/slider/position_m", c.slider.position);
+  v("/slider/size_m", c.slider.size);
+  v("/slider/flow_factor", c.slider.flow_factor);
+  v("/slider/range_deg", c.slider.range_deg);
+  v("/slider/move_min_s", c.slider.move_min_s);
+  v("/slider/move_max_s", c.slider.move_max_s);
+  v("/slider/pause_min_s", c.slider.pause_min_s);
+  v("/slider/pause_max_s", c.slider.pause_max_s);
   v("/pixels/contrast_on", c.pixels.contrast_on);
   v("/pixels/contrast_off", c.pixels.contrast_off);
   v("/pixels/contrast_sigma", c.pixels.contrast_sigma);
@@ -137,6 +156,19 @@ void validate(const SimulationConfig& c) {
   require(c.hand_motion.speed_deg_s >= 0 && c.hand_motion.amplitude_deg > 0 && c.hand_motion.pause_min_s >= 0 &&
               c.hand_motion.pause_max_s >= c.hand_motion.pause_min_s,
           "hand motion: speed >= 0, amplitude > 0, 0 <= pause_min_s <= pause_max_s");
+  const BallParameters& b = c.ball;
+  require(!b.enabled || (b.radius_m > 0 && b.radius_m <= 0.5 && b.depth_min_m >= 0.2 && b.depth_max_m >= b.depth_min_m &&
+                         b.speed_min_px_s > 0 && b.speed_max_px_s >= b.speed_min_px_s && b.speed_max_px_s <= 10000 &&
+                         b.gap_min_s >= 0 && b.gap_max_s >= b.gap_min_s && b.gravity_m_s2 > 0 && b.gravity_m_s2 <= 100 &&
+                         b.spin_max_deg_s >= 0),
+          "ball: radius_m within (0, 0.5], 0.2 <= depth_min_m <= depth_max_m, 0 < speed_min_px_s <= speed_max_px_s <= 10000, "
+          "0 <= gap_min_s <= gap_max_s, gravity_m_s2 within (0, 100], spin_max_deg_s >= 0");
+  const SliderParameters& sl = c.slider;
+  require(!sl.enabled || ((sl.size.array() > 0).all() && sl.position.z() > 0.2 && sl.flow_factor >= -5 && sl.flow_factor <= 5 &&
+                          sl.flow_factor != 1 && sl.range_deg > 0 && sl.range_deg <= 90 && sl.move_min_s > 0 &&
+                          sl.move_max_s >= sl.move_min_s && sl.pause_min_s > 0 && sl.pause_max_s >= sl.pause_min_s),
+          "slider: size_m positive, position_m more than 0.2 m ahead, flow_factor within [-5, 5] and not 1, range_deg within "
+          "(0, 90], 0 < move_min_s <= move_max_s, 0 < pause_min_s <= pause_max_s");
   require(c.pixels.contrast_on > 0 && c.pixels.contrast_off > 0 && c.pixels.contrast_sigma >= 0 &&
               c.pixels.refractory_us >= 0 && c.pixels.noise_rate_hz >= 0,
           "pixels: contrasts > 0, sigma, refractory and noise >= 0");
@@ -162,7 +194,7 @@ void validate(const SimulationConfig& c) {
 
 std::vector<std::string> preset_names() {
   return {"train",       "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150",
-          "test-head-3", "test-head-5",   "test-head-10",  "test-noise"};
+          "test-head-3", "test-head-5",   "test-head-10",  "test-noise",    "test-multi"};
 }
 
 SimulationConfig preset_config(const std::string& name) {
@@ -194,6 +226,17 @@ SimulationConfig preset_config(const std::string& name) {
     c.pixels.hot_rate_min_hz = 100;
     c.pixels.hot_rate_max_hz = 1000;
     c.pixels.flicker = {100, 0.2, 24, 20, 24, 18};
+    return c;
+  }
+  if (name == "test-multi") {
+    // Three movers: the box turning at 130 °/s (1), a ball thrown across the view at 400-700 px/s
+    // (2), a box sliding with the background's flow at twice its speed (3); the head at 5 °/s.
+    c.duration_s = 20;
+    c.head_mode = HeadMode::constant_speed;
+    c.head_speed_deg_s = 5;
+    c.hand_motion.speed_deg_s = 130;
+    c.ball.enabled = true;
+    c.slider.enabled = true;
     return c;
   }
   if (name.rfind("test-hand-", 0) == 0) {

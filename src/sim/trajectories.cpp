@@ -110,3 +110,103 @@ double HandTrajectory::angle_deg(double t) const {
 }
 
 }  // namespace imd::sim
+
+namespace imd::sim {
+
+namespace {
+
+double uniform_in(std::mt19937_64& rng, double lo, double hi) {
+  return hi > lo ? std::uniform_real_distribution<double>(lo, hi)(rng) : lo;
+}
+double radians(double deg) { return deg * M_PI / 180.0; }
+
+}  // namespace
+
+BallTrajectory::BallTrajectory(const BallParameters& b, double focal_px, double half_fov_deg, double eye_height_m,
+                               const GazeFunction& gaze, double total_s, std::uint64_t seed)
+    : gravity_(b.gravity_m_s2) {
+  std::mt19937_64 rng(seed);
+  double t = uniform_in(rng, b.gap_min_s, b.gap_max_s);
+  while (t < total_s) {
+    const std::array<double, 2> g = gaze(t);
+    const double z = uniform_in(rng, b.depth_min_m, b.depth_max_m);
+    const double direction = (rng() & 1) ? 1.0 : -1.0;
+    const double speed = uniform_in(rng, b.speed_min_px_s, b.speed_max_px_s);
+    // From beyond one side of the view to beyond the other (the ball's size and 10° for the
+    // head's motion meanwhile), at the gaze's azimuth when the throw starts.
+    const double reach = half_fov_deg + std::atan(b.radius_m / z) * 180 / M_PI + 10;
+    const double x0 = z * std::tan(radians(g[0] - direction * reach)), x1 = z * std::tan(radians(g[0] + direction * reach));
+    const double vx = direction * speed * z / focal_px;
+    const double duration = (x1 - x0) / vx;
+    // The apex half way, from 5° below to 12° above the gaze's elevation.
+    const double apex = eye_height_m + z * std::tan(radians(g[1] + uniform_in(rng, -5, 12)));
+    const double vy = gravity_ * duration / 2;
+    const double y0 = apex - vy * vy / (2 * gravity_);
+    const double spin = uniform_in(rng, -b.spin_max_deg_s, b.spin_max_deg_s);
+    throws_.push_back({t, duration, Eigen::Vector3d(x0, y0, z), Eigen::Vector3d(vx, vy, 0), spin});
+    t += duration + uniform_in(rng, b.gap_min_s, b.gap_max_s);
+  }
+}
+
+std::optional<Eigen::Isometry3d> BallTrajectory::pose(double t) const {
+  const auto it = std::upper_bound(throws_.begin(), throws_.end(), t, [](double time, const Throw& w) { return time < w.t0_s; });
+  if (it == throws_.begin()) return std::nullopt;
+  const Throw& w = *(it - 1);
+  const double tau = t - w.t0_s;
+  if (tau > w.duration_s) return std::nullopt;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translate(w.start + w.velocity * tau - Eigen::Vector3d(0, gravity_ * tau * tau / 2, 0));
+  pose.rotate(Eigen::AngleAxisd(radians(w.spin_deg_s * tau), Eigen::Vector3d::UnitZ()));
+  return pose;
+}
+
+SliderTrajectory::SliderTrajectory(const SliderParameters& s, const GazeFunction& gaze, double total_s, std::uint64_t seed)
+    : position_(s.position) {
+  std::mt19937_64 rng(seed);
+  const auto steps = static_cast<std::size_t>(std::ceil(total_s / step_s_)) + 2;
+  offsets_.assign(steps, {0.0, 0.0});
+  const double beta = 1 - s.flow_factor;
+  // Moving and paused phases: it starts paused.
+  std::vector<std::pair<double, bool>> phases;  // (end, moving)
+  for (double t = 0, k = 0; t < total_s + 1; ++k) {
+    const bool moving = static_cast<long>(k) % 2 == 1;
+    t += moving ? uniform_in(rng, s.move_min_s, s.move_max_s) : uniform_in(rng, s.pause_min_s, s.pause_max_s);
+    phases.emplace_back(t, moving);
+  }
+  std::array<double, 2> previous = gaze(0), now = {0.0, 0.0};
+  std::size_t phase = 0;
+  for (std::size_t k = 1; k < steps; ++k) {
+    const double t = static_cast<double>(k) * step_s_;
+    const std::array<double, 2> g = gaze(t);
+    while (phase + 1 < phases.size() && phases[phase].first <= t - step_s_ / 2) ++phase;
+    if (phases[phase].second)
+      for (int a = 0; a < 2; ++a)
+        now[a] = std::clamp(now[a] + beta * (g[a] - previous[a]), -s.range_deg, s.range_deg);
+    offsets_[k] = now;
+    previous = g;
+  }
+}
+
+std::array<double, 2> SliderTrajectory::offset(double t) const {
+  const double k = std::clamp(t / step_s_, 0.0, static_cast<double>(offsets_.size() - 1));
+  const auto i = std::min(static_cast<std::size_t>(k), offsets_.size() - 2);
+  const double f = k - static_cast<double>(i);
+  const auto& a = offsets_[i];
+  const auto& b = offsets_[i + 1];
+  return {a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f};
+}
+
+Eigen::Isometry3d SliderTrajectory::pose(double t) const {
+  const std::array<double, 2> o = offset(t);
+  // Pan turns right about the vertical (the gaze's sign), tilt up about x.
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(radians(o[0]), Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(-radians(o[1]), Eigen::Vector3d::UnitX())).toRotationMatrix();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = r;
+  pose.translation() = r * position_;
+  return pose;
+}
+
+bool SliderTrajectory::moves(double t0, double t1) const { return offset(t0) != offset(t1); }
+
+}  // namespace imd::sim

@@ -4,9 +4,16 @@
 // The head moves its gaze, (pan, tilt) in degrees, shared between neck and eyes as a gaze
 // controller does: point-to-point movements with minimum-jerk profiles, or constant-speed sweeps.
 // The hand turns the box back and forth about the wrist's vertical axis, pausing at each end.
+// A ball is thrown across the view; a box slides with the background's flow.
 
+#include <array>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "sim/head_kinematics.hpp"
 
@@ -62,6 +69,78 @@ class HandTrajectory {
   };
   const Segment& at(double t_s) const;
   std::vector<Segment> segments_;
+};
+
+}  // namespace imd::sim
+
+namespace imd::sim {
+
+// Where the camera looks at time t: gaze (pan, tilt) in degrees, pan > 0 right, tilt > 0 up.
+using GazeFunction = std::function<std::array<double, 2>(double t_s)>;
+
+// A small textured ball (a disc facing the camera, spinning about its axis) thrown across the
+// view again and again: each throw flies at one depth straight across, from beyond one side of
+// the view to beyond the other, on a parabola whose apex is near the middle of the view, at a
+// horizontal image speed drawn from a range; between throws it is out of the world.
+struct BallParameters {
+  bool enabled = false;
+  double radius_m = 0.05;
+  double depth_min_m = 0.6, depth_max_m = 1.4;          // world z of a throw
+  double speed_min_px_s = 400, speed_max_px_s = 700;    // horizontal image speed of a throw
+  double gap_min_s = 1.0, gap_max_s = 2.5;              // between throws
+  double spin_max_deg_s = 360;                          // spin about its axis, up to this either way
+  double gravity_m_s2 = 9.81;
+};
+
+class BallTrajectory {
+ public:
+  BallTrajectory() = default;
+  // `focal_px` converts image speeds to world speeds at a throw's depth; `half_fov_deg` and the
+  // gaze at a throw's start put its ends beyond the view; `eye_height_m` is the camera's height.
+  BallTrajectory(const BallParameters& ball, double focal_px, double half_fov_deg, double eye_height_m, const GazeFunction& gaze,
+                 double total_s, std::uint64_t seed);
+  // The ball's transform (its disc's frame → world) at t, nothing between throws.
+  std::optional<Eigen::Isometry3d> pose(double t_s) const;
+
+  struct Throw {
+    double t0_s, duration_s;
+    Eigen::Vector3d start;     // world position at t0
+    Eigen::Vector3d velocity;  // at t0 (m/s)
+    double spin_deg_s;
+  };
+  const std::vector<Throw>& throws() const { return throws_; }
+
+ private:
+  std::vector<Throw> throws_;
+  double gravity_ = 9.81;
+};
+
+// A box moving with the background's flow: while it moves it turns about the neck by
+// (1 − flow_factor) times the gaze's change, so its image moves flow_factor times as fast as the
+// background's, the same way (1 would be the room, 0 a box carried by the head); it pauses
+// between moves and stops at the ends of its rail (±range_deg about the neck).
+struct SliderParameters {
+  bool enabled = false;
+  Eigen::Vector3d position{-0.2, 0.0, 0.9};  // its centre at rest (world, m)
+  Eigen::Vector3d size{0.14, 0.10, 0.04};    // width, height, depth (m)
+  double flow_factor = 2.0;
+  double range_deg = 20;
+  double move_min_s = 1.0, move_max_s = 3.0;
+  double pause_min_s = 0.5, pause_max_s = 1.5;
+};
+
+class SliderTrajectory {
+ public:
+  SliderTrajectory() = default;
+  SliderTrajectory(const SliderParameters& slider, const GazeFunction& gaze, double total_s, std::uint64_t seed);
+  Eigen::Isometry3d pose(double t_s) const;  // its box's frame (centred) → world
+  bool moves(double t0_s, double t1_s) const;
+
+ private:
+  std::array<double, 2> offset(double t_s) const;  // (pan, tilt) about the neck, degrees
+  Eigen::Vector3d position_ = Eigen::Vector3d::Zero();
+  double step_s_ = 1e-3;
+  std::vector<std::array<double, 2>> offsets_;  // every step_s_
 };
 
 }  // namespace imd::sim

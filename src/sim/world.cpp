@@ -29,10 +29,33 @@ HeadTrajectory make_head(const SimulationConfig& c) {
 
 }  // namespace
 
+static ExtraObjects extra_objects(const SimulationConfig& c) {
+  ExtraObjects e;
+  if (c.ball.enabled) e.ball_radius_m = c.ball.radius_m;
+  if (c.slider.enabled) e.slider_size_m = c.slider.size;
+  return e;
+}
+
 World::World(const SimulationConfig& c)
-    : scene_(make_scene(c.scene, c.hand, derive_seed(c.seed, 1))),
+    : scene_(make_scene(c.scene, c.hand, derive_seed(c.seed, 1), extra_objects(c))),
       camera_(PinholeCamera::with_fov(c.width, c.height, c.fov_deg)), head_(make_head(c)),
-      hand_(c.hand_motion, c.duration_s, derive_seed(c.seed, 3)) {}
+      hand_(c.hand_motion, c.duration_s, derive_seed(c.seed, 3)) {
+  kinds_.push_back(Kind::box);
+  const GazeFunction look = [this](double t) { return gaze(t); };
+  if (c.ball.enabled) {
+    kinds_.push_back(Kind::ball);
+    ball_ = BallTrajectory(c.ball, camera_.fx, c.fov_deg / 2, pose(0).center.y(), look, c.duration_s, derive_seed(c.seed, 6));
+  }
+  if (c.slider.enabled) {
+    kinds_.push_back(Kind::slider);
+    slider_ = SliderTrajectory(c.slider, look, c.duration_s, derive_seed(c.seed, 7));
+  }
+}
+
+std::array<double, 2> World::gaze(double t) const {
+  const JointVector q = head_.joints(t);
+  return {q[neck_yaw] + q[eyes_version], q[neck_pitch] + q[eyes_tilt]};
+}
 
 std::array<Eigen::Vector3d, 8> World::object_corners(double t) const {
   const Eigen::Isometry3d o = scene_.object_transform(hand_angle(t));
@@ -42,11 +65,24 @@ std::array<Eigen::Vector3d, 8> World::object_corners(double t) const {
 }
 
 std::optional<Eigen::Isometry3d> World::object_pose(BodyId id, double t) const {
-  if (id == 1) return scene_.object_transform(hand_angle(t));
+  if (id < 1 || id > kinds_.size()) return std::nullopt;
+  switch (kinds_[id - 1u]) {
+    case Kind::box: return scene_.object_transform(hand_angle(t));
+    case Kind::ball: return ball_.pose(t);
+    case Kind::slider: return slider_.pose(t);
+  }
   return std::nullopt;
 }
 
-std::string World::object_name(BodyId id) const { return id == 1 ? "box" : "object " + std::to_string(id); }
+std::string World::object_name(BodyId id) const {
+  if (id < 1 || id > kinds_.size()) return "none";
+  switch (kinds_[id - 1u]) {
+    case Kind::box: return "box";
+    case Kind::ball: return "ball";
+    case Kind::slider: return "slider";
+  }
+  return "none";
+}
 
 ObjectPoses World::object_poses(double t) const {
   ObjectPoses poses;
@@ -55,7 +91,12 @@ ObjectPoses World::object_poses(double t) const {
 }
 
 bool World::object_moves(BodyId id, double t0, double t1) const {
-  if (id == 1) return hand_angle(t1) != hand_angle(t0);
+  if (id < 1 || id > kinds_.size()) return false;
+  switch (kinds_[id - 1u]) {
+    case Kind::box: return hand_angle(t1) != hand_angle(t0);
+    case Kind::ball: return ball_.pose(t0).has_value() || ball_.pose(t1).has_value();  // a ball in flight always moves
+    case Kind::slider: return slider_.moves(t0, t1);
+  }
   return false;
 }
 

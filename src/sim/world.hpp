@@ -4,6 +4,7 @@
 // fast the surface seen at a pixel moves across the image.
 
 #include <cstdint>
+#include <array>
 #include <optional>
 #include <string>
 
@@ -29,12 +30,15 @@ class World {
   JointVector joints(double t_s) const { return head_.joints(t_s); }
   CameraPose pose(double t_s) const { return left_eye_pose(head_.joints(t_s)); }
   double hand_angle(double t_s) const { return hand_.angle_deg(t_s); }
+  // The gaze (pan, tilt; degrees) at t.
+  std::array<double, 2> gaze(double t_s) const;
+  const BallTrajectory& ball() const { return ball_; }  // its throws, when there is a ball
   // World positions of the box's eight corners at time t.
   std::array<Eigen::Vector3d, 8> object_corners(double t_s) const;
 
   // The moving objects, numbered 1..object_count().
   std::size_t object_count() const { return scene_.hulls.size(); }
-  std::string object_name(BodyId id) const;  // "box", …
+  std::string object_name(BodyId id) const;  // "box", "ball", "slider"
   // Object `id`'s transform (body frame → world) at t, nothing while it is out of the world.
   std::optional<Eigen::Isometry3d> object_pose(BodyId id, double t_s) const;
   ObjectPoses object_poses(double t_s) const;  // every object's
@@ -55,10 +59,14 @@ class World {
                          const CameraPose& p1) const;
 
  private:
+  enum class Kind { box, ball, slider };
   Scene scene_;
   PinholeCamera camera_;
   HeadTrajectory head_;
   HandTrajectory hand_;
+  std::vector<Kind> kinds_;  // per object, element k − 1 for object k
+  BallTrajectory ball_;
+  SliderTrajectory slider_;
 };
 
 }  // namespace imd::sim

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include "io/native_format.hpp"
 #include "io/proprioception_logs.hpp"
 #include "io/recording.hpp"
+#include "sim/renderer.hpp"
 #include "sim/world.hpp"
 #include "test_support.hpp"
 
@@ -187,6 +189,84 @@ TEST(Simulator, TheNoisyPresetsBackgroundActivityHotPixelsAndLampAreBackground) 
     }
   }
   EXPECT_GE(in_lamp, summary.flicker_events);
+}
+
+TEST(Renderer, ThePixelsOfOverlappingObjectsCarryTheNearerOnesNumber) {
+  Scene scene;
+  scene.textures.push_back({4, 4, std::vector<float>(16, 0.5f)});
+  const auto facing = [](double z, double half, BodyId body, bool disc) {
+    return Quad{Eigen::Vector3d(-half, -half, z), Eigen::Vector3d(2 * half, 0, 0), Eigen::Vector3d(0, 2 * half, 0), 0, body, disc};
+  };
+  scene.quads.push_back(facing(3.0, 5.0, kBackground, false));  // a wall
+  scene.quads.push_back(facing(1.0, 0.3, 2, true));             // a disc in front...
+  scene.quads.push_back(facing(1.5, 0.7, 1, false));            // ...of a square, drawn after it
+  scene.hulls.resize(2);
+  const PinholeCamera camera = PinholeCamera::with_fov(64, 48, 60);
+  Renderer renderer(scene, camera, 2, 1);
+  RenderedFrame frame;
+  const Eigen::Isometry3d here = Eigen::Isometry3d::Identity();
+  renderer.render(CameraPose{}, ObjectPoses{here, here}, frame);
+  const auto seen = [&](double x_m, double y_m, double z_m) {
+    const auto p = camera.project(Eigen::Vector3d(x_m, y_m, z_m));
+    return frame.sees_object[static_cast<std::size_t>(p->y()) * 64 + static_cast<std::size_t>(p->x())];
+  };
+  EXPECT_EQ(seen(0.0, 0.0, 1.0), 2) << "the disc, nearer, hides the square";
+  EXPECT_EQ(seen(0.27, 0.27, 1.0), 1) << "inside the disc's square but outside the disc: the square";
+  EXPECT_EQ(seen(0.6, 0.0, 1.5), 1);
+  EXPECT_EQ(seen(1.62, 1.2, 3.0), 0) << "the wall";
+  // Without the disc (out of the world), the square shows where it was.
+  renderer.render(CameraPose{}, ObjectPoses{here, std::nullopt}, frame);
+  EXPECT_EQ(seen(0.0, 0.0, 1.0), 1);
+}
+
+TEST(Simulator, EachMoversEventsCarryItsNumberInsideItsBoxAndTheBallFliesAtItsSpeed) {
+  SimulationConfig c = short_config("test-multi", 0.8, 3);
+  c.width = 160, c.height = 120;  // smaller frames, the same angles
+  c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.05;
+  c.ball.gap_min_s = c.ball.gap_max_s = 0.05;
+  c.slider.pause_min_s = c.slider.pause_max_s = 0.05;
+  test::TempDir dir;
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto labels = read_array<EventLabel>(rec.labels());
+  const auto ids = read_array<ObjectId>(rec.object_ids());
+  const auto velocity = read_array<ImageVelocity>(rec.velocity());
+  ASSERT_EQ(ids.size(), events.size());
+  ASSERT_EQ(summary.events_by_object.size(), 4u);
+  std::vector<std::vector<double>> vx(4), speed(4);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    ASSERT_EQ(labels[i] == EventLabel::object, ids[i] != ObjectId::none) << "event " << i;
+    const auto id = static_cast<std::uint32_t>(ids[i]);
+    ASSERT_LE(id, 3u);
+    vx[id].push_back(std::abs(velocity[i].vx));
+    speed[id].push_back(std::hypot(velocity[i].vx, velocity[i].vy));
+  }
+  for (std::uint32_t id = 1; id <= 3; ++id) EXPECT_GT(summary.events_by_object[id], 2000u) << "object " << id;
+  const auto boxes = read_object_boxes(rec.objects());
+  std::set<std::uint32_t> boxed;
+  for (const ObjectBox& b : boxes) boxed.insert(b.id);
+  EXPECT_EQ(boxed, (std::set<std::uint32_t>{1, 2, 3}));
+  // The ball moves up to 7 px in a 10 ms period: within 10 px of its period's box.
+  EXPECT_LT(share_outside_boxes(events, ids, boxes, 10000, 10), 0.002);
+  const auto quantile = [](std::vector<double> v, double q) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1)), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  // The ball's horizontal image speed is drawn from 400-700 px/s at the view's centre, and
+  // perspective adds up to a third at its sides.
+  EXPECT_GT(quantile(vx[2], 0.5), 400);
+  EXPECT_LT(quantile(vx[2], 0.5), 700 * 1.35);
+  EXPECT_LT(quantile(vx[2], 0.9), 700 * 1.4);
+  // The slider moves with the background's flow at twice its speed.
+  const double ratio = quantile(speed[3], 0.5) / quantile(speed[0], 0.5);
+  EXPECT_GT(ratio, 1.6);
+  EXPECT_LT(ratio, 2.4);
+  const World world(c);
+  ASSERT_FALSE(world.ball().throws().empty());
+  EXPECT_EQ(world.object_name(2), "ball");
+  EXPECT_EQ(world.object_name(3), "slider");
 }
 
 TEST(Simulator, RoiContainsTheProjectedCornersOfTheBox) {
