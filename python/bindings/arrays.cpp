@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "events/labelled_event.hpp"
+#include "events/object_track.hpp"
 
 namespace imd::python {
 
@@ -67,6 +68,24 @@ py::dtype labelled_dtype() {
     f.push_back({"independent", {"<u4", offsetof(LabelledEvent, independent)}});
     return new py::dtype(make_dtype(f, sizeof(LabelledEvent)));
   }();
+  return *d;
+}
+
+py::dtype track_dtype() {
+  static const auto* d = new py::dtype(make_dtype({{"t", {"<i8", offsetof(ObjectTrack, t)}},
+                                                   {"id", {"<u4", offsetof(ObjectTrack, id)}},
+                                                   {"state", {"u1", offsetof(ObjectTrack, state)}},
+                                                   {"x_min", {"<i4", offsetof(ObjectTrack, x_min)}},
+                                                   {"y_min", {"<i4", offsetof(ObjectTrack, y_min)}},
+                                                   {"x_max", {"<i4", offsetof(ObjectTrack, x_max)}},
+                                                   {"y_max", {"<i4", offsetof(ObjectTrack, y_max)}},
+                                                   {"cx", {"<f4", offsetof(ObjectTrack, cx)}},
+                                                   {"cy", {"<f4", offsetof(ObjectTrack, cy)}},
+                                                   {"vx", {"<f4", offsetof(ObjectTrack, vx)}},
+                                                   {"vy", {"<f4", offsetof(ObjectTrack, vy)}},
+                                                   {"events", {"<u4", offsetof(ObjectTrack, events)}},
+                                                   {"confidence", {"<f4", offsetof(ObjectTrack, confidence)}}},
+                                                  sizeof(ObjectTrack)));
   return *d;
 }
 

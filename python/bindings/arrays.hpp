@@ -23,6 +23,9 @@ py::dtype event_dtype();
 // The flow event's (56 bytes) and the labelled event's (64 bytes) fields, after t, x, y, p.
 py::dtype flow_dtype();
 py::dtype labelled_dtype();
+// objects.csv's row (ObjectTrack): t, id, state (0 tentative, 1 confirmed, 2 lost), the box,
+// centroid, velocity, events and confidence.
+py::dtype track_dtype();
 
 // The events of an array of the event dtype (C-contiguous), without copying. Throws
 // std::invalid_argument for any other array: the Python layer converts those first.

@@ -13,6 +13,7 @@ PYBIND11_MODULE(_imd, m) {
   m.attr("EVENT_DTYPE") = imd::python::event_dtype();
   m.attr("FLOW_DTYPE") = imd::python::flow_dtype();
   m.attr("LABELLED_DTYPE") = imd::python::labelled_dtype();
+  m.attr("TRACK_DTYPE") = imd::python::track_dtype();
   m.attr("__version__") = imd::kImdVersion;
   m.def("_event_address", [](const py::array& events) { return reinterpret_cast<std::uintptr_t>(imd::python::event_span(events).data()); },
         "The address the stages read an event array at (the array's own memory: no copy).");

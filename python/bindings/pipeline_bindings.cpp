@@ -20,7 +20,8 @@ namespace {
 class PyPipeline {
  public:
   PyPipeline(std::shared_ptr<Model> model, std::uint32_t width, std::uint32_t height, const std::string& backend,
-             std::optional<unsigned> threads, std::optional<bool> overlap, bool deferred, const std::string& preset, const py::kwargs& kwargs)
+             std::optional<unsigned> threads, std::optional<bool> overlap, bool deferred, const std::string& preset, bool objects,
+             const py::kwargs& kwargs)
       : geometry_(sensor(width, height)) {
     const bool paper = is_paper_preset(preset);
     Keywords k(kwargs);
@@ -33,6 +34,8 @@ class PyPipeline {
                                                             std::make_unique<SharedPredictor>(std::shared_ptr<const Model>(std::move(model))), classifier);
     pipeline_->set_overlap(overlap.value_or(true));  // as `imd run`
     pipeline_->set_deferred(deferred);
+    if (objects) pipeline_->set_objects({});
+    objects_ = objects;
   }
 
   void push_velocity(std::int64_t t, const std::vector<double>& v) {
@@ -54,6 +57,31 @@ class PyPipeline {
       for (py::ssize_t j = 0; j < v.shape(1); ++j) s.v[static_cast<std::size_t>(j)] = vv(i, j);
       pipeline_->push_velocity(std::move(s));
     }
+  }
+
+  // With the object stage: (flow labels, every event's label uint8, its object uint32, the
+  // objects' rows), and the same from finish_objects().
+  py::tuple process_objects(const py::array& events) {
+    const EventSpan span = event_span(events);
+    PipelineOutput out;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
+      if (!objects_) throw std::logic_error("Pipeline: made without objects=True");
+      last_t_ = check_events(span, geometry_, last_t_, "Pipeline.process");
+      pipeline_->process(span, out);
+    }
+    return objects_tuple(std::move(out));
+  }
+  py::tuple finish_objects() {
+    PipelineOutput out;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
+      if (!objects_) throw std::logic_error("Pipeline: made without objects=True");
+      pipeline_->finish(out);
+    }
+    return objects_tuple(std::move(out));
   }
 
   py::array process(const py::array& events) {
@@ -82,6 +110,17 @@ class PyPipeline {
     return owning_array(std::move(labelled), labelled_dtype());
   }
 
+  static py::tuple objects_tuple(PipelineOutput&& out) {
+    std::vector<std::uint8_t> labels(out.events.size());
+    std::vector<std::uint32_t> ids(out.events.size());
+    for (std::size_t i = 0; i < out.events.size(); ++i) {
+      labels[i] = out.events[i].independent;
+      ids[i] = static_cast<std::uint32_t>(out.events[i].object);
+    }
+    return py::make_tuple(owning_array(std::move(out.flow), labelled_dtype()), owning_vector(std::move(labels)),
+                          owning_vector(std::move(ids)), owning_array(std::move(out.objects), track_dtype()));
+  }
+
   py::dict statistics() const {
     const PipelineStatistics& s = pipeline_->statistics();
     py::dict d;
@@ -93,6 +132,7 @@ class PyPipeline {
     d["corner_seconds"] = s.corner_seconds;
     d["tracking_seconds"] = s.tracking_seconds;
     d["classification_seconds"] = s.classification_seconds;
+    d["object_seconds"] = s.object_seconds;
     return d;
   }
 
@@ -110,6 +150,7 @@ class PyPipeline {
   std::mutex mutex_;
   std::int64_t last_t_ = INT64_MIN;
   std::size_t last_labelled_ = 0;
+  bool objects_ = false;  // the object stage runs
 };
 
 }  // namespace
@@ -117,13 +158,15 @@ class PyPipeline {
 void bind_pipeline(py::module_& m) {
   py::class_<PyPipeline>(m, "_Pipeline")
       .def(py::init<std::shared_ptr<Model>, std::uint32_t, std::uint32_t, const std::string&, std::optional<unsigned>, std::optional<bool>,
-                    bool, const std::string&, const py::kwargs&>(),
+                    bool, const std::string&, bool, const py::kwargs&>(),
            py::arg("model"), py::arg("width"), py::arg("height"), py::arg("backend") = "auto", py::arg("threads") = py::none(),
-           py::arg("overlap") = py::none(), py::arg("deferred") = false, py::arg("preset") = "imd")
+           py::arg("overlap") = py::none(), py::arg("deferred") = false, py::arg("preset") = "imd", py::arg("objects") = false)
       .def("push_velocity", &PyPipeline::push_velocity, py::arg("t"), py::arg("v"))
       .def("push_velocities", &PyPipeline::push_velocities, py::arg("t"), py::arg("v"))
       .def("process", &PyPipeline::process, py::arg("events"))
       .def("finish", &PyPipeline::finish)
+      .def("process_objects", &PyPipeline::process_objects, py::arg("events"))
+      .def("finish_objects", &PyPipeline::finish_objects)
       .def_property_readonly("statistics", &PyPipeline::statistics)
       .def_property_readonly("backend", &PyPipeline::backend);
 }

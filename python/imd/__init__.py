@@ -19,16 +19,19 @@ for files (naming the file and byte or line), ValueError for bad arrays or param
 """
 
 
+import collections
+
 import numpy as np
 
 from . import _imd
-from ._events import EVENT_DTYPE, FLOW_DTYPE, LABELLED_DTYPE, as_events, concatenate, empty_events
+from ._events import EVENT_DTYPE, FLOW_DTYPE, LABELLED_DTYPE, TRACK_DTYPE, as_events, concatenate, empty_events
 from ._reader import Reader, duration_us, open, read, write
 
 __version__ = _imd.__version__
 
 __all__ = [
-    "EVENT_DTYPE", "FLOW_DTYPE", "LABELLED_DTYPE", "CornerDetector", "Model", "Pipeline", "Reader", "Tracker",
+    "EVENT_DTYPE", "FLOW_DTYPE", "LABELLED_DTYPE", "TRACK_DTYPE", "CornerDetector", "Model", "Output", "Pipeline", "Reader",
+    "Tracker",
     "as_events", "concatenate", "duration_us", "empty_events", "evaluate", "open", "read", "read_array", "read_imu",
     "read_joints", "recording_velocities", "simulate", "simulation_presets", "write",
 ]
@@ -145,6 +148,10 @@ class Model:
         return f"imd.Model(kind={self.kind!r}, input_dimensions={self.input_dimensions})"
 
 
+Output = collections.namedtuple("Output", ["flow", "labels", "objects", "tracks"])
+Output.__doc__ = "What Pipeline(objects=True) gives per call: flow labels, every event's label and object, the tracks' rows."
+
+
 class Pipeline:
     """The whole method, streaming: events -> corners -> tracked flow -> labelled flow events.
 
@@ -162,15 +169,22 @@ class Pipeline:
     (LABELLED_DTYPE: the flow event's fields plus distance and independent). finish() at the
     end of a recording hands out the velocity samples after the last event and returns the
     labels still held back (none unless deferred).
+
+    objects=True runs the object stage as `imd run` does: process() and finish() then return
+    an Output of four arrays: flow (the labelled flow events), labels (uint8, one per event of
+    the call in order: 1 independent motion), objects (uint32, the event's track id, 0 none) and
+    tracks (objects.csv's rows, TRACK_DTYPE; state 0 tentative, 1 confirmed, 2 lost). With
+    deferred, the held-back chunk's events come with the next call, as its flow labels do.
     """
 
     def __init__(self, model, width, height, backend="auto", threshold=4.0, threads=None, overlap=None, deferred=False,
-                 preset="imd", **options):
+                 preset="imd", objects=False, **options):
         if not isinstance(model, Model):
             raise ValueError(f"model: an imd.Model expected, got {type(model).__name__}")
         self.model = model
+        self.objects = bool(objects)
         self._stage = _imd._Pipeline(model._model, int(width), int(height), backend, threads, overlap, bool(deferred), preset,
-                                     threshold=float(threshold), **options)
+                                     self.objects, threshold=float(threshold), **options)
 
     def push_velocity(self, t, v):
         """The robot's velocity v (one value per model input) from time t (µs, the events' clock) on."""
@@ -181,12 +195,18 @@ class Pipeline:
         self._stage.push_velocities(np.asarray(t, np.int64), np.atleast_2d(np.asarray(v, np.float64)))
 
     def process(self, events):
-        """The labelled flow events of these events (sorted by t, after those of earlier calls)."""
+        """The labelled flow events of these events (sorted by t, after those of earlier calls);
+        with objects=True, an Output (flow, labels, objects, tracks)."""
+        if self.objects:
+            return Output(*self._stage.process_objects(as_events(events)))
         return self._stage.process(as_events(events))
 
     def finish(self):
         """At the end of a recording: hands out the velocity samples after its last event, and
-        returns the labelled flow events still held back (deferred; else an empty array)."""
+        returns the labelled flow events still held back (deferred; else an empty array); with
+        objects=True an Output, with the last period's tracks."""
+        if self.objects:
+            return Output(*self._stage.finish_objects())
         return self._stage.finish()
 
     @property

@@ -13,6 +13,7 @@ from . import _imd
 EVENT_DTYPE = _imd.EVENT_DTYPE
 FLOW_DTYPE = _imd.FLOW_DTYPE
 LABELLED_DTYPE = _imd.LABELLED_DTYPE
+TRACK_DTYPE = _imd.TRACK_DTYPE
 
 _LIMITS = {"t": (-(2**63), 2**63 - 1), "x": (0, 65535), "y": (0, 65535), "p": (0, 1)}
 

@@ -17,6 +17,7 @@
 #include "events/stream_slicer.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
+#include "io/object_tracks_file.hpp"
 #include "io/png_file.hpp"
 #include "io/recording.hpp"
 
@@ -25,7 +26,7 @@ namespace imd::cli {
 namespace {
 
 struct RenderArgs {
-  std::string recording, out, labelled, window = "10ms";
+  std::string recording, out, labelled, event_labels, objects, window = "10ms";
   double arrow_seconds = 0.2;
   unsigned every = 1;
   unsigned max_frames = 0;
@@ -36,7 +37,8 @@ struct RenderArgs {
 // Background white; ON blue, OFF red; events the ground truth gives to the object green (ON)
 // and orange (OFF). Over labelled output: events black, ego-motion blue, independent red.
 constexpr Colour kBackground{255, 255, 255}, kOn{30, 80, 220}, kOff{210, 40, 40}, kObjectOn{0, 170, 60},
-    kObjectOff{245, 150, 0}, kEvent{40, 40, 40}, kEgoMotion{30, 90, 230}, kIndependent{230, 20, 20};
+    kObjectOff{245, 150, 0}, kEvent{40, 40, 40}, kEgoMotion{30, 90, 230}, kIndependent{230, 20, 20},
+    kIndependentEvent{220, 0, 200}, kObjectBox{110, 0, 170};
 
 // The labelled events of one frame's time window, read alongside the frames.
 class LabelledWindows {
@@ -75,6 +77,13 @@ void run_render(const RenderArgs& a) {
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<LabelledWindows> labelled;
   if (!a.labelled.empty()) labelled = std::make_unique<LabelledWindows>(a.labelled);
+  std::unique_ptr<EventArrayReader<EventLabel>> event_labels;
+  if (!a.event_labels.empty()) event_labels = std::make_unique<EventArrayReader<EventLabel>>(a.event_labels);
+  // objects.csv's confirmed rows, drawn in the frame whose window holds their period's end.
+  std::vector<ObjectTrack> tracks;
+  if (!a.objects.empty()) std::erase_if(tracks = read_object_tracks(a.objects), [](const ObjectTrack& r) { return r.state != TrackState::confirmed; });
+  std::size_t next_track = 0;
+  std::vector<EventLabel> slice_event_labels;
   FrameCanvas canvas(static_cast<int>(g.width), static_cast<int>(g.height), static_cast<int>(a.scale));
   StreamSlicer slicer(*stream);
   EventBuffer slice;
@@ -89,10 +98,17 @@ void run_render(const RenderArgs& a) {
       if (labels->read(slice_labels) != slice.size())
         throw std::runtime_error(rec.labels() + ": fewer labels than events");
     }
+    if (event_labels) {
+      slice_event_labels.resize(slice.size());
+      if (event_labels->read(slice_event_labels) != slice.size())
+        throw std::runtime_error(a.event_labels + ": fewer labels than events (not from this recording?)");
+    }
     done += slice.size();
     progress.update(done, stream->fraction_done());
     const std::int64_t t_start = slicer.last_window_start();
     const std::vector<LabelledEvent>* flow = labelled ? &labelled->until(t_start + window) : nullptr;
+    const std::size_t first_track = next_track;
+    while (next_track < tracks.size() && tracks[next_track].t <= t_start + window) ++next_track;
     if (k % a.every != 0) continue;
     canvas.clear(kBackground);
     std::size_t object_events = 0, independent_events = 0;
@@ -100,7 +116,8 @@ void run_render(const RenderArgs& a) {
       const Event& e = slice[i];
       const bool object = labels && slice_labels[i] == EventLabel::object;
       object_events += object;
-      canvas.pixel(e.x, e.y, flow ? kEvent : object ? (e.p ? kObjectOn : kObjectOff) : (e.p ? kOn : kOff));
+      if (event_labels && slice_event_labels[i] == EventLabel::object) canvas.pixel(e.x, e.y, kIndependentEvent);
+      else canvas.pixel(e.x, e.y, flow || event_labels ? kEvent : object ? (e.p ? kObjectOn : kObjectOff) : (e.p ? kOn : kOff));
     }
     nlohmann::json frame = {{"t_start_us", t_start}, {"t_end_us", t_start + window}, {"events", slice.size()}, {"object_events", object_events}};
     if (flow) {
@@ -118,6 +135,15 @@ void run_render(const RenderArgs& a) {
       frame["independent_events"] = independent_events;
       frame["clusters"] = newest_of_cluster.size();
     }
+    nlohmann::json drawn = nlohmann::json::array();
+    for (std::size_t i = first_track; i < next_track; ++i) {
+      const ObjectTrack& r = tracks[i];
+      if (r.t <= t_start) continue;
+      canvas.rectangle(r.x_min, r.y_min, r.x_max, r.y_max, kObjectBox);
+      canvas.number(r.x_min, std::max(0, r.y_min - 7), r.id, kObjectBox);
+      drawn.push_back({{"id", r.id}, {"t_us", r.t}, {"box", {r.x_min, r.y_min, r.x_max, r.y_max}}, {"vx", r.vx}, {"vy", r.vy}});
+    }
+    if (!a.objects.empty()) frame["objects"] = drawn;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05u.png", k);
     write_png_rgb(a.out + "/" + name, canvas.width(), canvas.height(), canvas.rgb());
@@ -148,6 +174,11 @@ void add_render_command(CLI::App& app) {
   sub->add_option("REC", args->recording, "recording folder (or an event file)")->required()->check(CLI::ExistingPath);
   sub->add_option("--out", args->out, "folder for frame_NNNNN.png and frames.json")->required();
   sub->add_option("--labelled", args->labelled, "labelled flow events of this recording (from imd run) drawn over the events")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--event-labels", args->event_labels,
+                  "every event's label (event_labels.imdarr from imd run): independent events drawn magenta, the others black")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--objects", args->objects, "objects.csv from imd run: each confirmed object's box and id drawn in purple")
       ->check(CLI::ExistingFile);
   sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time")->check(positive_number());
   sub->add_option("--window", args->window, "time per frame (10ms, 350ms, 2000us)");

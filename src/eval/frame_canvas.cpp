@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace imd {
 
@@ -50,6 +51,30 @@ void FrameCanvas::arrow(double x0, double y0, double x1, double y1, Colour c) {
   const double head = std::min(6.0, 0.4 * length), ux = (bx - ax) / length, uy = (by - ay) / length;
   for (const double side : {-1.0, 1.0})
     line(bx, by, bx - head * (ux * 0.87 - side * uy * 0.5), by - head * (uy * 0.87 + side * ux * 0.5), c);
+}
+
+void FrameCanvas::rectangle(int x0, int y0, int x1, int y1, Colour c) {
+  const double l = x0 * scale_, t = y0 * scale_, r = (x1 + 1) * scale_ - 1, b = (y1 + 1) * scale_ - 1;
+  line(l, t, r, t, c);
+  line(r, t, r, b, c);
+  line(r, b, l, b, c);
+  line(l, b, l, t, c);
+}
+
+void FrameCanvas::number(int x, int y, std::uint32_t n, Colour c) {
+  // Each digit's five rows, three bits each (the top bit the left column).
+  static constexpr std::uint8_t kDigits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
+                                                  {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+  const std::string text = std::to_string(n);
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const auto& glyph = kDigits[text[k] - '0'];
+    for (int row = 0; row < 5; ++row)
+      for (int col = 0; col < 3; ++col)
+        if (glyph[row] & (4 >> col))
+          for (int dy = 0; dy < scale_; ++dy)
+            for (int dx = 0; dx < scale_; ++dx)
+              put((x + static_cast<int>(k) * 4 + col) * scale_ + dx, (y + row) * scale_ + dy, c);
+  }
 }
 
 }  // namespace imd

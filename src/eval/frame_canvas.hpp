@@ -20,6 +20,11 @@ class FrameCanvas {
   void dot(int x, int y, int radius, Colour c);
   // From (x0, y0) to (x1, y1) in sensor coordinates (fractions allowed), with a head.
   void arrow(double x0, double y0, double x1, double y1, Colour c);
+  // The outline of the box [x0, x1] × [y0, y1] in sensor pixels (inclusive), clipped.
+  void rectangle(int x0, int y0, int x1, int y1, Colour c);
+  // A non-negative number in 3×5-pixel digits (image pixels times the scale), its top left at
+  // sensor pixel (x, y), clipped.
+  void number(int x, int y, std::uint32_t n, Colour c);
   int width() const { return width_; }
   int height() const { return height_; }
   const std::vector<std::uint8_t>& rgb() const { return rgb_; }

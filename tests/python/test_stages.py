@@ -138,3 +138,31 @@ def test_simulate_writes_what_imd_simulate_writes(imd_cli, tmp_path):
     for name in ("events.imdev", "labels.imdarr", "velocity.imdarr", "joints.txt", "roi.txt"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert summary["events"] == len(imd.read(tmp_path / "py" / "events.imdev")[0])
+
+
+# objects=True: every event's label and object, and the tracks' rows, equal imd run's
+# event_labels.imdarr, event_objects.imdarr and objects.csv, whole or in 7 deferred calls.
+@pytest.mark.parametrize("chunks, deferred", [(1, False), (7, True)])
+def test_pipeline_objects_equal_imd_run(chunks, deferred, imd_cli, cli_model, test_recording, tmp_path):
+    imd_cli("run", test_recording, "--model", cli_model, "--out", tmp_path, "--threshold", 2, "--quiet")
+    events, info = imd.read(test_recording / "events.imdev")
+    pipeline = imd.Pipeline(imd.Model.load(cli_model), info["width"], info["height"], threshold=2.0, deferred=deferred, objects=True)
+    t, v, _ = imd.recording_velocities(test_recording)
+    pipeline.push_velocities(t, v)
+    cuts = np.linspace(0, len(events), chunks + 1).astype(int)
+    outputs = [pipeline.process(events[a:b]) for a, b in zip(cuts, cuts[1:])] + [pipeline.finish()]
+    labels = np.concatenate([o.labels for o in outputs])
+    objects = np.concatenate([o.objects for o in outputs])
+    tracks = np.concatenate([o.tracks for o in outputs])
+    assert len(labels) == len(events) and labels.dtype == np.uint8 and objects.dtype == np.uint32
+    assert labels.tobytes() == (tmp_path / "event_labels.imdarr").read_bytes()[24:]
+    assert objects.tobytes() == (tmp_path / "event_objects.imdarr").read_bytes()[24:]
+    assert np.array_equal(labels == 1, objects != 0)
+    assert all(o.tracks.dtype == imd.TRACK_DTYPE for o in outputs)
+    rows = (tmp_path / "objects.csv").read_text().splitlines()
+    assert rows[0].startswith("t_us,id,state,")
+    assert len(rows) - 1 == len(tracks)
+    for row, track in zip(rows[1:], tracks):
+        fields = row.split(",")
+        assert int(fields[0]) == track["t"] and int(fields[1]) == track["id"]
+        assert fields[2] == ("tentative", "confirmed", "lost")[track["state"]]
