@@ -34,6 +34,7 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
   sub.add_option("--gap", p.gap_s, "support gaps a track bridges, s");
   sub.add_option("--coast", p.coast_s, "a confirmed track without support ends after this long, s");
   sub.add_option("--gate", p.gate_px, "a blob joins a track whose predicted box grown by this much it overlaps, px");
+  sub.add_option("--label-delay", p.label_delay_s, "each event is labelled this long after it, by the tracks then, s");
   sub.add_option("--report-period", p.report_s, "objects.csv's period, s");
 }
 

@@ -59,7 +59,8 @@ std::optional<NormalFlow> NormalFlowEstimator::update(const Event& e) {
   std::vector<std::int64_t>& surface = surface_[e.p ? 1 : 0];
   const std::size_t pixel = static_cast<std::size_t>(e.y) * width_ + e.x;
   std::int64_t& last = last_[e.p ? 1 : 0][pixel];
-  const bool starts_burst = last == std::numeric_limits<std::int64_t>::min() || e.t - last > burst_gap_us_;
+  const bool starts_burst = last == std::numeric_limits<std::int64_t>::min() ||
+                            static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(last) > static_cast<std::uint64_t>(burst_gap_us_);
   last = e.t;
   if (!starts_burst) return std::nullopt;
   surface[pixel] = e.t;
@@ -69,8 +70,10 @@ std::optional<NormalFlow> NormalFlowEstimator::update(const Event& e) {
   for (int y = std::max(0, y0 - 2); y <= std::min<int>(static_cast<int>(height_) - 1, y0 + 2); ++y) {
     const std::int64_t* row = surface.data() + static_cast<std::size_t>(y) * width_;
     for (int x = std::max(0, x0 - 2); x <= std::min<int>(static_cast<int>(width_) - 1, x0 + 2); ++x) {
-      const std::int64_t age = e.t - row[x];  // row[x] <= e.t: events come in time order
-      if (age > span_us_ || row[x] == std::numeric_limits<std::int64_t>::min()) continue;
+      if (row[x] == std::numeric_limits<std::int64_t>::min()) continue;
+      // row[x] <= e.t (events come in time order): the difference in unsigned arithmetic cannot overflow.
+      const std::uint64_t age = static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(row[x]);
+      if (age > static_cast<std::uint64_t>(span_us_)) continue;
       samples[static_cast<std::size_t>(n++)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), static_cast<float>(-1e-6 * static_cast<double>(age))};
     }
   }

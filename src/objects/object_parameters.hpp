@@ -45,6 +45,9 @@ struct ObjectParameters {
   double coast_s = 0.05;
   // A blob joins a track whose predicted box, grown by this margin, it overlaps.
   int gate_px = 8;
+  // An event is labelled this long after it, by the tracks then (bounded delay for labels that
+  // see the support after them too).
+  double label_delay_s = 0.03;
   // objects.csv's period.
   double report_s = 0.01;
 

@@ -1,6 +1,7 @@
 #include "objects/object_segmenter.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace imd {
@@ -10,10 +11,21 @@ namespace {
 std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
 
 // The first multiple of `period` after t (periods count from time 0, so labels do not depend
-// on where a packet starts).
+// on where a packet starts); the clock's last representable time where that is past it.
 std::int64_t next_multiple(std::int64_t t, std::int64_t period) {
-  const std::int64_t q = t >= 0 ? t / period : -((-t + period - 1) / period);
+  const std::int64_t q = t >= 0 ? t / period : -((-(t + 1)) / period) - 1;
+  if (q >= std::numeric_limits<std::int64_t>::max() / period - 1) return std::numeric_limits<std::int64_t>::max();
   return (q + 1) * period;
+}
+
+// a − b (b >= 0), held at the clock's first time.
+std::int64_t saturating_sub(std::int64_t a, std::int64_t b) {
+  return a < std::numeric_limits<std::int64_t>::min() + b ? std::numeric_limits<std::int64_t>::min() : a - b;
+}
+
+// a + b, held at the clock's last time.
+std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
+  return a > std::numeric_limits<std::int64_t>::max() - b ? std::numeric_limits<std::int64_t>::max() : a + b;
 }
 
 }  // namespace
@@ -33,13 +45,14 @@ void ObjectParameters::validate() const {
   if (confirm_flow_events < 0 || confirm_flow_events > 1000 || !(confirm_flow_window_s > 0))
     fail("the confirming flow events must be 0 to 1000, their window > 0");
   if (!(hold_s > 0)) fail("the hold time must be > 0");
+  if (!(label_delay_s >= 0) || label_delay_s > 10) fail("the label delay must be 0 to 10 s");
   if (gate_px < 0) fail("the gate must be >= 0 px");
 }
 
 ObjectSegmenter::ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters)
     : parameters_((parameters.validate(), parameters)), normal_flow_(geometry, parameters.normal_flow), grid_(geometry, parameters),
       tracker_(parameters), refresh_us_(std::max<std::int64_t>(1, microseconds(parameters.refresh_s))),
-      report_us_(std::max<std::int64_t>(1, microseconds(parameters.report_s))) {}
+      report_us_(std::max<std::int64_t>(1, microseconds(parameters.report_s))), delay_us_(microseconds(parameters.label_delay_s)) {}
 
 void ObjectSegmenter::set_prediction(const FlowField& field) {
   field_ = field;
@@ -59,7 +72,25 @@ float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
   return w;
 }
 
-void ObjectSegmenter::step_to(std::int64_t t, std::vector<ObjectTrack>& objects) {
+void ObjectSegmenter::decide_until(std::int64_t r, std::vector<SegmentedEvent>& out) {
+  const std::int64_t due = saturating_sub(r, delay_us_);
+  while (!pending_.empty() && pending_.front().event.t <= due) {
+    const Pending& p = pending_.front();
+    SegmentedEvent s;
+    s.event = p.event;
+    const std::uint32_t track = tracker_.track_at(p.cell, p.event.x, p.event.y);
+    if (track != 0) {
+      s.object = static_cast<ObjectId>(track);
+      s.independent = 1;
+      tracker_.count_event(track, p.event.x, p.event.y);
+      ++statistics_.independent_events;
+    }
+    out.push_back(s);
+    pending_.pop_front();
+  }
+}
+
+void ObjectSegmenter::step_to(std::int64_t t, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
   if (!started_) {
     started_ = true;
     next_refresh_ = next_multiple(t, refresh_us_);
@@ -67,19 +98,24 @@ void ObjectSegmenter::step_to(std::int64_t t, std::vector<ObjectTrack>& objects)
     grid_.advance_to(t);
     return;
   }
-  // Report periods and refreshes that end before this event, in time order.
-  while (next_report_ <= t || next_refresh_ <= t) {
-    if (next_refresh_ <= next_report_) {
-      grid_.advance_to(next_refresh_ - 1);
-      grid_.refresh();
-      tracker_.update(grid_, next_refresh_);
-      next_refresh_ += refresh_us_;
-      if (next_refresh_ <= t - 1000 * refresh_us_) next_refresh_ = next_multiple(t - refresh_us_, refresh_us_);  // a long gap
-    } else {
-      tracker_.report(next_report_, objects);
-      next_report_ += report_us_;
-      if (next_report_ <= t - 1000 * report_us_) next_report_ = next_multiple(t - report_us_, report_us_);
+  // Refreshes before this event, in time order; after each, the events whose delay has passed
+  // are labelled and the periods they complete reported.
+  while (next_refresh_ <= t && next_refresh_ != std::numeric_limits<std::int64_t>::max()) {
+    if (pending_.empty() && tracker_.idle() && next_refresh_ / 1000 <= t / 1000 - refresh_us_) {
+      // A long gap with nothing to label or track: on to the event.
+      next_refresh_ = next_multiple(t - refresh_us_, refresh_us_);
+      next_report_ = next_multiple(saturating_sub(saturating_sub(next_refresh_, delay_us_), report_us_), report_us_);
     }
+    const std::int64_t r = next_refresh_;
+    grid_.advance_to(r - 1);
+    grid_.refresh();
+    tracker_.update(grid_, r);
+    decide_until(r, out);
+    while (next_report_ <= saturating_sub(r, delay_us_) && next_report_ != std::numeric_limits<std::int64_t>::max()) {
+      tracker_.report(next_report_, objects);
+      next_report_ = saturating_add(next_report_, report_us_);
+    }
+    next_refresh_ = saturating_add(next_refresh_, refresh_us_);
   }
   grid_.advance_to(t);
 }
@@ -89,7 +125,7 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
   std::size_t next_label = 0;
   for (const CornerEvent& c : events) {
     const Event& e = c.event;
-    step_to(e.t, objects);
+    step_to(e.t, out, objects);
     last_t_ = e.t;
     const LabelledEvent* label = nullptr;
     if (next_label < labels.size() && c.corner && labels[next_label].flow.event == e) label = &labels[next_label++];
@@ -98,24 +134,18 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
     grid_.add(cell, w, e.x, e.y);
     if (label && label->independent) tracker_.count_flow_label(cell, e.t, label->flow.vx, label->flow.vy);
     statistics_.evidence_events += w > 0;
-    SegmentedEvent s;
-    s.event = e;
-    const std::uint32_t track = tracker_.track_at(cell, e.x, e.y);
-    if (track != 0) {
-      s.object = static_cast<ObjectId>(track);
-      s.independent = 1;
-      tracker_.count_event(track, e.x, e.y);
-      ++statistics_.independent_events;
-    }
-    out.push_back(s);
+    pending_.push_back({e, cell});
   }
   statistics_.events += events.size();
   statistics_.tracks = tracker_.tracks_started();
 }
 
-void ObjectSegmenter::finish(std::vector<ObjectTrack>& objects) {
+void ObjectSegmenter::finish(std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
   if (!started_) return;
-  tracker_.report(last_t_, objects);
+  // On as if time went on without events, until every event is labelled and its period reported.
+  const std::int64_t end = saturating_add(saturating_add(last_t_, delay_us_), report_us_);
+  step_to(end, out, objects);
+  decide_until(std::numeric_limits<std::int64_t>::max(), out);
   started_ = false;
 }
 

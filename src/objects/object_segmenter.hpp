@@ -3,10 +3,13 @@
 // objects tracked. Each event's own evidence (its normal flow against the ego-motion model's
 // prediction at its pixel; an independent flow event's label too, if weighted) is counted on a
 // grid over a sliding window; where it is dense, cells become blobs, blobs become tracks; an event
-// is independent when its cell belongs to a confirmed track. Causal: an event's label depends on
-// the events before it only, so each packet's labels are final when it returns.
+// is independent when it lies in a confirmed track's box. An event's label is decided
+// label_delay_s after it (at the first refresh then), so that a track confirmed meanwhile
+// labels the events that confirmed it: each call returns the labels decided during it, in
+// event order, and finish() the rest.
 
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -37,20 +40,30 @@ class ObjectSegmenter {
   ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters);
   // The ego-motion model's flow field from now on (none before the first: no evidence).
   void set_prediction(const FlowField& field);
-  // Appends one SegmentedEvent per event of `events`, in order; `labels` are the classifier's
-  // labels of some of those events (a subsequence, in order), and rows of objects.csv for each
-  // report period that ends among them go to `objects`.
+  // Takes `events` and appends a SegmentedEvent for each event, this call's or an earlier one's,
+  // whose label is decided meanwhile (all events up to label_delay_s before the last), in
+  // order; `labels` are the classifier's labels of some of those events (a subsequence, in
+  // order). Rows of objects.csv go to `objects` for each report period whose events are all
+  // labelled.
   void process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels, std::vector<SegmentedEvent>& out,
                std::vector<ObjectTrack>& objects);
-  // Ends the last report period at the last event's time (or nothing if no event came).
-  void finish(std::vector<ObjectTrack>& objects);
+  // Labels the events still waiting and reports their periods, as if time went on without
+  // events (nothing if no event came).
+  void finish(std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
   const ObjectStatistics& statistics() const { return statistics_; }
   const ObjectParameters& parameters() const { return parameters_; }
 
  private:
   // Evidence weight of one event: its normal flow's departure from the prediction, and its label.
   float evidence(const Event& e, const LabelledEvent* label);
-  void step_to(std::int64_t t, std::vector<ObjectTrack>& objects);
+  void step_to(std::int64_t t, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
+  // Labels the waiting events of time <= r − label_delay_s.
+  void decide_until(std::int64_t r, std::vector<SegmentedEvent>& out);
+  struct Pending {
+    Event event;
+    int cell;
+  };
+  std::deque<Pending> pending_;  // events not yet labelled, in time order
 
   ObjectParameters parameters_;
   NormalFlowEstimator normal_flow_;
@@ -58,7 +71,7 @@ class ObjectSegmenter {
   ObjectTracker tracker_;
   FlowField field_;
   bool has_field_ = false;
-  std::int64_t refresh_us_, report_us_;
+  std::int64_t refresh_us_, report_us_, delay_us_;
   bool started_ = false;
   std::int64_t next_refresh_ = 0, next_report_ = 0, last_t_ = 0;
   ObjectStatistics statistics_;

@@ -255,7 +255,7 @@ void ObjectTracker::report(std::int64_t t, std::vector<ObjectTrack>& out) {
     double confidence = std::min(1.0, lasted);
     if (tr.state == TrackState::lost)
       confidence *= std::max(0.0, 1.0 - static_cast<double>(t - tr.lost_since) / static_cast<double>(std::max<std::int64_t>(1, coast_us_)));
-    row.confidence = static_cast<float>(confidence);
+    row.confidence = static_cast<float>(std::clamp(confidence, 0.0, 1.0));  // rows trail the tracks by the label delay
     out.push_back(row);
     tr.period_events = 0;
     tr.sum_x = tr.sum_y = 0;

@@ -28,6 +28,7 @@ class ObjectTracker {
     return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1 ? b.track : 0;
   }
   std::uint32_t tracks_started() const { return next_id_ - 1; }  // tentative ones included
+  bool idle() const { return tracks_.empty(); }                  // no live track
   // An independent flow event at time t in `cell` with its velocity (px/s): a vote for the track
   // the cell is part of, and a measurement of that track's velocity.
   void count_flow_label(int cell, std::int64_t t, double vx, double vy);

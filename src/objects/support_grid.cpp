@@ -25,7 +25,7 @@ SupportGrid::SupportGrid(SensorGeometry geometry, const ObjectParameters& parame
 
 void SupportGrid::advance_to(std::int64_t t) {
   // Floor division, so that negative times bin like positive ones.
-  const std::int64_t index = t >= 0 ? t / bin_us_ : -((-t + bin_us_ - 1) / bin_us_);
+  const std::int64_t index = t >= 0 ? t / bin_us_ : -((-(t + 1)) / bin_us_) - 1;
   if (!started_) {
     started_ = true;
     bin_index_ = index;

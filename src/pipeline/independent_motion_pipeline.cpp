@@ -190,7 +190,7 @@ void IndependentMotionPipeline::finish(PipelineOutput& out) {
   run_held_back(out);
   count_labels(out, first);
   schedule_.finish([&](const VelocitySample& v) { apply(v); });
-  if (objects_) objects_->finish(out.objects);
+  if (objects_) objects_->finish(out.events, out.objects);
 }
 
 void IndependentMotionPipeline::finish() {

@@ -72,9 +72,9 @@ class IndependentMotionPipeline {
   // anything of the packet is run, if an event lies outside the sensor.
   void process(EventSpan events, std::vector<LabelledEvent>& out);
   // The same, and with set_objects every event's label and the objects' rows appended to `out`:
-  // the events' labels of a packet come with it (with set_deferred, those of the held-back chunk
-  // with the next call, as its flow labels do). The object stage is causal, so no label waits
-  // for later events.
+  // an event's label is decided ObjectParameters::label_delay_s (30 ms) of event time after it,
+  // so each call appends the labels of the events up to that long before its last (with
+  // set_deferred, before its held-back chunk), in input order, and finish(out) the rest.
   void process(EventSpan events, PipelineOutput& out);
   // On: every event is labelled and the moving objects tracked (the object stage,
   // objects/object_segmenter.hpp), before the first packet. Then process(events, out) with a

@@ -85,7 +85,7 @@ TEST(ObjectSegmenter, TheMovingSquareIsOneConfirmedTrackWithItsBoxAndVelocity) {
   std::vector<SegmentedEvent> out;
   std::vector<ObjectTrack> rows;
   o.process(scene.events, scene.labels, out, rows);
-  o.finish(rows);
+  o.finish(out, rows);
   ASSERT_EQ(out.size(), scene.events.size());
   // After the first 0.1 s (support and confirmation take their time), away from the square's
   // edge (where events are caused by both surfaces).
@@ -130,6 +130,8 @@ TEST(ObjectSegmenter, NoTrackIsConfirmedWithoutIndependentFlowEvents) {
   std::vector<SegmentedEvent> out;
   std::vector<ObjectTrack> rows;
   o.process(scene.events, {}, out, rows);
+  o.finish(out, rows);
+  ASSERT_EQ(out.size(), scene.events.size());
   for (const SegmentedEvent& s : out) ASSERT_EQ(s.independent, 0);
   for (const ObjectTrack& r : rows) EXPECT_NE(r.state, TrackState::confirmed);
   EXPECT_GT(o.statistics().evidence_events, 0u);  // the square did look independent
@@ -141,7 +143,7 @@ TEST(ObjectSegmenter, LabelsDoNotDependOnHowTheEventsAreCut) {
   std::vector<SegmentedEvent> a, b;
   std::vector<ObjectTrack> rows_a, rows_b;
   whole.process(scene.events, scene.labels, a, rows_a);
-  whole.finish(rows_a);
+  whole.finish(a, rows_a);
   std::size_t label = 0;
   for (std::size_t i = 0; i < scene.events.size(); i += 777) {
     const auto part = std::span<const CornerEvent>(scene.events).subspan(i, std::min<std::size_t>(777, scene.events.size() - i));
@@ -151,7 +153,7 @@ TEST(ObjectSegmenter, LabelsDoNotDependOnHowTheEventsAreCut) {
     pieces.process(part, std::span<const LabelledEvent>(scene.labels).subspan(label, n), b, rows_b);
     label += n;
   }
-  pieces.finish(rows_b);
+  pieces.finish(b, rows_b);
   EXPECT_EQ(a, b);
   EXPECT_EQ(rows_a, rows_b);
 }
