@@ -78,9 +78,9 @@ void add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   std::string presets;
   for (const auto& n : sim::preset_names()) presets += (presets.empty() ? "" : ", ") + n;
-  CLI::App* sub = app.add_subcommand("simulate", "simulate a robot head looking at a room while the hand turns a box; "
-                                                 "writes a recording folder with per-event ground truth");
-  sub->add_option("--preset", args->preset, "the paper's protocol: " + presets);
+  CLI::App* sub = app.add_subcommand("simulate", "simulate a robot head (or a hand-held camera with a gyroscope) looking at a room "
+                                                 "while objects move; writes a recording folder with per-event ground truth");
+  sub->add_option("--preset", args->preset, "a built-in recording (docs/simulator.md): " + presets);
   sub->add_option("--config", args->config, "JSON file of parameters (see meta.json of any recording for every key)");
   sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes");
   sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");

@@ -11,6 +11,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(HeadMode, {{HeadMode::point_to_point, "point_to_poi
                                         {HeadMode::constant_speed, "constant_speed"},
                                         {HeadMode::still, "still"}})
 
+NLOHMANN_JSON_SERIALIZE_ENUM(RigMode, {{RigMode::head, "head"}, {RigMode::gyro, "gyro"}})
+
 namespace {
 
 using nlohmann::json;
@@ -73,6 +75,11 @@ void visit_fields(Config& c, Visitor&& v) {
   v("/flicker/y", c.pixels.flicker.y);
   v("/flicker/width", c.pixels.flicker.width);
   v("/flicker/height", c.pixels.flicker.height);
+  v("/rig/mode", c.rig);
+  v("/gyro/max_rate_deg_s", c.gyro.max_rate_deg_s);
+  v("/gyro/rate_hz", c.gyro.rate_hz);
+  v("/gyro/noise_deg_s", c.gyro.noise_deg_s);
+  v("/gyro/bias_max_deg_s", c.gyro.bias_max_deg_s);
   v("/head/mode", c.head_mode);
   v("/head/speed_deg_s", c.head_speed_deg_s);
   v("/head/movement_durations_s", c.movement_durations_s);
@@ -102,6 +109,10 @@ void value_from_json(const json& j, HeadMode& m) {
   if (!j.is_string() || (j != "point_to_point" && j != "constant_speed" && j != "still"))
     throw std::invalid_argument("expected \"point_to_point\", \"constant_speed\" or \"still\"");
   m = j.get<HeadMode>();
+}
+void value_from_json(const json& j, RigMode& m) {
+  if (!j.is_string() || (j != "head" && j != "gyro")) throw std::invalid_argument("expected \"head\" or \"gyro\"");
+  m = j.get<RigMode>();
 }
 template <typename T>
 void value_from_json(const json& j, T& v) {
@@ -190,11 +201,15 @@ void validate(const SimulationConfig& c) {
   require(c.encoder_rate_hz > 0 && c.encoder_resolution_deg >= 0 && c.encoder_noise_deg >= 0,
           "encoders: rate > 0, resolution and noise >= 0");
   require(c.roi_period_us >= 100, "roi_period_us must be at least 100");
+  require(c.gyro.max_rate_deg_s >= 0 && c.gyro.max_rate_deg_s <= 1000 && c.gyro.rate_hz >= 10 && c.gyro.rate_hz <= 10000 &&
+              c.gyro.noise_deg_s >= 0 && c.gyro.bias_max_deg_s >= 0,
+          "gyro: max_rate_deg_s within [0, 1000], rate_hz within [10, 10000], noise and bias >= 0");
 }
 
 std::vector<std::string> preset_names() {
   return {"train",       "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150",
-          "test-head-3", "test-head-5",   "test-head-10",  "test-noise",    "test-multi"};
+          "test-head-3", "test-head-5",   "test-head-10",  "test-noise",    "test-multi",
+          "train-gyro",  "test-gyro"};
 }
 
 SimulationConfig preset_config(const std::string& name) {
@@ -226,6 +241,14 @@ SimulationConfig preset_config(const std::string& name) {
     c.pixels.hot_rate_min_hz = 100;
     c.pixels.hot_rate_max_hz = 1000;
     c.pixels.flicker = {100, 0.2, 24, 20, 24, 18};
+    return c;
+  }
+  if (name == "train-gyro" || name == "test-gyro") {
+    // A hand-held camera turning freely at up to 60 °/s, a gyroscope instead of encoders: the
+    // room alone (train-gyro) or with the box turning at 130 °/s (test-gyro).
+    c.duration_s = 10;
+    c.rig = RigMode::gyro;
+    c.hand_motion.speed_deg_s = name == "test-gyro" ? 130 : 0;
     return c;
   }
   if (name == "test-multi") {

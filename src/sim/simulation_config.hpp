@@ -18,6 +18,10 @@ namespace imd::sim {
 // (the tests), or not at all.
 enum class HeadMode { point_to_point, constant_speed, still };
 
+// What carries the camera: the iCub-like head (joints.txt) or a freely turning hand-held rig
+// with a gyroscope (imu.txt).
+enum class RigMode { head, gyro };
+
 // Everything a simulated recording depends on: with the same config, the same bytes.
 struct SimulationConfig {
   std::string preset = "custom";  // the preset it started from
@@ -37,6 +41,8 @@ struct SimulationConfig {
   HandObject hand{{0.0, 0.04, 0.4}};  // the box 6 cm below the eyes, 40 cm ahead
   PixelParameters pixels;               // how a pixel fires
 
+  RigMode rig = RigMode::head;            // what carries the camera
+  GyroRigParameters gyro;                // the gyro rig's motion and gyroscope
   HeadMode head_mode = HeadMode::constant_speed;  // how the head moves
   double head_speed_deg_s = 5;            // constant_speed
   std::vector<double> movement_durations_s = {0.5, 1.0, 1.5, 2.0};  // point_to_point
@@ -53,7 +59,7 @@ struct SimulationConfig {
 };
 
 // "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10",
-// "test-noise", "test-multi".
+// "test-noise", "test-multi", "train-gyro", "test-gyro".
 SimulationConfig preset_config(const std::string& name);
 std::vector<std::string> preset_names();  // as preset_config takes them
 

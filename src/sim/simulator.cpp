@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <random>
 
 #include "events/ground_truth.hpp"
@@ -39,6 +40,28 @@ std::vector<JointSample> encoder_log(const World& world, const SimulationConfig&
     out.push_back(std::move(s));
   }
   return out;
+}
+
+// The rig's gyroscope: the true angular velocity in the camera frame, plus its bias and noise.
+void write_gyro_log(const std::string& path, const World& world, const SimulationConfig& c) {
+  std::mt19937_64 rng(derive_seed(c.seed, 9));
+  std::normal_distribution<double> noise(0.0, c.gyro.noise_deg_s);
+  const RotationRig& rig = *world.rig();
+  std::string text = "# t_us gx gy gz: gyroscope, deg/s, camera frame (x right, y down, z forward)\n";
+  const double period = 1.0 / c.gyro.rate_hz;
+  char line[96];
+  for (std::int64_t k = 0; static_cast<double>(k) * period <= c.duration_s + 1e-12; ++k) {
+    const double t = static_cast<double>(k) * period;
+    const Eigen::Vector3d g = rig.angular_velocity_deg_s(t) + rig.bias_deg_s();
+    double reading[3];
+    for (int a = 0; a < 3; ++a) reading[a] = g[a] + (c.gyro.noise_deg_s > 0 ? noise(rng) : 0.0);
+    std::snprintf(line, sizeof line, "%lld %.4f %.4f %.4f\n", static_cast<long long>(std::llround(t * 1e6)), reading[0], reading[1],
+                  reading[2]);
+    text += line;
+  }
+  AtomicOutput out(path);
+  out.write(text);
+  out.commit();
 }
 
 }  // namespace
@@ -139,7 +162,8 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       last_report = t;
     }
   }
-  write_joint_log(paths.joints(), encoder_log(world, c));
+  if (c.rig == RigMode::head) write_joint_log(paths.joints(), encoder_log(world, c));
+  else write_gyro_log(paths.dir + "/imu.txt", world, c);
   write_roi_log(paths.roi(), roi);
   write_object_boxes(paths.objects(), boxes);
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -153,7 +177,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       {"source", "imd simulate"},
       {"sensor", {{"width", camera.width}, {"height", camera.height}}},
       {"intrinsics", {{"fx", camera.fx}, {"fy", camera.fy}, {"cx", camera.cx}, {"cy", camera.cy}}},
-      {"joints", {"neck_pitch", "neck_roll", "neck_yaw", "eyes_tilt", "eyes_version", "eyes_vergence"}},
+      {"rig", c.rig == RigMode::head ? "head" : "gyro"},
       {"events", summary.events},
       {"object_events", summary.object_events},
       {"noise_events", summary.noise_events},
@@ -164,8 +188,16 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
       {"objects", object_list},
       {"duration_s", c.duration_s},
       {"config", to_json(c)}};
+  nlohmann::json full = meta;
+  if (c.rig == RigMode::head) {
+    full["joints"] = {"neck_pitch", "neck_roll", "neck_yaw", "eyes_tilt", "eyes_version", "eyes_vergence"};
+  } else {
+    const Eigen::Vector3d& b = world.rig()->bias_deg_s();
+    full["imu"] = {{"file", "imu.txt"}, {"rate_hz", c.gyro.rate_hz}, {"frame", "camera: x right, y down, z forward"},
+                   {"bias_deg_s", {b.x(), b.y(), b.z()}}, {"noise_deg_s", c.gyro.noise_deg_s}};
+  }
   AtomicOutput meta_out(paths.meta());
-  meta_out.write(meta.dump(2) + "\n");
+  meta_out.write(full.dump(2) + "\n");
   events_out.commit();
   labels_out.commit();
   velocity_out.commit();

@@ -210,3 +210,66 @@ Eigen::Isometry3d SliderTrajectory::pose(double t) const {
 bool SliderTrajectory::moves(double t0, double t1) const { return offset(t0) != offset(t1); }
 
 }  // namespace imd::sim
+
+namespace imd::sim {
+
+RotationRig::RotationRig(const GyroRigParameters& r, const CameraPose& rest, std::uint64_t seed) : rest_(rest) {
+  std::mt19937_64 rng(seed);
+  const std::array<double, 3> share = {0.75, 0.5, 0.25};
+  for (int axis = 0; axis < 3; ++axis) {
+    std::array<double, 3> weight{};
+    double sum = 0;
+    for (double& w : weight) sum += w = uniform_in(rng, 0.2, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      Wave& w = waves_[static_cast<std::size_t>(axis)][static_cast<std::size_t>(k)];
+      w.frequency_hz = uniform_in(rng, 0.2, 0.8);
+      // Its rate's amplitude is its share of the axis's bound.
+      w.amplitude_deg = weight[static_cast<std::size_t>(k)] / sum * share[static_cast<std::size_t>(axis)] * r.max_rate_deg_s /
+                        (2 * M_PI * w.frequency_hz);
+      w.phase = uniform_in(rng, 0, 2 * M_PI);
+    }
+  }
+  for (int axis = 0; axis < 3; ++axis) bias_[axis] = uniform_in(rng, -r.bias_max_deg_s, r.bias_max_deg_s);
+}
+
+double RotationRig::angle(int axis, double t) const {
+  double a = 0;
+  for (const Wave& w : waves_[static_cast<std::size_t>(axis)]) a += w.amplitude_deg * (std::sin(2 * M_PI * w.frequency_hz * t + w.phase) - std::sin(w.phase));
+  return a;
+}
+
+double RotationRig::rate(int axis, double t) const {
+  double r = 0;
+  for (const Wave& w : waves_[static_cast<std::size_t>(axis)])
+    r += w.amplitude_deg * 2 * M_PI * w.frequency_hz * std::cos(2 * M_PI * w.frequency_hz * t + w.phase);
+  return r;
+}
+
+// R(t) = Ry(yaw) Rx(−pitch) Rz(roll) R_rest: yaw > 0 turns right, pitch > 0 looks up, roll about
+// the optical axis at rest.
+CameraPose RotationRig::pose(double t) const {
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd(radians(angle(0, t)), Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(-radians(angle(1, t)), Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(radians(angle(2, t)), Eigen::Vector3d::UnitZ()))
+                                   .toRotationMatrix();
+  CameraPose p;
+  p.rotation = turn * rest_.rotation;
+  p.center = rest_.center;
+  return p;
+}
+
+Eigen::Vector3d RotationRig::angular_velocity_deg_s(double t) const {
+  // ω = ẏ·y + Ry (−ṗ·x) + Ry Rx (ṙ·z) in the world's axes, then in the camera's. The world's
+  // axes (x right, y up, z forward) are left-handed and the camera's (x right, y down, z forward)
+  // right-handed, so the sign turns: a point still in the world moves in the camera's frame as
+  // −ω × p with the ω returned (a right turn, +y down, is positive).
+  const Eigen::Matrix3d ry = Eigen::AngleAxisd(radians(angle(0, t)), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d rx = Eigen::AngleAxisd(-radians(angle(1, t)), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d world = rate(0, t) * Eigen::Vector3d::UnitY() + ry * (-rate(1, t) * Eigen::Vector3d::UnitX()) +
+                                ry * rx * (rate(2, t) * Eigen::Vector3d::UnitZ());
+  return -(pose(t).rotation.transpose() * world);
+}
+
+std::array<double, 2> RotationRig::gaze(double t) const { return {angle(0, t), angle(1, t)}; }
+
+}  // namespace imd::sim

@@ -144,3 +144,38 @@ class SliderTrajectory {
 };
 
 }  // namespace imd::sim
+
+namespace imd::sim {
+
+// A camera held in the hand (or on a drone) turning freely about its optical centre instead of
+// the head: yaw, pitch and roll each a sum of three slow sine waves (0.2-0.8 Hz) whose rates
+// add up to at most 75, 50 and 25 % of max_rate_deg_s, so the angular velocity is smooth, random
+// and never above 0.94 x max_rate_deg_s. Its gyroscope reads the angular velocity in the camera
+// frame (x right, y down, z forward) plus a constant bias per axis and white noise.
+struct GyroRigParameters {
+  double max_rate_deg_s = 60;
+  double rate_hz = 1000;        // imu.txt's sample rate
+  double noise_deg_s = 0.1;     // white noise of a sample (standard deviation)
+  double bias_max_deg_s = 0.5;  // each axis's bias, uniform within ±this
+};
+
+class RotationRig {
+ public:
+  RotationRig(const GyroRigParameters& rig, const CameraPose& rest, std::uint64_t seed);
+  CameraPose pose(double t_s) const;
+  Eigen::Vector3d angular_velocity_deg_s(double t_s) const;  // in the camera frame
+  std::array<double, 2> gaze(double t_s) const;              // (yaw, pitch), degrees
+  const Eigen::Vector3d& bias_deg_s() const { return bias_; }
+
+ private:
+  struct Wave {
+    double amplitude_deg, frequency_hz, phase;
+  };
+  double angle(int axis, double t_s) const;  // degrees
+  double rate(int axis, double t_s) const;   // °/s
+  std::array<std::array<Wave, 3>, 3> waves_{};  // yaw, pitch, roll
+  CameraPose rest_;
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace imd::sim

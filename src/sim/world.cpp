@@ -40,6 +40,11 @@ World::World(const SimulationConfig& c)
     : scene_(make_scene(c.scene, c.hand, derive_seed(c.seed, 1), extra_objects(c))),
       camera_(PinholeCamera::with_fov(c.width, c.height, c.fov_deg)), head_(make_head(c)),
       hand_(c.hand_motion, c.duration_s, derive_seed(c.seed, 3)) {
+  if (c.rig == RigMode::gyro) {
+    // At the head's resting left eye, looking straight ahead.
+    JointVector rest{};
+    rig_.emplace(c.gyro, left_eye_pose(rest), derive_seed(c.seed, 8));
+  }
   kinds_.push_back(Kind::box);
   const GazeFunction look = [this](double t) { return gaze(t); };
   if (c.ball.enabled) {
@@ -53,6 +58,7 @@ World::World(const SimulationConfig& c)
 }
 
 std::array<double, 2> World::gaze(double t) const {
+  if (rig_) return rig_->gaze(t);
   const JointVector q = head_.joints(t);
   return {q[neck_yaw] + q[eyes_version], q[neck_pitch] + q[eyes_tilt]};
 }

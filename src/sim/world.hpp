@@ -28,7 +28,9 @@ class World {
   const Scene& scene() const { return scene_; }
   const PinholeCamera& camera() const { return camera_; }
   JointVector joints(double t_s) const { return head_.joints(t_s); }
-  CameraPose pose(double t_s) const { return left_eye_pose(head_.joints(t_s)); }
+  CameraPose pose(double t_s) const { return rig_ ? rig_->pose(t_s) : left_eye_pose(head_.joints(t_s)); }
+  // The gyro rig, when the camera is on one (its true angular velocity and bias).
+  const std::optional<RotationRig>& rig() const { return rig_; }
   double hand_angle(double t_s) const { return hand_.angle_deg(t_s); }
   // The gaze (pan, tilt; degrees) at t.
   std::array<double, 2> gaze(double t_s) const;
@@ -64,6 +66,7 @@ class World {
   PinholeCamera camera_;
   HeadTrajectory head_;
   HandTrajectory hand_;
+  std::optional<RotationRig> rig_;
   std::vector<Kind> kinds_;  // per object, element k − 1 for object k
   BallTrajectory ball_;
   SliderTrajectory slider_;

@@ -3,6 +3,7 @@
 #include "sim/simulator.hpp"
 
 #include <filesystem>
+#include <utility>
 #include <fstream>
 #include <map>
 #include <set>
@@ -269,6 +270,71 @@ TEST(Simulator, EachMoversEventsCarryItsNumberInsideItsBoxAndTheBallFliesAtItsSp
   EXPECT_EQ(world.object_name(3), "slider");
 }
 
+TEST(Simulator, AGyroRigsImuLogIsItsTrueAngularVelocityPlusItsBiasAndNoJointsAreWritten) {
+  SimulationConfig c = short_config("test-gyro", 0.5, 7);
+  c.width = 160, c.height = 120;
+  test::TempDir dir;
+  simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  EXPECT_FALSE(std::filesystem::exists(rec.joints()));
+  const auto imu = read_imu_log(rec.imu());
+  ASSERT_EQ(imu.size(), 501u) << "1 kHz over 0.5 s, both ends";
+  std::ifstream meta_in(rec.meta());
+  const auto meta = nlohmann::json::parse(meta_in);
+  EXPECT_EQ(meta["rig"], "gyro");
+  const World world(c);
+  ASSERT_TRUE(world.rig());
+  const Eigen::Vector3d bias = world.rig()->bias_deg_s();
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(meta["imu"]["bias_deg_s"][static_cast<std::size_t>(a)].get<double>(), bias[a]);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), squares = Eigen::Vector3d::Zero();
+  double fastest = 0;
+  for (const ImuSample& s : imu) {
+    const double t = static_cast<double>(s.t) * 1e-6;
+    const Eigen::Vector3d truth = world.rig()->angular_velocity_deg_s(t);
+    fastest = std::max(fastest, truth.norm());
+    for (int a = 0; a < 3; ++a) {
+      const double error = s.gyroscope[static_cast<std::size_t>(a)] - truth[a];
+      sum[a] += error;
+      squares[a] += error * error;
+    }
+    // The truth is the pose's rate of turn in the camera's axes: R(t + h) = R(t − h) exp(2h [ω]×).
+    const double h = 1e-5;
+    const Eigen::AngleAxisd turn(world.pose(t - h).rotation.transpose() * world.pose(t + h).rotation);
+    EXPECT_LT((turn.axis() * turn.angle() / (2 * h) * 180 / M_PI - truth).norm(), 1e-3) << "t " << t;
+  }
+  const double n = static_cast<double>(imu.size());
+  for (int a = 0; a < 3; ++a) {
+    // The mean error is the bias within 4 standard errors of 0.1 °/s noise; the spread is the noise.
+    EXPECT_NEAR(sum[a] / n, bias[a], 4 * 0.1 / std::sqrt(n)) << "axis " << a;
+    const double spread = std::sqrt(squares[a] / n - (sum[a] / n) * (sum[a] / n));
+    EXPECT_NEAR(spread, 0.1, 0.015) << "axis " << a;
+  }
+  EXPECT_GT(fastest, 5.0) << "it turns";
+  EXPECT_LE(fastest, 60.0);
+  // Over a long stretch the rate stays within the bound and reaches a good part of it.
+  double peak = 0;
+  for (double t = 0; t < 60; t += 0.01) peak = std::max(peak, world.rig()->angular_velocity_deg_s(t).norm());
+  EXPECT_LE(peak, 60.0);
+  EXPECT_GT(peak, 25.0);
+}
+
+TEST(Simulator, TheGyroPresetsTrainAThreeInputModelAndRun) {
+  test::TempDir dir;
+  const std::string train = dir.file("train"), test = dir.file("test"), model = dir.file("model"), run = dir.file("run");
+  const std::string imd = test::imd_binary();
+  for (const auto& [preset, out] : {std::pair{"train-gyro", train}, std::pair{"test-gyro", test}}) {
+    const auto r = test::run_command(imd + " simulate --quiet --preset " + preset + " --duration 1 --geometry 160x120 --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const auto trained = test::run_command(imd + " train --quiet " + train + " --out " + model);
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  std::ifstream model_in(model + "/model.json");
+  EXPECT_EQ(nlohmann::json::parse(model_in)["input_dimensions"], 3);
+  const auto ran = test::run_command(imd + " run --quiet " + test + " --model " + model + " --out " + run);
+  ASSERT_EQ(ran.exit_code, 0) << ran.output;
+  EXPECT_TRUE(std::filesystem::exists(run + "/labelled.imdlab"));
+}
+
 TEST(Simulator, RoiContainsTheProjectedCornersOfTheBox) {
   const SimulationConfig c = short_config("test-hand-120", 5);
   const World world(c);
@@ -351,6 +417,11 @@ TEST(Simulator, PresetsFollowThePaperProtocol) {
   EXPECT_TRUE(noisy.pixels.flicker.active());
   EXPECT_EQ(noisy.hand_motion.speed_deg_s, 130);
   for (const auto& name : preset_names()) EXPECT_NO_THROW(validate(preset_config(name))) << name;
+  EXPECT_EQ(preset_config("train-gyro").rig, RigMode::gyro);
+  EXPECT_EQ(preset_config("train-gyro").hand_motion.speed_deg_s, 0);
+  EXPECT_EQ(preset_config("test-gyro").hand_motion.speed_deg_s, 130);
+  EXPECT_TRUE(preset_config("test-multi").ball.enabled);
+  EXPECT_TRUE(preset_config("test-multi").slider.enabled);
 }
 
 TEST(Simulator, ConfigErrorsNameTheParameter) {
@@ -365,6 +436,9 @@ TEST(Simulator, ConfigErrorsNameTheParameter) {
   EXPECT_EQ(message({{"scene", {{"postrs", 3}}}}), "config /scene/postrs: unknown parameter");
   EXPECT_NE(message({{"sensor", {{"width", "wide"}}}}).find("config /sensor/width:"), std::string::npos);
   EXPECT_NE(message({{"head", {{"mode", "wobble"}}}}).find("config /head/mode: expected"), std::string::npos);
+  EXPECT_NE(message({{"rig", {{"mode", "drone"}}}}).find("config /rig/mode: expected"), std::string::npos);
+  EXPECT_NE(message({{"ball", {{"enabled", true}, {"speed_min_px_s", -1}}}}).find("ball: radius_m"), std::string::npos);
+  EXPECT_NE(message({{"slider", {{"enabled", true}, {"flow_factor", 1}}}}).find("slider: size_m"), std::string::npos);
   EXPECT_NE(message({{"duration_s", -1}}).find("duration_s must be within"), std::string::npos);
   EXPECT_NE(message({{"pixels", {{"contrast_on", 0}}}}).find("pixels: contrasts > 0"), std::string::npos);
   EXPECT_NE(message({{"pixels", {{"hot_pixel_fraction", 0.5}}}}).find("hot_pixel_fraction within"), std::string::npos);
