@@ -32,14 +32,14 @@ Renderer::Renderer(const Scene& scene, const PinholeCamera& camera, int supersam
   t_.resize(samples);
 }
 
-void Renderer::render(const CameraPose& pose, const ObjectPoses& objects, RenderedFrame& out) {
+void Renderer::render(const CameraPose& pose, const ObjectPoses& bodies, RenderedFrame& out) {
   std::vector<QuadInCamera> quads;
   quads.reserve(scene_.quads.size());
   for (std::size_t i = 0; i < scene_.quads.size(); ++i) {
     const Quad& q = scene_.quads[i];
     const bool moves = q.body != kBackground;
-    if (moves && !objects.at(q.body - 1u)) continue;  // out of the world
-    const Eigen::Isometry3d& object = moves ? *objects[q.body - 1u] : kIdentity;
+    if (moves && !bodies.at(q.body - 1u)) continue;  // out of the world
+    const Eigen::Isometry3d& object = moves ? *bodies[q.body - 1u] : kIdentity;
     const Eigen::Vector3d origin_world = moves ? Eigen::Vector3d(object * q.origin) : q.origin;
     const Eigen::Vector3d a = pose.rotation.transpose() * (moves ? Eigen::Vector3d(object.linear() * q.axis_u) : q.axis_u);
     const Eigen::Vector3d b = pose.rotation.transpose() * (moves ? Eigen::Vector3d(object.linear() * q.axis_v) : q.axis_v);
@@ -120,7 +120,7 @@ void Renderer::shade_rows(RenderedFrame& out, int row_begin, int row_end) const 
           if (q < 0) continue;
           const Quad& quad = scene_.quads[static_cast<std::size_t>(q)];
           sum += scene_.textures[static_cast<std::size_t>(quad.texture)].sample(s_[k], t_[k]);
-          if (quad.body != kBackground && depth_[k] < object_depth) object_seen = quad.body, object_depth = depth_[k];
+          if (quad.body != kBackground && depth_[k] < object_depth) object_seen = scene_.object_of(quad.body), object_depth = depth_[k];
         }
       const std::size_t p = static_cast<std::size_t>(y) * w + x;
       out.log_intensity[p] = std::log(sum * inverse + scene_.ambient);

@@ -23,9 +23,9 @@ struct RenderedFrame {
 class Renderer {
  public:
   Renderer(const Scene& scene, const PinholeCamera& camera, int supersampling = 2, int threads = 2);
-  // The scene from `pose` with the moving objects where `objects` puts them (one per object,
-  // at least as many as the scene has).
-  void render(const CameraPose& pose, const ObjectPoses& objects, RenderedFrame& out);
+  // The scene from `pose` with the moving bodies where `bodies` puts them (one per body, at
+  // least as many as the scene has).
+  void render(const CameraPose& pose, const ObjectPoses& bodies, RenderedFrame& out);
 
  private:
   struct QuadInCamera;

@@ -139,6 +139,25 @@ Scene make_scene(const SceneParameters& p, const HandObject& hand, std::uint64_t
     for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? e.x() : -e.x(), k & 2 ? e.y() : -e.y(), k & 4 ? e.z() : -e.z());
     s.hulls.push_back(std::move(corners));
   }
+  if ((extras.arm_upper_size_m.array() > 0).all() && (extras.arm_fore_size_m.array() > 0).all()) {
+    // Two links of one object: give every body so far its own object first.
+    for (std::size_t k = s.body_objects.size(); k < s.hulls.size(); ++k) s.body_objects.push_back(static_cast<BodyId>(k + 1));
+    const auto object = static_cast<BodyId>(s.hulls.size() + 1);
+    for (const Eigen::Vector3d& size : {extras.arm_upper_size_m, extras.arm_fore_size_m}) {
+      const auto body = static_cast<BodyId>(s.hulls.size() + 1);
+      const double l = size.x(), hy = size.y() / 2, hz = size.z() / 2;
+      const auto texture = [&] { return add_texture(s, painted_texture(rng, n / 4, 8, static_cast<float>(uniform(rng, 0.2, 0.9)))); };
+      s.quads.push_back({Eigen::Vector3d(0, hy, -hz), {l, 0, 0}, {0, -2 * hy, 0}, texture(), body});    // front
+      s.quads.push_back({Eigen::Vector3d(0, hy, hz), {l, 0, 0}, {0, -2 * hy, 0}, texture(), body});     // back
+      s.quads.push_back({Eigen::Vector3d(0, hy, -hz), {l, 0, 0}, {0, 0, 2 * hz}, texture(), body});     // top
+      s.quads.push_back({Eigen::Vector3d(0, -hy, -hz), {l, 0, 0}, {0, 0, 2 * hz}, texture(), body});    // bottom
+      s.quads.push_back({Eigen::Vector3d(l, hy, -hz), {0, 0, 2 * hz}, {0, -2 * hy, 0}, texture(), body}); // end
+      std::vector<Eigen::Vector3d> corners;
+      for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? l : 0.0, k & 2 ? hy : -hy, k & 4 ? hz : -hz);
+      s.hulls.push_back(std::move(corners));
+      s.body_objects.push_back(object);
+    }
+  }
   return s;
 }
 

@@ -21,8 +21,9 @@ struct Texture {
   float sample(double u, double v) const;
 };
 
-// Which body a quad belongs to: 0 the background (never moves), else the moving object of that
-// number (1..N: the box is 1), as object_ids.imdarr numbers them.
+// Which body a quad belongs to: 0 the background (never moves), else a moving rigid body 1..B.
+// Each body is part of a moving object (1..N, as object_ids.imdarr numbers them; the box is 1):
+// one body per object, but for an articulated one.
 using BodyId = std::uint8_t;
 inline constexpr BodyId kBackground = 0;
 
@@ -50,15 +51,20 @@ struct Scene {
   std::vector<Quad> quads;
   HandObject hand;
   float ambient = 0.02f;  // light added to every reflectance, so that log intensity stays finite
-  // Per moving object (element k − 1 for object k): points in its body frame whose images
-  // bound its image (the box's eight corners).
+  // Per moving body (element k − 1 for body k): points in its frame whose images bound its
+  // image (the box's eight corners).
   std::vector<std::vector<Eigen::Vector3d>> hulls;
+  // Per moving body: the number of the object it is part of; empty: body k is object k.
+  std::vector<BodyId> body_objects;
+  BodyId object_of(BodyId body) const {
+    return body == kBackground || body_objects.empty() ? body : body_objects[body - 1u];
+  }
 
   // The object's quads' transform (wrist frame → world) when the hand is turned by `angle_deg`.
   Eigen::Isometry3d object_transform(double angle_deg) const;
 };
 
-// Where each moving object is at some time: element k − 1 for object k, its quads' transform
+// Where each moving body is at some time: element k − 1 for body k, its quads' transform
 // (body frame → world), or nothing while it is out of the world (a ball between throws).
 using ObjectPoses = std::vector<std::optional<Eigen::Isometry3d>>;
 
@@ -74,6 +80,10 @@ struct SceneParameters {
 struct ExtraObjects {
   double ball_radius_m = 0;                                // a textured disc, centred on its frame's origin, facing −z; 0 none
   Eigen::Vector3d slider_size_m = Eigen::Vector3d::Zero();  // a textured box centred on its frame's origin; zero none
+  // A two-link arm (one object, two bodies): each link a textured box reaching from its
+  // frame's origin along +x (length, width, thickness); zero none.
+  Eigen::Vector3d arm_upper_size_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d arm_fore_size_m = Eigen::Vector3d::Zero();
 };
 
 // A room rich in corners: back wall with posters, shelves with boxes at 1.2–1.8 m, a table

@@ -61,6 +61,20 @@ void visit_fields(Config& c, Visitor&& v) {
   v("/slider/move_max_s", c.slider.move_max_s);
   v("/slider/pause_min_s", c.slider.pause_min_s);
   v("/slider/pause_max_s", c.slider.pause_max_s);
+  v("/arm/enabled", c.arm.enabled);
+  v("/arm/shoulder_m", c.arm.shoulder);
+  v("/arm/upper_length_m", c.arm.upper_length_m);
+  v("/arm/fore_length_m", c.arm.fore_length_m);
+  v("/arm/width_m", c.arm.width_m);
+  v("/arm/thickness_m", c.arm.thickness_m);
+  v("/arm/shoulder_deg", c.arm.shoulder_deg);
+  v("/arm/elbow_deg", c.arm.elbow_deg);
+  v("/arm/amplitude_deg", c.arm.amplitude_deg);
+  v("/arm/frequency_hz", c.arm.frequency_hz);
+  v("/arm/move_min_s", c.arm.move_min_s);
+  v("/arm/move_max_s", c.arm.move_max_s);
+  v("/arm/pause_min_s", c.arm.pause_min_s);
+  v("/arm/pause_max_s", c.arm.pause_max_s);
   v("/pixels/contrast_on", c.pixels.contrast_on);
   v("/pixels/contrast_off", c.pixels.contrast_off);
   v("/pixels/contrast_sigma", c.pixels.contrast_sigma);
@@ -180,6 +194,12 @@ void validate(const SimulationConfig& c) {
                           sl.move_max_s >= sl.move_min_s && sl.pause_min_s > 0 && sl.pause_max_s >= sl.pause_min_s),
           "slider: size_m positive, position_m more than 0.2 m ahead, flow_factor within [-5, 5] and not 1, range_deg within "
           "(0, 90], 0 < move_min_s <= move_max_s, 0 < pause_min_s <= pause_max_s");
+  const ArmParameters& a = c.arm;
+  require(!a.enabled || (a.upper_length_m > 0 && a.fore_length_m > 0 && a.width_m > 0 && a.thickness_m > 0 && a.shoulder.z() > 0.2 &&
+                         a.amplitude_deg >= 0 && a.amplitude_deg <= 180 && a.frequency_hz > 0 && a.frequency_hz <= 10 &&
+                         a.move_min_s > 0 && a.move_max_s >= a.move_min_s && a.pause_min_s > 0 && a.pause_max_s >= a.pause_min_s),
+          "arm: lengths, width and thickness positive, shoulder_m more than 0.2 m ahead, amplitude_deg within [0, 180], "
+          "frequency_hz within (0, 10], 0 < move_min_s <= move_max_s, 0 < pause_min_s <= pause_max_s");
   require(c.pixels.contrast_on > 0 && c.pixels.contrast_off > 0 && c.pixels.contrast_sigma >= 0 &&
               c.pixels.refractory_us >= 0 && c.pixels.noise_rate_hz >= 0,
           "pixels: contrasts > 0, sigma, refractory and noise >= 0");
@@ -209,7 +229,7 @@ void validate(const SimulationConfig& c) {
 std::vector<std::string> preset_names() {
   return {"train",       "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150",
           "test-head-3", "test-head-5",   "test-head-10",  "test-noise",    "test-multi",
-          "train-gyro",  "test-gyro"};
+          "test-arm",    "train-gyro",    "test-gyro"};
 }
 
 SimulationConfig preset_config(const std::string& name) {
@@ -249,6 +269,15 @@ SimulationConfig preset_config(const std::string& name) {
     c.duration_s = 10;
     c.rig = RigMode::gyro;
     c.hand_motion.speed_deg_s = name == "test-gyro" ? 130 : 0;
+    return c;
+  }
+  if (name == "test-arm") {
+    // test-hand-130 with a two-link arm waving at the upper right (object 2).
+    c.duration_s = 20;
+    c.head_mode = HeadMode::constant_speed;
+    c.head_speed_deg_s = 5;
+    c.hand_motion.speed_deg_s = 130;
+    c.arm.enabled = true;
     return c;
   }
   if (name == "test-multi") {

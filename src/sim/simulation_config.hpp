@@ -51,6 +51,7 @@ struct SimulationConfig {
   HandMotion hand_motion;               // how the hand turns the box
   BallParameters ball;                  // a ball thrown across the view (object 2 when enabled)
   SliderParameters slider;              // a box sliding with the background's flow (numbered after the ball)
+  ArmParameters arm;                    // a two-link arm waving (numbered after the slider)
 
   double encoder_rate_hz = 100;         // joints.txt's sample rate
   double encoder_resolution_deg = 0.01;   // quantisation step
@@ -59,7 +60,7 @@ struct SimulationConfig {
 };
 
 // "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10",
-// "test-noise", "test-multi", "train-gyro", "test-gyro".
+// "test-noise", "test-multi", "test-arm", "train-gyro", "test-gyro".
 SimulationConfig preset_config(const std::string& name);
 std::vector<std::string> preset_names();  // as preset_config takes them
 

@@ -84,7 +84,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
   SimulationSummary summary;
   summary.duration_s = c.duration_s;
   RenderedFrame previous, current;
-  renderer.render(world.pose(0), world.object_poses(0), previous);
+  renderer.render(world.pose(0), world.body_poses(0), previous);
   pixels.start(previous.log_intensity);
   std::vector<PixelEvent> step_events;
   EventBuffer events;
@@ -107,7 +107,7 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
     if (shift > c.max_shift_px) dt = std::max(dt * c.max_shift_px / shift, 1e-6);
     const double t1 = std::min(t + dt, c.duration_s);
     const CameraPose p0 = world.pose(t), p1 = world.pose(t1);
-    renderer.render(p1, world.object_poses(t1), current);
+    renderer.render(p1, world.body_poses(t1), current);
     step_events.clear();
     pixels.step(current.log_intensity, t * 1e6, t1 * 1e6, step_events);
     events.clear();

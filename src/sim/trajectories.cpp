@@ -273,3 +273,40 @@ Eigen::Vector3d RotationRig::angular_velocity_deg_s(double t) const {
 std::array<double, 2> RotationRig::gaze(double t) const { return {angle(0, t), angle(1, t)}; }
 
 }  // namespace imd::sim
+
+namespace imd::sim {
+
+ArmTrajectory::ArmTrajectory(const ArmParameters& a, double total_s, std::uint64_t seed) : arm_(a) {
+  std::mt19937_64 rng(seed);
+  double t = uniform_in(rng, a.pause_min_s, a.pause_max_s), clock = 0;
+  while (t < total_s + 1) {
+    const double d = uniform_in(rng, a.move_min_s, a.move_max_s);
+    moves_.push_back({t, t + d, clock});
+    clock += d;
+    t += d + uniform_in(rng, a.pause_min_s, a.pause_max_s);
+  }
+}
+
+double ArmTrajectory::clock(double t) const {
+  const auto it = std::upper_bound(moves_.begin(), moves_.end(), t, [](double time, const std::array<double, 3>& m) { return time < m[0]; });
+  if (it == moves_.begin()) return 0;
+  const auto& m = *(it - 1);
+  return m[2] + std::min(t, m[1]) - m[0];
+}
+
+std::array<Eigen::Isometry3d, 2> ArmTrajectory::poses(double t) const {
+  const double s = clock(t);
+  const double shoulder = arm_.shoulder_deg + arm_.amplitude_deg * std::sin(2 * M_PI * arm_.frequency_hz * s);
+  const double elbow = arm_.elbow_deg + arm_.amplitude_deg * std::sin(2 * M_PI * 1.3 * arm_.frequency_hz * s + 1.0);
+  Eigen::Isometry3d upper = Eigen::Isometry3d::Identity();
+  upper.translate(arm_.shoulder);
+  upper.rotate(Eigen::AngleAxisd(radians(shoulder), Eigen::Vector3d::UnitZ()));
+  Eigen::Isometry3d fore = upper;
+  fore.translate(Eigen::Vector3d(arm_.upper_length_m, 0, -0.01));  // a little nearer: no shared faces at the elbow
+  fore.rotate(Eigen::AngleAxisd(radians(elbow), Eigen::Vector3d::UnitZ()));
+  return {upper, fore};
+}
+
+bool ArmTrajectory::moves(double t0, double t1) const { return clock(t0) != clock(t1); }
+
+}  // namespace imd::sim

@@ -179,3 +179,37 @@ class RotationRig {
 };
 
 }  // namespace imd::sim
+
+namespace imd::sim {
+
+// A two-link arm waving in a plane facing the camera: the upper arm turns about the forward
+// axis through the shoulder, the forearm about the elbow; each joint swings sinusoidally about
+// its mean angle while the arm moves (the elbow 1.3 times as fast), and holds still in pauses.
+struct ArmParameters {
+  bool enabled = false;
+  Eigen::Vector3d shoulder{0.18, 0.32, 0.9};  // world (m)
+  double upper_length_m = 0.22, fore_length_m = 0.18;
+  double width_m = 0.05, thickness_m = 0.04;
+  double shoulder_deg = -150;  // the upper arm's mean angle from +x (right), counter-clockwise as seen
+  double elbow_deg = 50;       // the forearm's mean angle to the upper arm
+  double amplitude_deg = 30;   // each joint's swing about its mean
+  double frequency_hz = 0.4;   // the shoulder's
+  double move_min_s = 1.0, move_max_s = 3.0;
+  double pause_min_s = 0.5, pause_max_s = 1.5;
+};
+
+class ArmTrajectory {
+ public:
+  ArmTrajectory() = default;
+  ArmTrajectory(const ArmParameters& arm, double total_s, std::uint64_t seed);
+  // The links' frames (each reaching along its +x) → world: the upper arm, the forearm.
+  std::array<Eigen::Isometry3d, 2> poses(double t_s) const;
+  bool moves(double t0_s, double t1_s) const;
+
+ private:
+  double clock(double t_s) const;  // seconds of motion before t
+  ArmParameters arm_;
+  std::vector<std::array<double, 3>> moves_;  // (start, end, clock at start) of each move
+};
+
+}  // namespace imd::sim

@@ -83,7 +83,7 @@ std::vector<TrueCorner> visible_corners(const Scene& scene, const PinholeCamera&
 }
 
 std::vector<TrueCorner> visible_corners(const World& world, const std::vector<SceneCorner>& corners, double t_s) {
-  return visible_corners(world.scene(), world.camera(), world.pose(t_s), world.object_poses(t_s), corners);
+  return visible_corners(world.scene(), world.camera(), world.pose(t_s), world.body_poses(t_s), corners);
 }
 
 }  // namespace imd::sim

@@ -33,6 +33,10 @@ static ExtraObjects extra_objects(const SimulationConfig& c) {
   ExtraObjects e;
   if (c.ball.enabled) e.ball_radius_m = c.ball.radius_m;
   if (c.slider.enabled) e.slider_size_m = c.slider.size;
+  if (c.arm.enabled) {
+    e.arm_upper_size_m = {c.arm.upper_length_m, c.arm.width_m, c.arm.thickness_m};
+    e.arm_fore_size_m = {c.arm.fore_length_m, c.arm.width_m, c.arm.thickness_m};
+  }
   return e;
 }
 
@@ -55,6 +59,18 @@ World::World(const SimulationConfig& c)
     kinds_.push_back(Kind::slider);
     slider_ = SliderTrajectory(c.slider, look, c.duration_s, derive_seed(c.seed, 7));
   }
+  if (c.arm.enabled) {
+    kinds_.push_back(Kind::arm_upper);
+    kinds_.push_back(Kind::arm_fore);
+    arm_ = ArmTrajectory(c.arm, c.duration_s, derive_seed(c.seed, 10));
+  }
+  for (std::size_t b = 1; b <= body_count(); ++b) objects_ = std::max<std::size_t>(objects_, scene_.object_of(static_cast<BodyId>(b)));
+}
+
+BodyId World::first_body(BodyId object) const {
+  for (std::size_t b = 1; b <= body_count(); ++b)
+    if (scene_.object_of(static_cast<BodyId>(b)) == object) return static_cast<BodyId>(b);
+  return kBackground;
 }
 
 std::array<double, 2> World::gaze(double t) const {
@@ -70,38 +86,46 @@ std::array<Eigen::Vector3d, 8> World::object_corners(double t) const {
   return corners;
 }
 
-std::optional<Eigen::Isometry3d> World::object_pose(BodyId id, double t) const {
-  if (id < 1 || id > kinds_.size()) return std::nullopt;
-  switch (kinds_[id - 1u]) {
+std::optional<Eigen::Isometry3d> World::body_pose(BodyId body, double t) const {
+  if (body < 1 || body > kinds_.size()) return std::nullopt;
+  switch (kinds_[body - 1u]) {
     case Kind::box: return scene_.object_transform(hand_angle(t));
     case Kind::ball: return ball_.pose(t);
     case Kind::slider: return slider_.pose(t);
+    case Kind::arm_upper: return arm_.poses(t)[0];
+    case Kind::arm_fore: return arm_.poses(t)[1];
   }
   return std::nullopt;
 }
 
 std::string World::object_name(BodyId id) const {
-  if (id < 1 || id > kinds_.size()) return "none";
-  switch (kinds_[id - 1u]) {
+  const BodyId b = first_body(id);
+  if (b == kBackground) return "none";
+  switch (kinds_[b - 1u]) {
     case Kind::box: return "box";
     case Kind::ball: return "ball";
     case Kind::slider: return "slider";
+    case Kind::arm_upper:
+    case Kind::arm_fore: return "arm";
   }
   return "none";
 }
 
-ObjectPoses World::object_poses(double t) const {
+ObjectPoses World::body_poses(double t) const {
   ObjectPoses poses;
-  for (std::size_t k = 1; k <= object_count(); ++k) poses.push_back(object_pose(static_cast<BodyId>(k), t));
+  for (std::size_t k = 1; k <= body_count(); ++k) poses.push_back(body_pose(static_cast<BodyId>(k), t));
   return poses;
 }
 
 bool World::object_moves(BodyId id, double t0, double t1) const {
-  if (id < 1 || id > kinds_.size()) return false;
-  switch (kinds_[id - 1u]) {
+  const BodyId b = first_body(id);
+  if (b == kBackground) return false;
+  switch (kinds_[b - 1u]) {
     case Kind::box: return hand_angle(t1) != hand_angle(t0);
     case Kind::ball: return ball_.pose(t0).has_value() || ball_.pose(t1).has_value();  // a ball in flight always moves
     case Kind::slider: return slider_.moves(t0, t1);
+    case Kind::arm_upper:
+    case Kind::arm_fore: return arm_.moves(t0, t1);
   }
   return false;
 }
@@ -129,24 +153,27 @@ double World::max_displacement(double t0, double t1) const {
       }
   const auto c0 = object_corners(t0), c1 = object_corners(t1);
   for (std::size_t k = 0; k < 8; ++k) track(c0[k], c1[k]);
-  for (std::size_t id = 2; id <= object_count(); ++id) {
-    const auto o0 = object_pose(static_cast<BodyId>(id), t0), o1 = object_pose(static_cast<BodyId>(id), t1);
+  for (std::size_t b = 2; b <= body_count(); ++b) {
+    const auto o0 = body_pose(static_cast<BodyId>(b), t0), o1 = body_pose(static_cast<BodyId>(b), t1);
     if (!o0 || !o1) continue;
-    for (const Eigen::Vector3d& point : scene_.hulls[id - 1]) track(*o0 * point, *o1 * point, true);
+    for (const Eigen::Vector3d& point : scene_.hulls[b - 1]) track(*o0 * point, *o1 * point, true);
   }
   return worst;
 }
 
 std::optional<RegionOfInterest> World::object_box(BodyId id, double t) const {
   if (id < 1 || id > object_count()) return std::nullopt;
-  const auto o = object_pose(id, t);
-  if (!o) return std::nullopt;
   const CameraPose p = pose(t);
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-  for (const Eigen::Vector3d& point : scene_.hulls[id - 1u]) {
-    const auto q = camera_.project(p, *o * point);
-    if (!q) return std::nullopt;
-    x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x()), y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
+  for (std::size_t b = 1; b <= body_count(); ++b) {
+    if (scene_.object_of(static_cast<BodyId>(b)) != id) continue;
+    const auto o = body_pose(static_cast<BodyId>(b), t);
+    if (!o) return std::nullopt;
+    for (const Eigen::Vector3d& point : scene_.hulls[b - 1]) {
+      const auto q = camera_.project(p, *o * point);
+      if (!q) return std::nullopt;
+      x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x()), y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
+    }
   }
   RegionOfInterest r;
   r.t = static_cast<std::int64_t>(std::llround(t * 1e6));
@@ -166,7 +193,7 @@ ImageVelocity World::velocity(const RenderedFrame& frame, std::size_t pixel, dou
   const Eigen::Vector3d local = quad.origin + quad.axis_u * frame.centre_s[pixel] + quad.axis_v * frame.centre_t[pixel];
   Eigen::Vector3d w0 = local, w1 = local;
   if (quad.body != kBackground) {
-    const auto o0 = object_pose(quad.body, t0), o1 = object_pose(quad.body, t1);
+    const auto o0 = body_pose(quad.body, t0), o1 = body_pose(quad.body, t1);
     if (!o0 || !o1) return {};
     w0 = *o0 * local;
     w1 = *o1 * local;

@@ -38,12 +38,13 @@ class World {
   // World positions of the box's eight corners at time t.
   std::array<Eigen::Vector3d, 8> object_corners(double t_s) const;
 
-  // The moving objects, numbered 1..object_count().
-  std::size_t object_count() const { return scene_.hulls.size(); }
-  std::string object_name(BodyId id) const;  // "box", "ball", "slider"
-  // Object `id`'s transform (body frame → world) at t, nothing while it is out of the world.
-  std::optional<Eigen::Isometry3d> object_pose(BodyId id, double t_s) const;
-  ObjectPoses object_poses(double t_s) const;  // every object's
+  // The moving objects, numbered 1..object_count(), made of the rigid bodies 1..body_count().
+  std::size_t object_count() const { return objects_; }
+  std::size_t body_count() const { return scene_.hulls.size(); }
+  std::string object_name(BodyId id) const;  // "box", "ball", "slider", "arm"
+  // Body `body`'s transform (its frame → world) at t, nothing while it is out of the world.
+  std::optional<Eigen::Isometry3d> body_pose(BodyId body, double t_s) const;
+  ObjectPoses body_poses(double t_s) const;  // every body's
   // Whether object `id` moves between t0 and t1 (its events are independent motion then).
   bool object_moves(BodyId id, double t0_s, double t1_s) const;
 
@@ -61,15 +62,18 @@ class World {
                          const CameraPose& p1) const;
 
  private:
-  enum class Kind { box, ball, slider };
+  enum class Kind { box, ball, slider, arm_upper, arm_fore };
+  BodyId first_body(BodyId object) const;
   Scene scene_;
   PinholeCamera camera_;
   HeadTrajectory head_;
   HandTrajectory hand_;
   std::optional<RotationRig> rig_;
-  std::vector<Kind> kinds_;  // per object, element k − 1 for object k
+  std::vector<Kind> kinds_;  // per body, element k − 1 for body k
+  std::size_t objects_ = 0;
   BallTrajectory ball_;
   SliderTrajectory slider_;
+  ArmTrajectory arm_;
 };
 
 }  // namespace imd::sim

@@ -270,6 +270,33 @@ TEST(Simulator, EachMoversEventsCarryItsNumberInsideItsBoxAndTheBallFliesAtItsSp
   EXPECT_EQ(world.object_name(3), "slider");
 }
 
+TEST(Simulator, AnArticulatedArmIsOneObjectOfTwoBodiesBoxedTogether) {
+  SimulationConfig c = short_config("test-arm", 0.6, 5);
+  c.width = 160, c.height = 120;
+  c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.05;
+  c.arm.pause_min_s = c.arm.pause_max_s = 0.05;
+  const World world(c);
+  EXPECT_EQ(world.body_count(), 3u);
+  EXPECT_EQ(world.object_count(), 2u);
+  EXPECT_EQ(world.object_name(2), "arm");
+  // The forearm hangs from the upper arm's end, and both turn while the arm moves.
+  const auto upper = world.body_pose(2, 0.3), fore = world.body_pose(3, 0.3);
+  ASSERT_TRUE(upper && fore);
+  EXPECT_LT((*upper * Eigen::Vector3d(c.arm.upper_length_m, 0, -0.01) - fore->translation()).norm(), 1e-12);
+  EXPECT_TRUE(world.object_moves(2, 0.3, 0.31));
+  EXPECT_FALSE(world.object_moves(2, 0.0, 0.04)) << "it starts with a pause";
+  test::TempDir dir;
+  const auto summary = simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto ids = read_array<ObjectId>(rec.object_ids());
+  ASSERT_EQ(ids.size(), events.size());
+  for (const ObjectId id : ids) ASSERT_LE(static_cast<std::uint32_t>(id), 2u);
+  EXPECT_GT(summary.events_by_object[2], 1000u);
+  EXPECT_LT(share_outside_boxes(events, ids, read_object_boxes(rec.objects()), 10000, 3), 0.002);
+}
+
 TEST(Simulator, AGyroRigsImuLogIsItsTrueAngularVelocityPlusItsBiasAndNoJointsAreWritten) {
   SimulationConfig c = short_config("test-gyro", 0.5, 7);
   c.width = 160, c.height = 120;
@@ -422,6 +449,7 @@ TEST(Simulator, PresetsFollowThePaperProtocol) {
   EXPECT_EQ(preset_config("test-gyro").hand_motion.speed_deg_s, 130);
   EXPECT_TRUE(preset_config("test-multi").ball.enabled);
   EXPECT_TRUE(preset_config("test-multi").slider.enabled);
+  EXPECT_TRUE(preset_config("test-arm").arm.enabled);
 }
 
 TEST(Simulator, ConfigErrorsNameTheParameter) {
