@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include "events/ground_truth.hpp"
@@ -163,7 +163,10 @@ SimulationSummary simulate(const SimulationConfig& c, const std::string& out_dir
     }
   }
   if (c.rig == RigMode::head) write_joint_log(paths.joints(), encoder_log(world, c));
-  else write_gyro_log(paths.dir + "/imu.txt", world, c);
+  else {
+    write_gyro_log(paths.dir + "/imu.txt", world, c);
+    std::filesystem::remove(paths.joints());  // an older recording's: readers would take it before imu.txt
+  }
   write_roi_log(paths.roi(), roi);
   write_object_boxes(paths.objects(), boxes);
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

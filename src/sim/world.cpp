@@ -27,9 +27,8 @@ HeadTrajectory make_head(const SimulationConfig& c) {
   return HeadTrajectory::still(c.gaze, c.duration_s);
 }
 
-}  // namespace
-
-static ExtraObjects extra_objects(const SimulationConfig& c) {
+// The scene's moving objects beside the box, from the config.
+ExtraObjects extra_objects(const SimulationConfig& c) {
   ExtraObjects e;
   if (c.ball.enabled) e.ball_radius_m = c.ball.radius_m;
   if (c.slider.enabled) e.slider_size_m = c.slider.size;
@@ -39,6 +38,8 @@ static ExtraObjects extra_objects(const SimulationConfig& c) {
   }
   return e;
 }
+
+}  // namespace
 
 World::World(const SimulationConfig& c)
     : scene_(make_scene(c.scene, c.hand, derive_seed(c.seed, 1), extra_objects(c))),
