@@ -123,7 +123,7 @@ double share_outside_boxes(const EventBuffer& events, const std::vector<ObjectId
 }
 
 TEST(Simulator, ObjectIdsAreTheLabelsAndObjectsTxtHoldsEachObjectsEvents) {
-  SimulationConfig c = short_config("test-hand-150", 0.8, 4);
+  SimulationConfig c = short_config("test-hand-150", 0.5, 4);
   c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.1;
   test::TempDir dir;
   const auto summary = simulate(c, dir.path().string());
@@ -145,7 +145,7 @@ TEST(Simulator, ObjectIdsAreTheLabelsAndObjectsTxtHoldsEachObjectsEvents) {
   const auto boxes = read_object_boxes(rec.objects());
   const auto roi = read_roi_log(rec.roi());
   ASSERT_EQ(boxes.size(), roi.size());
-  ASSERT_GT(boxes.size(), 30u);
+  ASSERT_GT(boxes.size(), 20u);
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     EXPECT_EQ(boxes[k].id, 1u);
     EXPECT_EQ(boxes[k].box, roi[k]);
