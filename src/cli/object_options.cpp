@@ -17,8 +17,12 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
                  "an event is evidence of independent motion when its normal flow departs from the prediction by this many "
                  "standard deviations");
   sub.add_option("--evidence-sigma", p.sigma_px_s, "the normal flow's own noise in that test, px/s");
+  sub.add_option("--evidence-max-speed", p.max_normal_speed_px_s, "faster normal flows are no evidence (a flickering region), px/s");
   sub.add_option("--evidence-span", p.normal_flow.span_s, "neighbour timestamps fitted for the normal flow, s back");
   sub.add_option("--burst-gap", p.normal_flow.burst_gap_s, "a pixel's events closer than this are one burst, whose first the normal flow keeps, s");
+  sub.add_option("--evidence-neighbours", p.normal_flow.min_neighbours,
+                 "of an event's 8 neighbours, at least this many fired within --evidence-correlation (background activity fires alone)");
+  sub.add_option("--evidence-correlation", p.normal_flow.correlation_s, "s");
   sub.add_option("--flow-label-weight", p.flow_label_weight, "evidence an independent flow event adds, in events");
   sub.add_option("--fill-boxes", p.fill_boxes, "a confirmed track's events: all in its blobs' boxes (true, default) or in its cells");
   sub.add_option("--cell", p.cell_px, "the support grid's cell, px");
@@ -31,8 +35,10 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
   sub.add_option("--confirm-flow", p.confirm_flow_events, "and once this many independent flow events fell in it (0: none needed)");
   sub.add_option("--confirm-flow-window", p.confirm_flow_window_s, "within this long, s");
   sub.add_option("--hold", p.hold_s, "a confirmed track is lost after this long without an independent flow event in it, s");
+  sub.add_option("--reidentify", p.reidentify_s, "a new object where a confirmed one ended within this long takes its id, s");
   sub.add_option("--gap", p.gap_s, "support gaps a track bridges, s");
   sub.add_option("--coast", p.coast_s, "a confirmed track without support ends after this long, s");
+  sub.add_option("--max-growth", p.max_growth_px_s, "a track's box grows by at most this beyond the gate, px/s");
   sub.add_option("--gate", p.gate_px, "a blob joins a track whose predicted box grown by this much it overlaps, px");
   sub.add_option("--label-delay", p.label_delay_s, "each event is labelled this long after it, by the tracks then, s");
   sub.add_option("--report-period", p.report_s, "objects.csv's period, s");

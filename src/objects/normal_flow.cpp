@@ -43,44 +43,79 @@ bool fit_plane(const std::array<Sample, 25>& s, int n, const std::array<bool, 25
 
 }  // namespace
 
+namespace {
+
+constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::min();
+// Times are rebased once they pass this many µs after the base (about 18 minutes).
+constexpr std::int64_t kRebaseAfterUs = std::int64_t{1} << 30;
+
+}  // namespace
+
 NormalFlowEstimator::NormalFlowEstimator(SensorGeometry geometry, const NormalFlowParameters& parameters)
     : width_(geometry.width), height_(geometry.height), parameters_(parameters),
       span_us_(static_cast<std::int64_t>(std::llround(parameters.span_s * 1e6))),
-      burst_gap_us_(static_cast<std::int64_t>(std::llround(parameters.burst_gap_s * 1e6))) {
+      burst_gap_us_(static_cast<std::int64_t>(std::llround(parameters.burst_gap_s * 1e6))),
+      correlation_us_(static_cast<std::int64_t>(std::llround(parameters.correlation_s * 1e6))) {
   if (!geometry.valid()) throw std::invalid_argument("normal flow: invalid sensor size");
-  if (!(parameters.span_s > 0) || parameters.min_points < 3 || parameters.min_points > 25 || !(parameters.outlier_factor > 0) ||
-      !(parameters.burst_gap_s >= 0))
-    throw std::invalid_argument("normal flow: span must be > 0, min points 3 to 25, outlier factor > 0, burst gap >= 0");
-  for (auto& s : surface_) s.assign(static_cast<std::size_t>(width_) * height_, std::numeric_limits<std::int64_t>::min());
-  for (auto& s : last_) s.assign(static_cast<std::size_t>(width_) * height_, std::numeric_limits<std::int64_t>::min());
+  if (!(parameters.span_s > 0) || parameters.span_s > 100 || parameters.min_points < 3 || parameters.min_points > 25 ||
+      !(parameters.outlier_factor > 0) || !(parameters.burst_gap_s >= 0) || parameters.burst_gap_s > 100 ||
+      parameters.min_neighbours < 0 || parameters.min_neighbours > 8 || !(parameters.correlation_s >= 0) || parameters.correlation_s > 100)
+    throw std::invalid_argument("normal flow: span must be in (0, 100] s, min points 3 to 25, outlier factor > 0, burst gap in [0, 100] s, neighbours 0 to 8, correlation time in [0, 100] s");
+  for (auto& s : surface_) s.assign(static_cast<std::size_t>(width_) * height_, kNone);
+  for (auto& s : last_) s.assign(static_cast<std::size_t>(width_) * height_, kNone);
 }
 
-std::optional<NormalFlow> NormalFlowEstimator::update(const Event& e) {
-  std::vector<std::int64_t>& surface = surface_[e.p ? 1 : 0];
+void NormalFlowEstimator::rebase(std::int64_t t) {
+  const std::int64_t shift = t - base_ - kRebaseAfterUs / 2;
+  for (auto* arrays : {&surface_, &last_})
+    for (std::vector<std::int32_t>& a : *arrays)
+      for (std::int32_t& v : a) v = v == kNone || v - shift < -kRebaseAfterUs / 4 ? kNone : static_cast<std::int32_t>(v - shift);
+  base_ += shift;
+}
+
+bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
+  if (!started_) {
+    started_ = true;
+    base_ = e.t;
+  }
+  // Events come in time order, so e.t >= base_; the difference in unsigned arithmetic cannot overflow.
+  if (static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(base_) >= static_cast<std::uint64_t>(kRebaseAfterUs)) {
+    if (static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(base_) >= static_cast<std::uint64_t>(2 * kRebaseAfterUs)) {
+      // A jump far beyond every span: nothing before it is recent.
+      for (auto* arrays : {&surface_, &last_})
+        for (std::vector<std::int32_t>& a : *arrays) std::fill(a.begin(), a.end(), kNone);
+      base_ = e.t;
+    } else {
+      rebase(e.t);
+    }
+  }
+  const std::int64_t now = e.t - base_;
+  std::vector<std::int32_t>& surface = surface_[e.p ? 1 : 0];
   const std::size_t pixel = static_cast<std::size_t>(e.y) * width_ + e.x;
-  std::int64_t& last = last_[e.p ? 1 : 0][pixel];
-  const bool starts_burst = last == std::numeric_limits<std::int64_t>::min() ||
-                            static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(last) > static_cast<std::uint64_t>(burst_gap_us_);
-  last = e.t;
-  if (!starts_burst) return std::nullopt;
-  surface[pixel] = e.t;
+  std::int32_t& last = last_[e.p ? 1 : 0][pixel];
+  // kNone is older than any burst gap, so it starts a burst.
+  const bool starts_burst = now - last > burst_gap_us_;
+  last = static_cast<std::int32_t>(now);
+  if (!starts_burst) return false;
+  surface[pixel] = static_cast<std::int32_t>(now);
   std::array<Sample, 25> samples;
-  int n = 0;
+  int n = 0, centre = 0, neighbours = 0;
   const int x0 = e.x, y0 = e.y;
   for (int y = std::max(0, y0 - 2); y <= std::min<int>(static_cast<int>(height_) - 1, y0 + 2); ++y) {
-    const std::int64_t* row = surface.data() + static_cast<std::size_t>(y) * width_;
+    const std::int32_t* row = surface.data() + static_cast<std::size_t>(y) * width_;
     for (int x = std::max(0, x0 - 2); x <= std::min<int>(static_cast<int>(width_) - 1, x0 + 2); ++x) {
-      if (row[x] == std::numeric_limits<std::int64_t>::min()) continue;
-      // row[x] <= e.t (events come in time order): the difference in unsigned arithmetic cannot overflow.
-      const std::uint64_t age = static_cast<std::uint64_t>(e.t) - static_cast<std::uint64_t>(row[x]);
-      if (age > static_cast<std::uint64_t>(span_us_)) continue;
+      const std::int64_t age = now - row[x];  // kNone's age exceeds any span
+      if (age > span_us_) continue;
+      if (x == x0 && y == y0) centre = n;
+      else neighbours += std::abs(x - x0) <= 1 && std::abs(y - y0) <= 1 && age <= correlation_us_;
       samples[static_cast<std::size_t>(n++)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), static_cast<float>(-1e-6 * static_cast<double>(age))};
     }
   }
-  if (n < parameters_.min_points) return std::nullopt;
+  // Background activity fires alone; an edge fires its neighbours along it at about the same time.
+  if (n < parameters_.min_points || neighbours < parameters_.min_neighbours) return false;
   std::array<bool, 25> out{};
   double a = 0, gx = 0, gy = 0;
-  if (!fit_plane(samples, n, out, a, gx, gy)) return std::nullopt;
+  if (!fit_plane(samples, n, out, a, gx, gy)) return false;
   double sum2 = 0;
   for (int i = 0; i < n; ++i) {
     const Sample& p = samples[static_cast<std::size_t>(i)];
@@ -94,12 +129,18 @@ std::optional<NormalFlow> NormalFlowEstimator::update(const Event& e) {
     out[static_cast<std::size_t>(i)] = std::abs(p.dt - (a + gx * p.dx + gy * p.dy)) > limit;
     kept += !out[static_cast<std::size_t>(i)];
   }
+  // The event must lie on its own plane: an event of background activity among an edge's
+  // timestamps is the outlier of its fit.
+  if (out[static_cast<std::size_t>(centre)]) return false;
   if (kept < n) {
-    if (kept < parameters_.min_points || !fit_plane(samples, n, out, a, gx, gy)) return std::nullopt;
+    if (kept < parameters_.min_points || !fit_plane(samples, n, out, a, gx, gy)) return false;
   }
-  const double g = std::hypot(gx, gy);
-  if (!(g > 1e-7)) return std::nullopt;  // faster than 10^7 px/s: a plane with no slope
-  return NormalFlow{static_cast<float>(gx / g), static_cast<float>(gy / g), static_cast<float>(1 / g)};
+  const double g = std::sqrt(gx * gx + gy * gy);
+  if (!(g > 1e-7)) return false;  // faster than 10^7 px/s: a plane with no slope
+  flow.nx = static_cast<float>(gx / g);
+  flow.ny = static_cast<float>(gy / g);
+  flow.speed = static_cast<float>(1 / g);
+  return true;
 }
 
 }  // namespace imd

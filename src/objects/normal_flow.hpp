@@ -1,12 +1,12 @@
 #pragma once
 // Each event's own motion, from the local surface of the latest timestamps around it: a plane
 // t = a + gx·dx + gy·dy fitted to its 5×5 neighbourhood's latest same-polarity timestamps within
-// a time span, refitted once without outliers. The plane's gradient g (s/px) gives the normal
+// a time span, refitted once without outliers; none where the event itself is an outlier of the
+// first fit (background activity among an edge's timestamps). The plane's gradient g (s/px) gives the normal
 // flow: speed 1/|g| px/s along n = g/|g| (time grows where the edge goes). An edge only shows
 // the motion across itself, so this is the component of the true flow along n.
 
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "events/event.hpp"
@@ -28,6 +28,10 @@ struct NormalFlowParameters {
   // An edge passing a pixel fires a burst of events; the surface keeps each burst's first, since
   // later ones would make the edge look faster. A burst ends after this long without an event.
   double burst_gap_s = 0.04;
+  // At least this many of the 8 neighbours fired (a burst's first event) within correlation_s:
+  // background activity fires alone.
+  int min_neighbours = 1;
+  double correlation_s = 0.04;
 };
 
 // The per-pixel surfaces (one per polarity) and the fit: one event at a time, in time order.
@@ -37,14 +41,22 @@ class NormalFlowEstimator {
   // Writes e into its polarity's surface if it starts a burst, and fits its neighbourhood then;
   // nothing for an event within a burst, or where too few recent neighbours or a degenerate
   // plane leave the flow unknown.
-  std::optional<NormalFlow> update(const Event& e);
+  // True with the flow in `flow` (a plain out-parameter: returning an optional made the caller's
+  // first read of it stall on store forwarding, a seventh of the stage's time).
+  bool update(const Event& e, NormalFlow& flow);
 
  private:
   std::uint32_t width_, height_;
   NormalFlowParameters parameters_;
-  std::int64_t span_us_, burst_gap_us_;
-  std::vector<std::int64_t> surface_[2];  // per pixel: the latest burst's first timestamp, INT64_MIN where none
-  std::vector<std::int64_t> last_[2];     // per pixel: the latest timestamp
+  // Moves base_ forward when times near the 32-bit range; times too old to matter become none.
+  void rebase(std::int64_t t);
+  std::int64_t span_us_, burst_gap_us_, correlation_us_;
+  // Times are µs after base_ in 32 bits (half the memory of 64, so more of the surfaces stays
+  // in cache), kNone where a pixel has none.
+  bool started_ = false;
+  std::int64_t base_ = 0;
+  std::vector<std::int32_t> surface_[2];  // per pixel: the latest burst's first time
+  std::vector<std::int32_t> last_[2];     // per pixel: the latest time
 };
 
 }  // namespace imd

@@ -10,8 +10,11 @@ struct ObjectParameters {
   // An event is evidence of independent motion when its normal flow departs from the ego-motion
   // prediction projected on the same direction by at least z_threshold standard deviations
   // (the prediction's covariance along the direction plus sigma_px_s²).
-  double z_threshold = 3;
+  double z_threshold = 2.5;
   double sigma_px_s = 10;
+  // A normal flow faster than this is no evidence: a flat surface is a whole region firing at
+  // once (a flickering lamp), not motion.
+  double max_normal_speed_px_s = 3000;
   // Evidence an independent flow event adds at its pixel, in events (the corner labels' vote).
   double flow_label_weight = 0;
   // Support is counted on a grid of cells this wide, over the cells within support_radius_cells
@@ -22,7 +25,7 @@ struct ObjectParameters {
   double bin_s = 0.005;
   // A cell is part of a moving object when its neighbourhood holds at least min_support evidence
   // events, at least min_fraction of its events, and the cell itself at least min_cell_evidence.
-  double min_support = 60;
+  double min_support = 40;
   double min_fraction = 0.1;
   double min_cell_evidence = 1;
   // A confirmed track's events are those in its blobs' cells (false) or anywhere in their
@@ -43,6 +46,11 @@ struct ObjectParameters {
   double hold_s = 0.05;
   double gap_s = 0.006;
   double coast_s = 0.05;
+  // A new blob where a confirmed track ended within this long takes its id again (an object
+  // that paused).
+  double reidentify_s = 1.5;
+  // A track's box grows by at most this (beyond the gate) as blobs join it.
+  double max_growth_px_s = 200;
   // A blob joins a track whose predicted box, grown by this margin, it overlaps.
   int gate_px = 8;
   // An event is labelled this long after it, by the tracks then (bounded delay for labels that

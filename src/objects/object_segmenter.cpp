@@ -46,7 +46,10 @@ void ObjectParameters::validate() const {
     fail("the confirming flow events must be 0 to 1000, their window > 0");
   if (!(hold_s > 0)) fail("the hold time must be > 0");
   if (!(label_delay_s >= 0) || label_delay_s > 10) fail("the label delay must be 0 to 10 s");
+  if (!(reidentify_s >= 0)) fail("the re-identification time must be >= 0");
+  if (!(max_normal_speed_px_s > 0)) fail("the fastest normal flow must be > 0 px/s");
   if (gate_px < 0) fail("the gate must be >= 0 px");
+  if (!(max_growth_px_s >= 0)) fail("the box growth must be >= 0 px/s");
 }
 
 ObjectSegmenter::ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters)
@@ -61,8 +64,10 @@ void ObjectSegmenter::set_prediction(const FlowField& field) {
 
 float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
   float w = label && label->independent ? static_cast<float>(parameters_.flow_label_weight) : 0.0f;
-  const std::optional<NormalFlow> n = normal_flow_.update(e);
-  if (!n || !has_field_) return w;
+  NormalFlow flow;
+  if (!normal_flow_.update(e, flow) || !has_field_) return w;
+  const NormalFlow* n = &flow;
+  if (n->speed > parameters_.max_normal_speed_px_s) return w;
   const FlowPrediction p = field_.at(e.x, e.y);
   const double along = p.mu_vx * n->nx + p.mu_vy * n->ny;
   const double variance = n->nx * n->nx * p.s_vx + 2 * n->nx * n->ny * p.s_vxvy + n->ny * n->ny * p.s_vy +

@@ -23,7 +23,7 @@ double overlap(double ax0, double ay0, double ax1, double ay1, double bx0, doubl
 ObjectTracker::ObjectTracker(const ObjectParameters& parameters)
     : parameters_(parameters), confirm_us_(microseconds(parameters.confirm_s)), gap_us_(microseconds(parameters.gap_s)),
       coast_us_(microseconds(parameters.coast_s)), flow_window_us_(microseconds(parameters.confirm_flow_window_s)),
-      hold_us_(microseconds(parameters.hold_s)) {}
+      hold_us_(microseconds(parameters.hold_s)), reidentify_us_(microseconds(parameters.reidentify_s)) {}
 
 void ObjectTracker::count_flow_label(int cell, std::int64_t t, double vx, double vy) {
   if (static_cast<std::size_t>(cell) >= cell_any_track_.size() || cell_any_track_[static_cast<std::size_t>(cell)] == 0) return;
@@ -68,7 +68,7 @@ void ObjectTracker::find_blobs(const SupportGrid& grid) {
       b.r_min = std::min(b.r_min, row);
       b.r_max = std::max(b.r_max, row);
       const double w = grid.cell_evidence(c);
-      const SupportGrid::PixelBox& box = grid.evidence_box(c);
+      const SupportGrid::PixelBox box = grid.evidence_box(c);
       if (box.x1 >= box.x0) {
         b.x0 = std::min<int>(b.x0, box.x0);
         b.y0 = std::min<int>(b.y0, box.y0);
@@ -103,15 +103,15 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
       const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
       const double sx = tr.vx * dt, sy = tr.vy * dt;
       const double o = overlap(bx0, by0, bx1, by1, tr.x_min + sx - gate, tr.y_min + sy - gate, tr.x_max + sx + gate, tr.y_max + sy + gate);
-      // Ties go to the older track (lower id): tracks_ is in id order.
-      if (o > best) {
+      // Ties go to the older track (lower id).
+      if (o > best || (o == best && o > 0 && tr.id < b.track)) {
         best = o;
         b.track = tr.id;
       }
     }
     if (b.track == 0) {
       Track tr;
-      tr.id = next_id_++;
+      tr.id = reidentify(bx0, by0, bx1, by1);
       tr.first_support = tr.last_support = tr.last_update = t;
       tr.x_min = bx0;
       tr.y_min = by0;
@@ -146,6 +146,17 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
     if (supported) {
       tr.cx = evidence > 0 ? sum_x / evidence : (x0 + x1) / 2;
       tr.cy = evidence > 0 ? sum_y / evidence : (y0 + y1) / 2;
+      // The box moves with the track and grows at most max_growth_px_s: blobs that merely touch
+      // it do not make it take in the scene.
+      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      const double grow = gate + parameters_.max_growth_px_s * dt;
+      x0 = std::max(x0, tr.x_min + tr.vx * dt - grow);
+      y0 = std::max(y0, tr.y_min + tr.vy * dt - grow);
+      x1 = std::min(x1, tr.x_max + tr.vx * dt + grow);
+      y1 = std::min(y1, tr.y_max + tr.vy * dt + grow);
+      // (A blob may touch the gate's inclusive edge by less than a pixel.)
+      x0 = std::min(x0, x1);
+      y0 = std::min(y0, y1);
       tr.x_min = x0;
       tr.y_min = y0;
       tr.x_max = x1;
@@ -161,7 +172,10 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
     const bool recent = t - tr.last_support <= gap_us_;
     switch (tr.state) {
       case TrackState::tentative:
-        if (supported && t - tr.first_support >= confirm_us_ && voted) tr.state = TrackState::confirmed;
+        if (supported && t - tr.first_support >= confirm_us_ && voted) {
+          tr.state = TrackState::confirmed;
+          tr.was_confirmed = true;
+        }
         break;
       case TrackState::confirmed:
         if (!recent || !held) {
@@ -174,12 +188,26 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
         break;
     }
   }
+  merge_overlapping();
+  // A blob labels events only within its track's box.
+  for (Blob& b : blobs_) {
+    const Track* tr = find(b.track);
+    if (!tr) continue;
+    b.x0 = std::max(b.x0, static_cast<int>(std::floor(tr->x_min)));
+    b.y0 = std::max(b.y0, static_cast<int>(std::floor(tr->y_min)));
+    b.x1 = std::min(b.x1, static_cast<int>(std::ceil(tr->x_max)));
+    b.y1 = std::min(b.y1, static_cast<int>(std::ceil(tr->y_max)));
+  }
   // Tentative tracks end at their first gap, lost ones once they have coasted long enough.
-  // (A tentative track waiting for votes lives on while its support lasts.)
+  // (A tentative track waiting for votes lives on while its support lasts.) One that was ever
+  // confirmed is remembered, so that the object keeps its id when it moves again.
   std::erase_if(tracks_, [&](const Track& tr) {
     const std::int64_t unsupported = t - tr.last_support;
-    return (tr.state == TrackState::tentative && unsupported > gap_us_) || (tr.state == TrackState::lost && t - tr.lost_since > coast_us_);
+    const bool ends = (tr.state == TrackState::tentative && unsupported > gap_us_) || (tr.state == TrackState::lost && t - tr.lost_since > coast_us_);
+    if (ends && tr.was_confirmed) ended_.push_back({tr.id, tr.x_min, tr.y_min, tr.x_max, tr.y_max, t});
+    return ends;
   });
+  std::erase_if(ended_, [&](const Ended& e) { return t - e.t > reidentify_us_; });
   cell_claim_.assign(cell_blob_.size(), -1);
   cell_any_track_.assign(cell_blob_.size(), 0);
   const auto confirmed = [&](std::uint32_t id) {
@@ -204,6 +232,58 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
         }
     }
   }
+}
+
+std::uint32_t ObjectTracker::reidentify(double x0, double y0, double x1, double y1) {
+  const double gate = parameters_.gate_px;
+  double best = 0;
+  std::size_t found = ended_.size();
+  for (std::size_t i = 0; i < ended_.size(); ++i) {
+    const Ended& e = ended_[i];
+    const double o = overlap(x0, y0, x1, y1, e.x_min - gate, e.y_min - gate, e.x_max + gate, e.y_max + gate);
+    // Most of the new blob where the old object was: a blob that merely crosses its box (another
+    // object passing) starts a track of its own.
+    if (o < 0.5 * (x1 - x0 + 1) * (y1 - y0 + 1)) continue;
+    if (o > best) {
+      best = o;
+      found = i;
+    }
+  }
+  if (found == ended_.size()) return next_id_++;
+  const std::uint32_t id = ended_[found].id;
+  ended_.erase(ended_.begin() + static_cast<std::ptrdiff_t>(found));
+  return id;
+}
+
+void ObjectTracker::merge_overlapping() {
+  // Two tracks on one object (a blob that split and joined again): the younger, or the
+  // tentative one, goes into the other, which takes its box and votes.
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
+      Track& a = tracks_[i];
+      Track& b = tracks_[j];
+      const double o = overlap(a.x_min, a.y_min, a.x_max, a.y_max, b.x_min, b.y_min, b.x_max, b.y_max);
+      const double smaller = std::min((a.x_max - a.x_min + 1) * (a.y_max - a.y_min + 1), (b.x_max - b.x_min + 1) * (b.y_max - b.y_min + 1));
+      if (o < 0.5 * smaller) continue;
+      const bool keep_a = (a.state == TrackState::confirmed) != (b.state == TrackState::confirmed) ? a.state == TrackState::confirmed
+                                                                                                   : a.first_support <= b.first_support;
+      Track& kept = keep_a ? a : b;
+      Track& gone = keep_a ? b : a;
+      kept.x_min = std::min(kept.x_min, gone.x_min);
+      kept.y_min = std::min(kept.y_min, gone.y_min);
+      kept.x_max = std::max(kept.x_max, gone.x_max);
+      kept.y_max = std::max(kept.y_max, gone.y_max);
+      kept.last_support = std::max(kept.last_support, gone.last_support);
+      kept.flow_labels.insert(kept.flow_labels.end(), gone.flow_labels.begin(), gone.flow_labels.end());
+      std::sort(kept.flow_labels.begin(), kept.flow_labels.end());
+      const auto keep = static_cast<std::size_t>(std::max(1, parameters_.confirm_flow_events));
+      if (kept.flow_labels.size() > keep) kept.flow_labels.erase(kept.flow_labels.begin(), kept.flow_labels.end() - static_cast<std::ptrdiff_t>(keep));
+      for (Blob& blob : blobs_)
+        if (blob.track == gone.id) blob.track = kept.id;
+      if (!keep_a) std::swap(a, b);  // the kept track stays at i
+      tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(j));
+      j = i;  // compare the grown track with the rest again
+    }
 }
 
 void ObjectTracker::count_event(std::uint32_t id, int x, int y) {

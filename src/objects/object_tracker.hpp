@@ -42,6 +42,7 @@ class ObjectTracker {
     std::uint32_t id = 0;
     TrackState state = TrackState::tentative;
     std::int64_t first_support = 0, last_support = 0, last_update = 0, lost_since = 0;
+    bool was_confirmed = false;
     double x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // box at last_update, px
     double cx = 0, cy = 0;                              // evidence centroid at last_update, px
     // px/s: its flow events' velocities, averaged over time (a blob's centroid moves with its
@@ -62,10 +63,19 @@ class ObjectTracker {
     bool starts_track = false;  // it started its track this refresh
   };
   Track* find(std::uint32_t id);
+  // The id of a track that ended near this box within reidentify_s, else a new one.
+  std::uint32_t reidentify(double x0, double y0, double x1, double y1);
+  void merge_overlapping();
+  struct Ended {
+    std::uint32_t id;
+    double x_min, y_min, x_max, y_max;
+    std::int64_t t;
+  };
+  std::vector<Ended> ended_;  // confirmed tracks that ended lately
   void find_blobs(const SupportGrid& grid);
 
   ObjectParameters parameters_;
-  std::int64_t confirm_us_, gap_us_, coast_us_, flow_window_us_, hold_us_;
+  std::int64_t confirm_us_, gap_us_, coast_us_, flow_window_us_, hold_us_, reidentify_us_;
   std::uint32_t next_id_ = 1;
   std::vector<Track> tracks_;
   std::vector<Blob> blobs_;

@@ -15,7 +15,6 @@ SupportGrid::SupportGrid(SensorGeometry geometry, const ObjectParameters& parame
   events_.assign(cells * bins_, 0);
   evidence_.assign(cells * bins_, 0);
   evidence_box_.assign(cells * bins_, {});
-  cell_box_.assign(cells, {});
   cell_events_.assign(cells, 0);
   cell_evidence_.assign(cells, 0);
   integral_events_.assign(static_cast<std::size_t>(columns_ + 1) * static_cast<std::size_t>(rows_ + 1), 0);
@@ -38,9 +37,12 @@ void SupportGrid::advance_to(std::int64_t t) {
   for (std::int64_t s = 0; s < steps; ++s) {
     current_bin_ = (current_bin_ + 1) % bins_;
     for (std::size_t c = 0; c < active_.size(); ++c) {
-      events_[c * bins_ + current_bin_] = 0;
-      evidence_[c * bins_ + current_bin_] = 0;
-      evidence_box_[c * bins_ + current_bin_] = {};
+      const std::size_t i = c * bins_ + current_bin_;
+      cell_events_[c] -= events_[i];
+      cell_evidence_[c] -= evidence_[i];
+      events_[i] = 0;
+      evidence_[i] = 0;
+      evidence_box_[i] = {};
     }
   }
   // The ring's position follows the index, whatever the number of steps skipped.
@@ -49,24 +51,19 @@ void SupportGrid::advance_to(std::int64_t t) {
   bin_index_ = index;
 }
 
-void SupportGrid::refresh() {
-  const std::size_t cells = active_.size();
-  for (std::size_t c = 0; c < cells; ++c) {
-    float n = 0, e = 0;
-    PixelBox box;
-    for (std::size_t b = 0; b < bins_; ++b) {
-      n += events_[c * bins_ + b];
-      e += evidence_[c * bins_ + b];
-      const PixelBox& o = evidence_box_[c * bins_ + b];
-      box.x0 = std::min(box.x0, o.x0);
-      box.y0 = std::min(box.y0, o.y0);
-      box.x1 = std::max(box.x1, o.x1);
-      box.y1 = std::max(box.y1, o.y1);
-    }
-    cell_events_[c] = n;
-    cell_evidence_[c] = e;
-    cell_box_[c] = box;
+SupportGrid::PixelBox SupportGrid::evidence_box(int cell) const {
+  PixelBox box;
+  for (std::size_t b = 0; b < bins_; ++b) {
+    const PixelBox& o = evidence_box_[static_cast<std::size_t>(cell) * bins_ + b];
+    box.x0 = std::min(box.x0, o.x0);
+    box.y0 = std::min(box.y0, o.y0);
+    box.x1 = std::max(box.x1, o.x1);
+    box.y1 = std::max(box.y1, o.y1);
   }
+  return box;
+}
+
+void SupportGrid::refresh() {
   const std::size_t stride = static_cast<std::size_t>(columns_ + 1);
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < columns_; ++c) {

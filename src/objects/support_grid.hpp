@@ -25,23 +25,25 @@ class SupportGrid {
   void add(int cell, float evidence, int x, int y) {
     const std::size_t i = static_cast<std::size_t>(cell) * bins_ + current_bin_;
     events_[i] += 1;
+    cell_events_[static_cast<std::size_t>(cell)] += 1;
     if (evidence <= 0) return;
     evidence_[i] += evidence;
+    cell_evidence_[static_cast<std::size_t>(cell)] += evidence;
     PixelBox& b = evidence_box_[i];
     b.x0 = std::min<std::int16_t>(b.x0, static_cast<std::int16_t>(x));
     b.y0 = std::min<std::int16_t>(b.y0, static_cast<std::int16_t>(y));
     b.x1 = std::max<std::int16_t>(b.x1, static_cast<std::int16_t>(x));
     b.y1 = std::max<std::int16_t>(b.y1, static_cast<std::int16_t>(y));
   }
-  // Where a cell's evidence lies (pixels, inclusive; empty when x1 < x0), as of the last refresh.
+  // Where a cell's evidence within the window lies (pixels, inclusive; empty when x1 < x0).
   struct PixelBox {
     std::int16_t x0 = INT16_MAX, y0 = INT16_MAX, x1 = INT16_MIN, y1 = INT16_MIN;
   };
-  const PixelBox& evidence_box(int cell) const { return cell_box_[static_cast<std::size_t>(cell)]; }
+  PixelBox evidence_box(int cell) const;
   // Marks each cell whose support makes it part of a moving object (active()).
   void refresh();
   const std::vector<std::uint8_t>& active() const { return active_; }
-  // The cell's own evidence over the window (as of the last refresh).
+  // The cell's own evidence over the window.
   float cell_evidence(int cell) const { return cell_evidence_[static_cast<std::size_t>(cell)]; }
 
  private:
@@ -54,8 +56,8 @@ class SupportGrid {
   std::size_t current_bin_ = 0;
   std::vector<float> events_, evidence_;  // [cell][bin]
   std::vector<PixelBox> evidence_box_;    // [cell][bin]
-  std::vector<PixelBox> cell_box_;        // over the window
-  std::vector<float> cell_events_, cell_evidence_;  // over the window
+  // Over the window, kept as events come and bins empty (integers in float: exact).
+  std::vector<float> cell_events_, cell_evidence_;
   std::vector<double> integral_events_, integral_evidence_;  // (rows+1) × (columns+1)
   std::vector<std::uint8_t> active_;
 };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -31,8 +32,9 @@ std::optional<NormalFlow> flow_of_sweep(double angle, double speed) {
   std::stable_sort(fired.begin(), fired.end(), [](const Timed& a, const Timed& b) { return a.t < b.t; });
   std::optional<NormalFlow> centre;
   for (const Timed& f : fired) {
-    const std::optional<NormalFlow> n = estimator.update(make_event(f.t, static_cast<std::uint16_t>(f.x), static_cast<std::uint16_t>(f.y), 1));
-    if (f.x == 20 && f.y == 20) centre = n;
+    NormalFlow n;
+    const bool known = estimator.update(make_event(f.t, static_cast<std::uint16_t>(f.x), static_cast<std::uint16_t>(f.y), 1), n);
+    if (f.x == 20 && f.y == 20 && known) centre = n;
   }
   return centre;
 }
@@ -63,10 +65,11 @@ TEST(NormalFlow, OnlyABurstsFirstEventIsFitted) {
   for (int x = 0; x < 10; ++x)
     for (int k = 0; k < 3; ++k)
       for (int y = 0; y < 10; ++y) {
-        const auto n = estimator.update(make_event(10'000 * x + 2'000 * k, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), 1));
-        if (x == 5 && y == 5 && k == 0) first = n;
+        NormalFlow n;
+        const bool known = estimator.update(make_event(10'000 * x + 2'000 * k, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), 1), n);
+        if (x == 5 && y == 5 && k == 0 && known) first = n;
         if (k > 0) {
-          EXPECT_FALSE(n) << "x " << x << " burst event " << k;
+          EXPECT_FALSE(known) << "x " << x << " burst event " << k;
         }
       }
   ASSERT_TRUE(first);

@@ -107,7 +107,7 @@ TEST(ObjectSegmenter, TheMovingSquareIsOneConfirmedTrackWithItsBoxAndVelocity) {
   // Its rows: confirmed, the square's box (IoU >= 0.5) and velocity.
   std::size_t confirmed = 0, matched = 0;
   for (const ObjectTrack& r : rows) {
-    if (r.state != TrackState::confirmed || r.t < 150'000) continue;
+    if (r.state != TrackState::confirmed || r.t < 150'000 || r.t > 590'000) continue;  // whole periods within the scene
     ++confirmed;
     EXPECT_EQ(r.id, *ids.begin());
     const double t = 1e-6 * static_cast<double>(r.t);
