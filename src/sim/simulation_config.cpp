@@ -50,6 +50,8 @@ void visit_fields(Config& c, Visitor&& v) {
   v("/ball/speed_max_px_s", c.ball.speed_max_px_s);
   v("/ball/gap_min_s", c.ball.gap_min_s);
   v("/ball/gap_max_s", c.ball.gap_max_s);
+  v("/ball/apex_min_deg", c.ball.apex_min_deg);
+  v("/ball/apex_max_deg", c.ball.apex_max_deg);
   v("/ball/spin_max_deg_s", c.ball.spin_max_deg_s);
   v("/ball/gravity_m_s2", c.ball.gravity_m_s2);
   v("/slider/enabled", c.slider.enabled);
@@ -185,9 +187,9 @@ void validate(const SimulationConfig& c) {
   require(!b.enabled || (b.radius_m > 0 && b.radius_m <= 0.5 && b.depth_min_m >= 0.2 && b.depth_max_m >= b.depth_min_m &&
                          b.speed_min_px_s > 0 && b.speed_max_px_s >= b.speed_min_px_s && b.speed_max_px_s <= 10000 &&
                          b.gap_min_s >= 0 && b.gap_max_s >= b.gap_min_s && b.gravity_m_s2 > 0 && b.gravity_m_s2 <= 100 &&
-                         b.spin_max_deg_s >= 0),
+                         b.spin_max_deg_s >= 0 && b.apex_min_deg >= -60 && b.apex_max_deg >= b.apex_min_deg && b.apex_max_deg <= 60),
           "ball: radius_m within (0, 0.5], 0.2 <= depth_min_m <= depth_max_m, 0 < speed_min_px_s <= speed_max_px_s <= 10000, "
-          "0 <= gap_min_s <= gap_max_s, gravity_m_s2 within (0, 100], spin_max_deg_s >= 0");
+          "0 <= gap_min_s <= gap_max_s, gravity_m_s2 within (0, 100], spin_max_deg_s >= 0, -60 <= apex_min_deg <= apex_max_deg <= 60");
   const SliderParameters& sl = c.slider;
   require(!sl.enabled || ((sl.size.array() > 0).all() && sl.position.z() > 0.2 && sl.flow_factor >= -5 && sl.flow_factor <= 5 &&
                           sl.flow_factor != 1 && sl.range_deg > 0 && sl.range_deg <= 90 && sl.move_min_s > 0 &&

@@ -138,8 +138,8 @@ BallTrajectory::BallTrajectory(const BallParameters& b, double focal_px, double 
     const double x0 = z * std::tan(radians(g[0] - direction * reach)), x1 = z * std::tan(radians(g[0] + direction * reach));
     const double vx = direction * speed * z / focal_px;
     const double duration = (x1 - x0) / vx;
-    // The apex half way, from 5° below to 12° above the gaze's elevation.
-    const double apex = eye_height_m + z * std::tan(radians(g[1] + uniform_in(rng, -5, 12)));
+    // The apex half way, at an elevation drawn relative to the gaze's.
+    const double apex = eye_height_m + z * std::tan(radians(g[1] + uniform_in(rng, b.apex_min_deg, b.apex_max_deg)));
     const double vy = gravity_ * duration / 2;
     const double y0 = apex - vy * vy / (2 * gravity_);
     const double spin = uniform_in(rng, -b.spin_max_deg_s, b.spin_max_deg_s);

@@ -88,6 +88,7 @@ struct BallParameters {
   double depth_min_m = 0.6, depth_max_m = 1.4;          // world z of a throw
   double speed_min_px_s = 400, speed_max_px_s = 700;    // horizontal image speed of a throw
   double gap_min_s = 1.0, gap_max_s = 2.5;              // between throws
+  double apex_min_deg = -5, apex_max_deg = 12;          // the apex's elevation from the gaze's
   double spin_max_deg_s = 360;                          // spin about its axis, up to this either way
   double gravity_m_s2 = 9.81;
 };

@@ -270,6 +270,54 @@ TEST(Simulator, EachMoversEventsCarryItsNumberInsideItsBoxAndTheBallFliesAtItsSp
   EXPECT_EQ(world.object_name(3), "slider");
 }
 
+TEST(Simulator, ABallFlyingInFrontOfTheBoxHidesItAndItsEventsCarryTheBallsNumber) {
+  // The head still, the box turning, the ball thrown flat (little gravity) 30 cm ahead, in
+  // front of the box (40 cm), at the box's elevation.
+  SimulationConfig c = short_config("test-multi", 0.45, 2);
+  c.width = 160, c.height = 120;
+  c.head_mode = HeadMode::still;
+  c.pixels.noise_rate_hz = 0;
+  c.hand_motion.pause_min_s = c.hand_motion.pause_max_s = 0.02;
+  c.slider.enabled = false;
+  c.ball.depth_min_m = c.ball.depth_max_m = 0.3;
+  c.ball.radius_m = 0.02;
+  c.ball.speed_min_px_s = c.ball.speed_max_px_s = 700;
+  c.ball.gap_min_s = c.ball.gap_max_s = 0.02;
+  c.ball.apex_min_deg = c.ball.apex_max_deg = -8;
+  c.ball.gravity_m_s2 = 0.01;
+  test::TempDir dir;
+  simulate(c, dir.path().string());
+  const RecordingPaths rec{dir.path().string()};
+  NativeReader reader(rec.events());
+  const EventBuffer events = test::read_all(reader);
+  const auto ids = read_array<ObjectId>(rec.object_ids());
+  std::map<std::int64_t, RegionOfInterest> box_at;
+  for (const ObjectBox& b : read_object_boxes(rec.objects()))
+    if (b.id == 1) box_at[b.box.t / 10000] = b.box;
+  // Events well inside the ball's disc where it is (from the world, at each event's time) while
+  // that part of the image lies within the box's period box.
+  const World world(c);
+  std::size_t inside = 0, ball = 0, box = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const double t = static_cast<double>(events[i].t) * 1e-6;
+    const auto disc = world.body_pose(2, t);
+    const auto under = box_at.find(events[i].t / 10000);
+    if (!disc || under == box_at.end()) continue;
+    const Eigen::Vector3d centre = world.pose(t).to_camera(disc->translation());
+    const auto p = world.camera().project(centre);
+    const double half = world.camera().fx * c.ball.radius_m / centre.z() / std::sqrt(2.0) - 1;
+    const RegionOfInterest& r = under->second;
+    if (p->x() - half < r.x_min || p->x() + half > r.x_max || p->y() - half < r.y_min || p->y() + half > r.y_max) continue;
+    if (std::abs(events[i].x + 0.5 - p->x()) > half || std::abs(events[i].y + 0.5 - p->y()) > half) continue;
+    ++inside;
+    ball += ids[i] == static_cast<ObjectId>(2);
+    box += ids[i] == static_cast<ObjectId>(1);
+  }
+  ASSERT_GT(inside, 1000u) << "the ball crosses the box";
+  EXPECT_GT(static_cast<double>(ball) / static_cast<double>(inside), 0.97);
+  EXPECT_LT(static_cast<double>(box) / static_cast<double>(inside), 0.01) << "the hidden box fires nothing there";
+}
+
 TEST(Simulator, AnArticulatedArmIsOneObjectOfTwoBodiesBoxedTogether) {
   SimulationConfig c = short_config("test-arm", 0.6, 5);
   c.width = 160, c.height = 120;
