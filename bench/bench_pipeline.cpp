@@ -3,8 +3,10 @@
 // pipeline before the corner stage ran on several), the corner stage on all cores, and the
 // overlapped pipeline (reading ahead, the next chunk's corners beside this one's tracking), and
 // overlapped across packets as imd run runs it (each packet's last chunk tracked beside the next
-// one's first: set_deferred), each against the reading floor (decoding the file alone) of the
-// same run, interleaved round by round.
+// one's first: set_deferred), and that with the object stage (every event labelled, objects
+// tracked: imd run's default), each against the reading floor (decoding the file alone) of the
+// same run, interleaved round by round. The object stage's share of imd run's time is
+// 1 − (its rate) / (the rate without it).
 //
 //   build/bin/bench_pipeline [--seconds S] [--rounds R] [--json FILE]
 
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
     unsigned threads;
     bool overlap;
     bool deferred;
+    bool objects = false;
   };
   const unsigned cores = all_cores();
   const std::string all = std::to_string(cores) + " threads";
@@ -55,7 +58,8 @@ int main(int argc, char** argv) {
                                                      {"sequential, corners on " + all, cores, false, false},
                                                      {"overlapped, corners on 1 thread", 1, true, false},
                                                      {"overlapped, corners on " + all, cores, true, false},
-                                                     {"overlapped across packets (imd run), corners on " + all, cores, true, true}};
+                                                     {"overlapped across packets, corners on " + all, cores, true, true},
+                                                     {"overlapped across packets with objects (imd run), corners on " + all, cores, true, true, true}};
   std::vector<Candidate> candidates;
   candidates.push_back({"reading floor (decoding alone)", [&] {
                           NativeReader reader(events_path);
@@ -74,18 +78,21 @@ int main(int argc, char** argv) {
                                                                load_flow_predictor(dir + "/model"), {});
                             pipeline.set_overlap(config.overlap);
                             pipeline.set_deferred(config.deferred);
+                            if (config.objects) pipeline.set_objects({});
                             for (const VelocitySample& v : velocities) pipeline.push_velocity(v);
                             EventBuffer block(1 << 16);
-                            std::vector<LabelledEvent> labelled;
+                            PipelineOutput out;
                             std::uint64_t labels = 0;
                             while (const std::size_t n = reader->read(block)) {
-                              labelled.clear();
-                              pipeline.process(EventSpan(block.data(), n), labelled);
-                              labels += labelled.size();
+                              out.clear();
+                              if (config.objects) pipeline.process(EventSpan(block.data(), n), out);
+                              else pipeline.process(EventSpan(block.data(), n), out.flow);
+                              labels += out.flow.size();
                             }
-                            labelled.clear();
-                            pipeline.finish(labelled);
-                            labelled_counts[c] = labels + labelled.size();
+                            out.clear();
+                            if (config.objects) pipeline.finish(out);
+                            else pipeline.finish(out.flow);
+                            labelled_counts[c] = labels + out.flow.size();
                             return pipeline.statistics().events;
                           }, "pipeline", c == 0});
   }
@@ -99,9 +106,11 @@ int main(int argc, char** argv) {
       return 1;
     }
   std::printf("every configuration labelled the same %llu flow events\n", static_cast<unsigned long long>(labelled_counts[0]));
+  const double without = results[results.size() - 2].mitems_per_s, with = results.back().mitems_per_s;
+  std::printf("the object stage's share of imd run's time: %.1f %% (1 - %.2f / %.2f M ev/s)\n", 100 * (1 - with / without), with, without);
   if (!json_path.empty())
     std::ofstream(json_path) << nlohmann::json{{"benchmark", "pipeline"}, {"cores", cores}, {"rounds", rounds},
-                                               {"results", to_json(results)}}.dump(2);
+                                               {"results", to_json(results)}, {"object_stage_share", 1 - with / without}}.dump(2);
   std::filesystem::remove_all(dir);
   return 0;
 }
