@@ -47,6 +47,7 @@ void write_gyro_log(const std::string& path, const World& world, const Simulatio
   std::mt19937_64 rng(derive_seed(c.seed, 9));
   std::normal_distribution<double> noise(0.0, c.gyro.noise_deg_s);
   const RotationRig& rig = *world.rig();
+  AtomicOutput out(path);
   std::string text = "# t_us gx gy gz: gyroscope, deg/s, camera frame (x right, y down, z forward)\n";
   const double period = 1.0 / c.gyro.rate_hz;
   char line[96];
@@ -58,8 +59,11 @@ void write_gyro_log(const std::string& path, const World& world, const Simulatio
     std::snprintf(line, sizeof line, "%lld %.4f %.4f %.4f\n", static_cast<long long>(std::llround(t * 1e6)), reading[0], reading[1],
                   reading[2]);
     text += line;
+    if (text.size() > (1u << 20)) {  // written as it goes: a day at 1 kHz is gigabytes
+      out.write(text);
+      text.clear();
+    }
   }
-  AtomicOutput out(path);
   out.write(text);
   out.commit();
 }

@@ -161,7 +161,7 @@ std::optional<Eigen::Isometry3d> BallTrajectory::pose(double t) const {
 }
 
 SliderTrajectory::SliderTrajectory(const SliderParameters& s, const GazeFunction& gaze, double total_s, std::uint64_t seed)
-    : position_(s.position) {
+    : position_(s.position), step_s_(std::max(1e-3, total_s / 1e6)) {  // 1 ms, coarser beyond 1000 s
   std::mt19937_64 rng(seed);
   const auto steps = static_cast<std::size_t>(std::ceil(total_s / step_s_)) + 2;
   offsets_.assign(steps, {0.0, 0.0});

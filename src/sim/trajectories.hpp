@@ -141,7 +141,7 @@ class SliderTrajectory {
   std::array<double, 2> offset(double t_s) const;  // (pan, tilt) about the neck, degrees
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero();
   double step_s_ = 1e-3;
-  std::vector<std::array<double, 2>> offsets_;  // every step_s_
+  std::vector<std::array<double, 2>> offsets_;  // every step_s_ (1 ms up to 1000 s)
 };
 
 }  // namespace imd::sim
