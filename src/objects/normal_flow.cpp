@@ -101,16 +101,22 @@ bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
   std::array<Sample, 25> samples;
   int n = 0, centre = 0, neighbours = 0;
   const int x0 = e.x, y0 = e.y;
-  for (int y = std::max(0, y0 - 2); y <= std::min<int>(static_cast<int>(height_) - 1, y0 + 2); ++y) {
+  const int xa = std::max(0, x0 - 2), xb = std::min<int>(static_cast<int>(width_) - 1, x0 + 2);
+  const int ya = std::max(0, y0 - 2), yb = std::min<int>(static_cast<int>(height_) - 1, y0 + 2);
+  // Without branches (recent or not is a coin toss at an edge): every sample is written, and
+  // kept by advancing n.
+  for (int y = ya; y <= yb; ++y) {
     const std::int32_t* row = surface.data() + static_cast<std::size_t>(y) * width_;
-    for (int x = std::max(0, x0 - 2); x <= std::min<int>(static_cast<int>(width_) - 1, x0 + 2); ++x) {
+    for (int x = xa; x <= xb; ++x) {
       const std::int64_t age = now - row[x];  // kNone's age exceeds any span
-      if (age > span_us_) continue;
-      if (x == x0 && y == y0) centre = n;
-      else neighbours += std::abs(x - x0) <= 1 && std::abs(y - y0) <= 1 && age <= correlation_us_;
-      samples[static_cast<std::size_t>(n++)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), static_cast<float>(-1e-6 * static_cast<double>(age))};
+      const bool recent = age <= span_us_;
+      samples[static_cast<std::size_t>(n)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), -1e-6f * static_cast<float>(age)};
+      centre = x == x0 && y == y0 ? n : centre;
+      neighbours += recent && static_cast<unsigned>(x - x0 + 1) <= 2u && static_cast<unsigned>(y - y0 + 1) <= 2u && age <= correlation_us_;
+      n += recent;
     }
   }
+  --neighbours;  // the event itself (age 0) was counted
   // Background activity fires alone; an edge fires its neighbours along it at about the same time.
   if (n < parameters_.min_points || neighbours < parameters_.min_neighbours) return false;
   std::array<bool, 25> out{};

@@ -46,8 +46,8 @@ struct ObjectParameters {
   double hold_s = 0.05;
   double gap_s = 0.006;
   double coast_s = 0.05;
-  // A new blob where a confirmed track ended within this long takes its id again (an object
-  // that paused).
+  // A track confirmed mostly where a confirmed track ended within this long takes its id (an
+  // object that paused); its tentative rows had another.
   double reidentify_s = 1.5;
   // A track's box grows by at most this (beyond the gate) as blobs join it.
   double max_growth_px_s = 200;

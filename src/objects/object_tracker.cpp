@@ -18,6 +18,12 @@ double overlap(double ax0, double ay0, double ax1, double ay1, double bx0, doubl
   return w > 0 && h > 0 ? w * h : 0;
 }
 
+// How far ahead a track's box is carried by its velocity, s: at most 30 ms, so that an object
+// that stopped (its last velocity still the motion's) is found where it stopped.
+double prediction_s(std::int64_t t, std::int64_t last_update) {
+  return std::min(0.03, 1e-6 * static_cast<double>(t - last_update));
+}
+
 }  // namespace
 
 ObjectTracker::ObjectTracker(const ObjectParameters& parameters)
@@ -100,7 +106,7 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
     const double bx0 = b.c_min * cell, by0 = b.r_min * cell, bx1 = (b.c_max + 1) * cell - 1, by1 = (b.r_max + 1) * cell - 1;
     double best = 0;
     for (const Track& tr : tracks_) {
-      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      const double dt = prediction_s(t, tr.last_update);
       const double sx = tr.vx * dt, sy = tr.vy * dt;
       const double o = overlap(bx0, by0, bx1, by1, tr.x_min + sx - gate, tr.y_min + sy - gate, tr.x_max + sx + gate, tr.y_max + sy + gate);
       // Ties go to the older track (lower id).
@@ -111,7 +117,7 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
     }
     if (b.track == 0) {
       Track tr;
-      tr.id = reidentify(bx0, by0, bx1, by1);
+      tr.id = next_id_++;
       tr.first_support = tr.last_support = tr.last_update = t;
       tr.x_min = bx0;
       tr.y_min = by0;
@@ -148,7 +154,7 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
       tr.cy = evidence > 0 ? sum_y / evidence : (y0 + y1) / 2;
       // The box moves with the track and grows at most max_growth_px_s: blobs that merely touch
       // it do not make it take in the scene.
-      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      const double dt = prediction_s(t, tr.last_update);
       const double grow = gate + parameters_.max_growth_px_s * dt;
       x0 = std::max(x0, tr.x_min + tr.vx * dt - grow);
       y0 = std::max(y0, tr.y_min + tr.vy * dt - grow);
@@ -170,11 +176,26 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
                                         t - tr.flow_labels.front() <= flow_window_us_);
     const bool held = !needs_votes || (!tr.flow_labels.empty() && t - tr.flow_labels.back() <= hold_us_);
     const bool recent = t - tr.last_support <= gap_us_;
+    if (tr.state == TrackState::confirmed && supported) {
+      const bool first = !tr.seen;
+      tr.seen = true;
+      tr.seen_x_min = first ? tr.x_min : std::min(tr.seen_x_min, tr.x_min);
+      tr.seen_y_min = first ? tr.y_min : std::min(tr.seen_y_min, tr.y_min);
+      tr.seen_x_max = first ? tr.x_max : std::max(tr.seen_x_max, tr.x_max);
+      tr.seen_y_max = first ? tr.y_max : std::max(tr.seen_y_max, tr.y_max);
+    }
     switch (tr.state) {
       case TrackState::tentative:
         if (supported && t - tr.first_support >= confirm_us_ && voted) {
           tr.state = TrackState::confirmed;
           tr.was_confirmed = true;
+          // Mostly where a confirmed track ended lately: the same object moving again, which
+          // keeps its id (its tentative rows had another).
+          if (const std::optional<Ended> e = reidentify(tr.x_min, tr.y_min, tr.x_max, tr.y_max)) {
+            for (Blob& b : blobs_)
+              if (b.track == tr.id) b.track = e->id;
+            tr.id = e->id;
+          }
         }
         break;
       case TrackState::confirmed:
@@ -203,8 +224,9 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
   // confirmed is remembered, so that the object keeps its id when it moves again.
   std::erase_if(tracks_, [&](const Track& tr) {
     const std::int64_t unsupported = t - tr.last_support;
+    if (tr.absorbed) return true;
     const bool ends = (tr.state == TrackState::tentative && unsupported > gap_us_) || (tr.state == TrackState::lost && t - tr.lost_since > coast_us_);
-    if (ends && tr.was_confirmed) ended_.push_back({tr.id, tr.x_min, tr.y_min, tr.x_max, tr.y_max, t});
+    if (ends && tr.was_confirmed) ended_.push_back({tr.id, tr.seen_x_min, tr.seen_y_min, tr.seen_x_max, tr.seen_y_max, t});
     return ends;
   });
   std::erase_if(ended_, [&](const Ended& e) { return t - e.t > reidentify_us_; });
@@ -234,7 +256,7 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
   }
 }
 
-std::uint32_t ObjectTracker::reidentify(double x0, double y0, double x1, double y1) {
+std::optional<ObjectTracker::Ended> ObjectTracker::reidentify(double x0, double y0, double x1, double y1) {
   const double gate = parameters_.gate_px;
   double best = 0;
   std::size_t found = ended_.size();
@@ -249,15 +271,28 @@ std::uint32_t ObjectTracker::reidentify(double x0, double y0, double x1, double 
       found = i;
     }
   }
-  if (found == ended_.size()) return next_id_++;
-  const std::uint32_t id = ended_[found].id;
+  // A lost track there is the same object too: it gives its id and goes.
+  Track* lost = nullptr;
+  for (Track& tr : tracks_) {
+    if (tr.state != TrackState::lost || tr.absorbed) continue;
+    const double o = overlap(x0, y0, x1, y1, tr.seen_x_min - gate, tr.seen_y_min - gate, tr.seen_x_max + gate, tr.seen_y_max + gate);
+    if (o < 0.5 * (x1 - x0 + 1) * (y1 - y0 + 1) || o <= best) continue;
+    best = o;
+    lost = &tr;
+  }
+  if (lost) {
+    lost->absorbed = true;
+    return Ended{lost->id, lost->seen_x_min, lost->seen_y_min, lost->seen_x_max, lost->seen_y_max, lost->last_support};
+  }
+  if (found == ended_.size()) return std::nullopt;
+  const Ended e = ended_[found];
   ended_.erase(ended_.begin() + static_cast<std::ptrdiff_t>(found));
-  return id;
+  return e;
 }
 
 void ObjectTracker::merge_overlapping() {
-  // Two tracks on one object (a blob that split and joined again): the younger, or the
-  // tentative one, goes into the other, which takes its box and votes.
+  // Two tracks on one object (a blob that split and joined again, or a lost track and the new
+  // one on its object): one goes into the other, which takes its box, votes and the better state.
   for (std::size_t i = 0; i < tracks_.size(); ++i)
     for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
       Track& a = tracks_[i];
@@ -265,8 +300,8 @@ void ObjectTracker::merge_overlapping() {
       const double o = overlap(a.x_min, a.y_min, a.x_max, a.y_max, b.x_min, b.y_min, b.x_max, b.y_max);
       const double smaller = std::min((a.x_max - a.x_min + 1) * (a.y_max - a.y_min + 1), (b.x_max - b.x_min + 1) * (b.y_max - b.y_min + 1));
       if (o < 0.5 * smaller) continue;
-      const bool keep_a = (a.state == TrackState::confirmed) != (b.state == TrackState::confirmed) ? a.state == TrackState::confirmed
-                                                                                                   : a.first_support <= b.first_support;
+      // The identity that was confirmed first stays (an object's lost track and the new one on it).
+      const bool keep_a = a.was_confirmed != b.was_confirmed ? a.was_confirmed : a.first_support <= b.first_support;
       Track& kept = keep_a ? a : b;
       Track& gone = keep_a ? b : a;
       kept.x_min = std::min(kept.x_min, gone.x_min);
@@ -274,6 +309,13 @@ void ObjectTracker::merge_overlapping() {
       kept.x_max = std::max(kept.x_max, gone.x_max);
       kept.y_max = std::max(kept.y_max, gone.y_max);
       kept.last_support = std::max(kept.last_support, gone.last_support);
+      if (gone.state == TrackState::confirmed) kept.state = TrackState::confirmed;
+      kept.was_confirmed = kept.was_confirmed || gone.was_confirmed;
+      if (gone.has_velocity) {
+        kept.vx = gone.vx;
+        kept.vy = gone.vy;
+        kept.has_velocity = true;
+      }
       kept.flow_labels.insert(kept.flow_labels.end(), gone.flow_labels.begin(), gone.flow_labels.end());
       std::sort(kept.flow_labels.begin(), kept.flow_labels.end());
       const auto keep = static_cast<std::size_t>(std::max(1, parameters_.confirm_flow_events));
@@ -321,7 +363,7 @@ void ObjectTracker::report(std::int64_t t, std::vector<ObjectTrack>& out) {
       row.cy = static_cast<float>(tr.sum_y / tr.period_events);
     } else {
       // No events of its own this period: where its motion has carried its last box.
-      const double dt = 1e-6 * static_cast<double>(t - tr.last_update);
+      const double dt = prediction_s(t, tr.last_update);
       row.x_min = static_cast<int>(std::lround(tr.x_min + tr.vx * dt));
       row.y_min = static_cast<int>(std::lround(tr.y_min + tr.vy * dt));
       row.x_max = static_cast<int>(std::lround(tr.x_max + tr.vx * dt));

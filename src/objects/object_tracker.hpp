@@ -6,6 +6,7 @@
 // temporal support is what keeps a few stray background cells from becoming detections.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "events/object_track.hpp"
@@ -38,11 +39,22 @@ class ObjectTracker {
   void report(std::int64_t t, std::vector<ObjectTrack>& out);
 
  private:
+  struct Ended {
+    std::uint32_t id;
+    double x_min, y_min, x_max, y_max;
+    std::int64_t t;
+  };
   struct Track {
     std::uint32_t id = 0;
     TrackState state = TrackState::tentative;
     std::int64_t first_support = 0, last_support = 0, last_update = 0, lost_since = 0;
     bool was_confirmed = false;
+    bool absorbed = false;  // a track confirmed where it was lost took its id: it ends
+    // The union of its boxes while confirmed and supported: where it is remembered when it ends
+    // (a lost track's own box shrinks with its last blobs, and an object that pauses comes back
+    // elsewhere on itself).
+    bool seen = false;
+    double seen_x_min = 0, seen_y_min = 0, seen_x_max = 0, seen_y_max = 0;
     double x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // box at last_update, px
     double cx = 0, cy = 0;                              // evidence centroid at last_update, px
     // px/s: its flow events' velocities, averaged over time (a blob's centroid moves with its
@@ -63,14 +75,10 @@ class ObjectTracker {
     bool starts_track = false;  // it started its track this refresh
   };
   Track* find(std::uint32_t id);
-  // The id of a track that ended near this box within reidentify_s, else a new one.
-  std::uint32_t reidentify(double x0, double y0, double x1, double y1);
+  // The lost track, or else the ended one (within reidentify_s), most of this box lies in: taken
+  // (the lost one marked absorbed).
+  std::optional<Ended> reidentify(double x0, double y0, double x1, double y1);
   void merge_overlapping();
-  struct Ended {
-    std::uint32_t id;
-    double x_min, y_min, x_max, y_max;
-    std::int64_t t;
-  };
   std::vector<Ended> ended_;  // confirmed tracks that ended lately
   void find_blobs(const SupportGrid& grid);
 
