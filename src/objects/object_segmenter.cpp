@@ -79,8 +79,8 @@ float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
 
 void ObjectSegmenter::decide_until(std::int64_t r, std::vector<SegmentedEvent>& out) {
   const std::int64_t due = saturating_sub(r, delay_us_);
-  while (!pending_.empty() && pending_.front().event.t <= due) {
-    const Pending& p = pending_.front();
+  while (pending_first_ < pending_.size() && pending_[pending_first_].event.t <= due) {
+    const Pending& p = pending_[pending_first_++];
     SegmentedEvent s;
     s.event = p.event;
     const std::uint32_t track = tracker_.track_at(p.cell, p.event.x, p.event.y);
@@ -91,7 +91,13 @@ void ObjectSegmenter::decide_until(std::int64_t r, std::vector<SegmentedEvent>& 
       ++statistics_.independent_events;
     }
     out.push_back(s);
-    pending_.pop_front();
+  }
+  if (pending_first_ == pending_.size()) {
+    pending_.clear();
+    pending_first_ = 0;
+  } else if (pending_first_ > pending_.size() / 2 && pending_first_ > 4096) {
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(pending_first_));
+    pending_first_ = 0;
   }
 }
 
@@ -106,7 +112,7 @@ void ObjectSegmenter::step_to(std::int64_t t, std::vector<SegmentedEvent>& out, 
   // Refreshes before this event, in time order; after each, the events whose delay has passed
   // are labelled and the periods they complete reported.
   while (next_refresh_ <= t && next_refresh_ != std::numeric_limits<std::int64_t>::max()) {
-    if (pending_.empty() && tracker_.idle() && next_refresh_ / 1000 <= t / 1000 - refresh_us_) {
+    if (pending_first_ == pending_.size() && tracker_.idle() && next_refresh_ / 1000 <= t / 1000 - refresh_us_) {
       // A long gap with nothing to label or track: on to the event.
       next_refresh_ = next_multiple(t - refresh_us_, refresh_us_);
       next_report_ = next_multiple(saturating_sub(saturating_sub(next_refresh_, delay_us_), report_us_), report_us_);

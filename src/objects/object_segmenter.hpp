@@ -9,7 +9,6 @@
 // event order, and finish() the rest.
 
 #include <cstdint>
-#include <deque>
 #include <span>
 #include <vector>
 
@@ -63,7 +62,10 @@ class ObjectSegmenter {
     Event event;
     int cell;
   };
-  std::deque<Pending> pending_;  // events not yet labelled, in time order
+  // Events not yet labelled, in time order: pending_[pending_first_, end) (a vector compacted now
+  // and then: cheaper per event than a deque).
+  std::vector<Pending> pending_;
+  std::size_t pending_first_ = 0;
 
   ObjectParameters parameters_;
   NormalFlowEstimator normal_flow_;

@@ -12,6 +12,8 @@ SupportGrid::SupportGrid(SensorGeometry geometry, const ObjectParameters& parame
       bins_(static_cast<std::size_t>(std::max(1L, std::lround(parameters.window_s / parameters.bin_s)))),
       bin_us_(std::max<std::int64_t>(1, std::llround(parameters.bin_s * 1e6))), parameters_(parameters) {
   const std::size_t cells = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
+  for (std::uint32_t x = 0; x < geometry.width; ++x) cell_column_.push_back(static_cast<int>(x) / cell_px_);
+  for (std::uint32_t y = 0; y < geometry.height; ++y) cell_row_.push_back(static_cast<int>(y) / cell_px_ * columns_);
   events_.assign(cells * bins_, 0);
   evidence_.assign(cells * bins_, 0);
   evidence_box_.assign(cells * bins_, {});

@@ -18,7 +18,7 @@ class SupportGrid {
   SupportGrid(SensorGeometry geometry, const ObjectParameters& parameters);
   int columns() const { return columns_; }
   int rows() const { return rows_; }
-  int cell_of(int x, int y) const { return (y / cell_px_) * columns_ + x / cell_px_; }
+  int cell_of(int x, int y) const { return cell_row_[static_cast<std::size_t>(y)] + cell_column_[static_cast<std::size_t>(x)]; }
   // Moves the window to end at t (µs, never decreasing): bins that fall out are emptied.
   void advance_to(std::int64_t t);
   // An event at (x, y) of `cell` in the current bin, with its evidence weight (0: none).
@@ -48,6 +48,8 @@ class SupportGrid {
 
  private:
   int cell_px_, columns_, rows_;
+  // Per pixel column and row: its cell's column, and its cell row's first cell (no division per event).
+  std::vector<int> cell_column_, cell_row_;
   std::size_t bins_;
   std::int64_t bin_us_;
   ObjectParameters parameters_;
