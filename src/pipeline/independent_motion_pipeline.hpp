@@ -46,6 +46,7 @@ struct PipelineOutput {
   std::vector<LabelledEvent> flow;     // one per flow event
   std::vector<SegmentedEvent> events;  // one per input event (set_objects)
   std::vector<ObjectTrack> objects;    // one per live track per report period (set_objects)
+  // Empties all three, for the next packet.
   void clear() {
     flow.clear();
     events.clear();
