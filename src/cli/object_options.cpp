@@ -21,7 +21,8 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
   sub.add_option("--evidence-span", p.normal_flow.span_s, "neighbour timestamps fitted for the normal flow, s back");
   sub.add_option("--burst-gap", p.normal_flow.burst_gap_s, "a pixel's events closer than this are one burst, whose first the normal flow keeps, s");
   sub.add_option("--evidence-neighbours", p.normal_flow.min_neighbours,
-                 "of an event's 8 neighbours, at least this many fired within --evidence-correlation (background activity fires alone)");
+                 "an event enters the local surface only when at least this many of its 8 neighbours fired within --evidence-correlation "
+                 "(background activity fires alone)");
   sub.add_option("--evidence-correlation", p.normal_flow.correlation_s, "s");
   sub.add_option("--flow-label-weight", p.flow_label_weight, "evidence an independent flow event adds, in events");
   sub.add_option("--fill-boxes", p.fill_boxes, "a confirmed track's events: all in its blobs' boxes (true, default) or in its cells");

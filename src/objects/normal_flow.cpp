@@ -97,9 +97,19 @@ bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
   const bool starts_burst = now - last > burst_gap_us_;
   last = static_cast<std::int32_t>(now);
   if (!starts_burst) return false;
+  // Background activity fires alone: an event none of whose 8 neighbours fired lately stays out
+  // of the surface, so that it neither gives a flow nor spoils its neighbours' fits.
+  {
+    const std::vector<std::int32_t>& latest = last_[e.p ? 1 : 0];
+    int near = 0;
+    for (int y = std::max(0, e.y - 1); y <= std::min<int>(static_cast<int>(height_) - 1, e.y + 1); ++y)
+      for (int x = std::max(0, e.x - 1); x <= std::min<int>(static_cast<int>(width_) - 1, e.x + 1); ++x)
+        near += (x != e.x || y != e.y) && now - latest[static_cast<std::size_t>(y) * width_ + static_cast<std::size_t>(x)] <= correlation_us_;
+    if (near < parameters_.min_neighbours) return false;
+  }
   surface[pixel] = static_cast<std::int32_t>(now);
   std::array<Sample, 25> samples;
-  int n = 0, centre = 0, neighbours = 0;
+  int n = 0, centre = 0;
   const int x0 = e.x, y0 = e.y;
   const int xa = std::max(0, x0 - 2), xb = std::min<int>(static_cast<int>(width_) - 1, x0 + 2);
   const int ya = std::max(0, y0 - 2), yb = std::min<int>(static_cast<int>(height_) - 1, y0 + 2);
@@ -112,13 +122,10 @@ bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
       const bool recent = age <= span_us_;
       samples[static_cast<std::size_t>(n)] = {static_cast<float>(x - x0), static_cast<float>(y - y0), -1e-6f * static_cast<float>(age)};
       centre = x == x0 && y == y0 ? n : centre;
-      neighbours += recent && static_cast<unsigned>(x - x0 + 1) <= 2u && static_cast<unsigned>(y - y0 + 1) <= 2u && age <= correlation_us_;
       n += recent;
     }
   }
-  --neighbours;  // the event itself (age 0) was counted
-  // Background activity fires alone; an edge fires its neighbours along it at about the same time.
-  if (n < parameters_.min_points || neighbours < parameters_.min_neighbours) return false;
+  if (n < parameters_.min_points) return false;
   std::array<bool, 25> out{};
   double a = 0, gx = 0, gy = 0;
   if (!fit_plane(samples, n, out, a, gx, gy)) return false;

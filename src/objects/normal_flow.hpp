@@ -2,7 +2,7 @@
 // Each event's own motion, from the local surface of the latest timestamps around it: a plane
 // t = a + gx·dx + gy·dy fitted to its 5×5 neighbourhood's latest same-polarity timestamps within
 // a time span, refitted once without outliers; none where the event itself is an outlier of the
-// first fit (background activity among an edge's timestamps). The plane's gradient g (s/px) gives the normal
+// first fit. Events that fire alone (background activity) stay out of the surface. The plane's gradient g (s/px) gives the normal
 // flow: speed 1/|g| px/s along n = g/|g| (time grows where the edge goes). An edge only shows
 // the motion across itself, so this is the component of the true flow along n.
 
@@ -28,10 +28,10 @@ struct NormalFlowParameters {
   // An edge passing a pixel fires a burst of events; the surface keeps each burst's first, since
   // later ones would make the edge look faster. A burst ends after this long without an event.
   double burst_gap_s = 0.04;
-  // At least this many of the 8 neighbours fired (a burst's first event) within correlation_s:
-  // background activity fires alone.
+  // An event enters the surface (and has a flow) only when at least this many of its 8
+  // neighbours fired, with its polarity, within correlation_s: background activity fires alone.
   int min_neighbours = 1;
-  double correlation_s = 0.04;
+  double correlation_s = 0.03;
 };
 
 // The per-pixel surfaces (one per polarity) and the fit: one event at a time, in time order.

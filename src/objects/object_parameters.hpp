@@ -10,7 +10,7 @@ struct ObjectParameters {
   // An event is evidence of independent motion when its normal flow departs from the ego-motion
   // prediction projected on the same direction by at least z_threshold standard deviations
   // (the prediction's covariance along the direction plus sigma_px_s²).
-  double z_threshold = 2.5;
+  double z_threshold = 2.2;
   double sigma_px_s = 10;
   // A normal flow faster than this is no evidence: a flat surface is a whole region firing at
   // once (a flickering lamp), not motion.

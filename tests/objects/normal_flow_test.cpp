@@ -17,9 +17,10 @@ namespace {
 // A straight edge with unit normal (cos a, sin a) moving along it at `speed` px/s: pixel (x, y)
 // fires when the edge reaches its centre, at t = (x cos a + y sin a) / speed. Returns the flow of
 // the event at the centre of a 40×40 sensor, fed all events up to it in time order.
-std::optional<NormalFlow> flow_of_sweep(double angle, double speed) {
+std::optional<NormalFlow> flow_of_sweep(double angle, double speed, const std::vector<Event>& lone = {},
+                                        const NormalFlowParameters& parameters = {}) {
   const SensorGeometry g{40, 40};
-  NormalFlowEstimator estimator(g, {});
+  NormalFlowEstimator estimator(g, parameters);
   struct Timed {
     std::int64_t t;
     int x, y;
@@ -29,6 +30,7 @@ std::optional<NormalFlow> flow_of_sweep(double angle, double speed) {
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 40; ++x)
       fired.push_back({static_cast<std::int64_t>(std::llround(1e6 * ((x - 20) * c + (y - 20) * s) / speed)) + 1'000'000, x, y});
+  for (const Event& l : lone) fired.push_back({l.t, l.x, l.y});
   std::stable_sort(fired.begin(), fired.end(), [](const Timed& a, const Timed& b) { return a.t < b.t; });
   std::optional<NormalFlow> centre;
   for (const Timed& f : fired) {
@@ -48,6 +50,25 @@ TEST(NormalFlow, AStraightEdgeGivesItsSpeedAndDirection) {
       EXPECT_NEAR(n->nx, std::cos(angle), 0.02) << "angle " << angle << " speed " << speed;
       EXPECT_NEAR(n->ny, std::sin(angle), 0.02) << "angle " << angle << " speed " << speed;
     }
+}
+
+TEST(NormalFlow, AnEventThatFiresAloneStaysOutOfTheSurface) {
+  // Background activity 2 px ahead of the centre, 25–30 ms before the edge (at 100 px/s)
+  // reaches the centre: inside the fit's 60 ms span and its 5×5 neighbourhood, but none of
+  // their neighbours fired within 30 ms, so the centre's flow is the clean edge's, exactly; let
+  // into the surface (no neighbour asked for), they bend the plane.
+  const std::vector<Event> lone = {make_event(970'000, 22, 18, 1), make_event(975'000, 22, 22, 1)};
+  const std::optional<NormalFlow> clean = flow_of_sweep(0.0, 100.0);
+  const std::optional<NormalFlow> noisy = flow_of_sweep(0.0, 100.0, lone);
+  ASSERT_TRUE(clean);
+  ASSERT_TRUE(noisy);
+  EXPECT_EQ(noisy->speed, clean->speed);
+  EXPECT_EQ(noisy->nx, clean->nx);
+  EXPECT_EQ(noisy->ny, clean->ny);
+  NormalFlowParameters unfiltered;
+  unfiltered.min_neighbours = 0;
+  const std::optional<NormalFlow> spoiled = flow_of_sweep(0.0, 100.0, lone, unfiltered);
+  EXPECT_TRUE(!spoiled || spoiled->speed != clean->speed);
 }
 
 TEST(NormalFlow, TooFewRecentNeighboursGiveNone) {
