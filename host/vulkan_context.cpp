@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstring>
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 #include <stdexcept>
 
 namespace imd::vk {
@@ -58,11 +62,30 @@ VkInstance create_instance(bool validation) {
   return instance;
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer only: the loader unloads the drivers at vkDestroyInstance, and what a
+// driver allocated once and keeps in its globals (lavapipe's LLVM) then reads as leaked to
+// LeakSanitizer at exit. Drivers and layers stay loaded instead (RTLD_NODELETE on the copies
+// already loaded), so their globals are still scanned.
+void keep_drivers_loaded() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void*) {
+        const char* name = info->dlpi_name;
+        if (name && (std::strstr(name, "libvulkan_") || std::strstr(name, "libVkLayer_"))) dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+        return 0;
+      },
+      nullptr);
+}
+#else
+void keep_drivers_loaded() {}
+#endif
+
 std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
   std::uint32_t n = 0;
   check(vkEnumeratePhysicalDevices(instance, &n, nullptr), "vkEnumeratePhysicalDevices");
   std::vector<VkPhysicalDevice> devices(n);
   check(vkEnumeratePhysicalDevices(instance, &n, devices.data()), "vkEnumeratePhysicalDevices");
+  keep_drivers_loaded();
   return devices;
 }
 
