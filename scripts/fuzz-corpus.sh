@@ -6,7 +6,7 @@ set -euo pipefail
 imd=$1
 out=$2
 rm -rf "$out"
-mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,event_array,model_folder,simulation_config}
+mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,object_logs,event_array,model_folder,simulation_config}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -36,6 +36,9 @@ cp "$work/field/model.json" "$out/model_folder/flow-field"
 { cat "$work/svr/model.json"; printf '\0'; cat "$work/svr/inputs.range"; printf '\0'; head -c 3000 "$work/svr/mu_vx.svm"; } > "$out/model_folder/svr"
 "$imd" run --quiet "$work/rec" --model "$work/field" --out "$work/run"
 head -c 4000 "$work/run/labelled.imdlab" > "$out/event_array/labelled.imdlab"
+head -c 4000 "$work/run/event_objects.imdarr" > "$out/event_array/event_objects.imdarr"
+cp "$work/rec/objects.txt" "$out/object_logs/objects.txt"
+printf 't_us,id,state,x_min,y_min,x_max,y_max,cx,cy,vx,vy,events,confidence\n10000,1,confirmed,3,4,20,30,11.5,17,120.25,-3,42,0.5\n20000,1,lost,5,4,22,30,13.5,17,120.25,-3,0,0.25\n' > "$out/object_logs/objects.csv"
 
 # The real recordings, cut to their first 64 KiB (the fuzzer mutates small inputs best).
 data=${IMD_DATA_DIR:-}

@@ -1,5 +1,5 @@
 // imd's per-event arrays: the input read as labels, image velocities, corner scores, flow
-// events (.imdflow) and labelled events (.imdlab).
+// events (.imdflow), labelled events (.imdlab) and object ids.
 
 #include <vector>
 
@@ -27,5 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   read_as<std::int64_t>(path);
   read_as<imd::FlowEvent>(path);
   read_as<imd::LabelledEvent>(path);
+  read_as<imd::ObjectId>(path);
   return 0;
 }
