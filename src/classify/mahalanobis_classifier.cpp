@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "events/time_arithmetic.hpp"
+
 namespace imd {
 
 double mahalanobis_distance(double vx, double vy, const FlowPrediction& p) {
@@ -18,12 +20,6 @@ void ClassifierOptions::validate() const {
   if (!(threshold >= 0) || !std::isfinite(threshold)) throw std::invalid_argument("classification: the threshold T must be a number >= 0");
   if (!(step_s > 0) || !(step_s <= 1)) throw std::invalid_argument("classification: the prediction step must be within (0, 1] s");
 }
-
-namespace {
-
-std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
-
-}  // namespace
 
 MahalanobisClassifier::MahalanobisClassifier(const FlowPredictor& model, const ClassifierOptions& options)
     : model_(model), options_(options), step_us_(std::llround(options.step_s * 1e6)) {

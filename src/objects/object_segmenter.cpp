@@ -4,28 +4,18 @@
 #include <limits>
 #include <stdexcept>
 
+#include "events/time_arithmetic.hpp"
+
 namespace imd {
 
 namespace {
 
-std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
-
 // The first multiple of `period` after t (periods count from time 0, so labels do not depend
 // on where a packet starts); the clock's last representable time where that is past it.
 std::int64_t next_multiple(std::int64_t t, std::int64_t period) {
-  const std::int64_t q = t >= 0 ? t / period : -((-(t + 1)) / period) - 1;
+  const std::int64_t q = floor_div(t, period);
   if (q >= std::numeric_limits<std::int64_t>::max() / period - 1) return std::numeric_limits<std::int64_t>::max();
   return (q + 1) * period;
-}
-
-// a − b (b >= 0), held at the clock's first time.
-std::int64_t saturating_sub(std::int64_t a, std::int64_t b) {
-  return a < std::numeric_limits<std::int64_t>::min() + b ? std::numeric_limits<std::int64_t>::min() : a - b;
-}
-
-// a + b, held at the clock's last time.
-std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
-  return a > std::numeric_limits<std::int64_t>::max() - b ? std::numeric_limits<std::int64_t>::max() : a + b;
 }
 
 }  // namespace
@@ -64,15 +54,13 @@ void ObjectSegmenter::set_prediction(const FlowField& field) {
 
 float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
   float w = label && label->independent ? static_cast<float>(parameters_.flow_label_weight) : 0.0f;
-  NormalFlow flow;
-  if (!normal_flow_.update(e, flow) || !has_field_) return w;
-  const NormalFlow* n = &flow;
-  if (n->speed > parameters_.max_normal_speed_px_s) return w;
+  NormalFlow n;
+  if (!normal_flow_.update(e, n) || !has_field_ || n.speed > parameters_.max_normal_speed_px_s) return w;
   const FlowPrediction p = field_.at(e.x, e.y);
-  const double along = p.mu_vx * n->nx + p.mu_vy * n->ny;
-  const double variance = n->nx * n->nx * p.s_vx + 2 * n->nx * n->ny * p.s_vxvy + n->ny * n->ny * p.s_vy +
+  const double along = p.mu_vx * n.nx + p.mu_vy * n.ny;
+  const double variance = n.nx * n.nx * p.s_vx + 2 * n.nx * n.ny * p.s_vxvy + n.ny * n.ny * p.s_vy +
                           parameters_.sigma_px_s * parameters_.sigma_px_s;
-  const double z = (n->speed - along) / std::sqrt(std::max(variance, 1e-12));
+  const double z = (n.speed - along) / std::sqrt(std::max(variance, 1e-12));
   if (std::abs(z) >= parameters_.z_threshold) w += 1;
   return w;
 }

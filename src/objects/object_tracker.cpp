@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "events/time_arithmetic.hpp"
+
 namespace imd {
 
 namespace {
@@ -10,8 +12,6 @@ namespace {
 // A track's velocity follows its flow events' with this time constant (each event weighs at
 // least 5 %).
 constexpr double kVelocityTimeConstantS = 0.03;
-
-std::int64_t microseconds(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
 
 double overlap(double ax0, double ay0, double ax1, double ay1, double bx0, double by0, double bx1, double by1) {
   const double w = std::min(ax1, bx1) - std::max(ax0, bx0) + 1, h = std::min(ay1, by1) - std::max(ay0, by0) + 1;
@@ -32,8 +32,8 @@ ObjectTracker::ObjectTracker(const ObjectParameters& parameters)
       hold_us_(microseconds(parameters.hold_s)), reidentify_us_(microseconds(parameters.reidentify_s)) {}
 
 void ObjectTracker::count_flow_label(int cell, std::int64_t t, double vx, double vy) {
-  if (static_cast<std::size_t>(cell) >= cell_any_track_.size() || cell_any_track_[static_cast<std::size_t>(cell)] == 0) return;
-  Track* tr = find(cell_any_track_[static_cast<std::size_t>(cell)]);
+  if (static_cast<std::size_t>(cell) >= cell_blob_.size() || cell_blob_[static_cast<std::size_t>(cell)] < 0) return;
+  Track* tr = find(blobs_[static_cast<std::size_t>(cell_blob_[static_cast<std::size_t>(cell)])].track);
   if (!tr) return;
   const double dt = tr->flow_labels.empty() ? 0 : 1e-6 * static_cast<double>(t - tr->flow_labels.back());
   const double a = tr->has_velocity ? std::min(1.0, dt / kVelocityTimeConstantS + 0.05) : 1.0;
@@ -231,7 +231,6 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
   });
   std::erase_if(ended_, [&](const Ended& e) { return t - e.t > reidentify_us_; });
   cell_claim_.assign(cell_blob_.size(), -1);
-  cell_any_track_.assign(cell_blob_.size(), 0);
   const auto confirmed = [&](std::uint32_t id) {
     const Track* tr = find(id);
     return tr && tr->state == TrackState::confirmed;
@@ -239,7 +238,6 @@ void ObjectTracker::update(const SupportGrid& grid, std::int64_t t) {
   for (std::size_t c = 0; c < cell_blob_.size(); ++c) {
     if (cell_blob_[c] < 0) continue;
     const std::uint32_t id = blobs_[static_cast<std::size_t>(cell_blob_[c])].track;
-    cell_any_track_[c] = id;
     if (confirmed(id)) cell_claim_[c] = cell_blob_[c];
   }
   if (parameters_.fill_boxes) {

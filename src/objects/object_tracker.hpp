@@ -89,7 +89,6 @@ class ObjectTracker {
   std::vector<Blob> blobs_;
   std::vector<int> cell_blob_;              // per cell: its blob's index, −1 none
   std::vector<int> cell_claim_;             // per cell: the confirmed track's blob it belongs to, −1 none
-  std::vector<std::uint32_t> cell_any_track_;  // per cell: its track, whatever its state, 0 none
   std::vector<int> stack_;
   int rows_ = 1;  // the grid's
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "events/time_arithmetic.hpp"
+
 namespace imd {
 
 SupportGrid::SupportGrid(SensorGeometry geometry, const ObjectParameters& parameters)
@@ -25,8 +27,7 @@ SupportGrid::SupportGrid(SensorGeometry geometry, const ObjectParameters& parame
 }
 
 void SupportGrid::advance_to(std::int64_t t) {
-  // Floor division, so that negative times bin like positive ones.
-  const std::int64_t index = t >= 0 ? t / bin_us_ : -((-(t + 1)) / bin_us_) - 1;
+  const std::int64_t index = floor_div(t, bin_us_);
   if (!started_) {
     started_ = true;
     bin_index_ = index;
