@@ -81,7 +81,8 @@ void run_render(const RenderArgs& a) {
   if (!a.event_labels.empty()) event_labels = std::make_unique<EventArrayReader<EventLabel>>(a.event_labels);
   // objects.csv's confirmed rows, drawn in the frame whose window holds their period's end.
   std::vector<ObjectTrack> tracks;
-  if (!a.objects.empty()) std::erase_if(tracks = read_object_tracks(a.objects), [](const ObjectTrack& r) { return r.state != TrackState::confirmed; });
+  if (!a.objects.empty()) tracks = read_object_tracks(a.objects);
+  std::erase_if(tracks, [](const ObjectTrack& r) { return r.state != TrackState::confirmed; });
   std::size_t next_track = 0;
   std::vector<EventLabel> slice_event_labels;
   FrameCanvas canvas(static_cast<int>(g.width), static_cast<int>(g.height), static_cast<int>(a.scale));

@@ -17,6 +17,7 @@
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "corner_backend.hpp"
+#include "eval/event_scores.hpp"
 #include "eval/flow_quality.hpp"
 #include "eval/quantile.hpp"
 #include "io/atomic_output.hpp"
@@ -70,10 +71,7 @@ class TruthScore {
   void add_events(std::span<const SegmentedEvent> events) {
     for (const SegmentedEvent& e : events) {
       if (next_ >= all_labels_.size()) throw std::logic_error("run: more labelled events than truth read");
-      const bool object = all_labels_[next_++] == EventLabel::object;
-      event_true_positive_ += object && e.independent;
-      event_false_positive_ += !object && e.independent;
-      event_false_negative_ += object && !e.independent;
+      event_scores_.add(all_labels_[next_++] == EventLabel::object, e.independent != 0);
     }
   }
   void add(std::span<const CornerEvent> corner_events, std::span<const LabelledEvent> labelled) {
@@ -105,13 +103,10 @@ class TruthScore {
   }
   // Over every event (the object stage's labels), where it ran.
   nlohmann::json event_summary() const {
-    const double tp = static_cast<double>(event_true_positive_), fp = static_cast<double>(event_false_positive_),
-                 fn = static_cast<double>(event_false_negative_);
-    const double precision = tp + fp > 0 ? tp / (tp + fp) : 0, recall = tp + fn > 0 ? tp / (tp + fn) : 0;
-    return {{"precision", precision},
-            {"recall", recall},
-            {"f1", precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0},
-            {"iou", tp + fp + fn > 0 ? tp / (tp + fp + fn) : 0.0}};
+    return {{"precision", event_scores_.precision()},
+            {"recall", event_scores_.recall()},
+            {"f1", event_scores_.f1()},
+            {"iou", event_scores_.iou()}};
   }
 
  private:
@@ -125,7 +120,7 @@ class TruthScore {
   std::uint64_t flow_ = 0, object_flow_ = 0, true_positive_ = 0, false_positive_ = 0;
   std::vector<EventLabel> all_labels_;  // the truth of events read and not yet matched to labels, from next_
   std::size_t next_ = 0;
-  std::uint64_t event_true_positive_ = 0, event_false_positive_ = 0, event_false_negative_ = 0;
+  EventScores event_scores_;
 };
 
 // "avx-512 on 2 threads", "vulkan on NVIDIA ...".

@@ -19,6 +19,20 @@ std::string RecordingPaths::imu() const {
   return dir + "/imu.txt";
 }
 
+namespace {
+
+// A line of N whitespace-separated integers into v; false if it is anything else.
+template <std::size_t N>
+bool parse_integers(std::string_view line, std::int64_t (&v)[N]) {
+  std::string_view f[N];
+  if (split_fields(line, f, N) != N) return false;
+  for (std::size_t i = 0; i < N; ++i)
+    if (!parse_int(f[i], v[i])) return false;
+  return true;
+}
+
+}  // namespace
+
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi) {
   std::string text = "# t_us x_min y_min x_max y_max (pixels, inclusive): the moving object's bounding box\n";
   for (const RegionOfInterest& r : roi)
@@ -30,12 +44,11 @@ void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>&
 std::vector<RegionOfInterest> read_roi_log(const std::string& path) {
   LineReader lines(path);
   std::vector<RegionOfInterest> out;
-  std::string_view line, f[5];
+  std::string_view line;
   while (lines.next(line)) {
     if (line.empty() || line[0] == '#') continue;
     std::int64_t v[5];
-    if (split_fields(line, f, 5) != 5 || !parse_int(f[0], v[0]) || !parse_int(f[1], v[1]) || !parse_int(f[2], v[2]) ||
-        !parse_int(f[3], v[3]) || !parse_int(f[4], v[4]))
+    if (!parse_integers(line, v))
       throw FormatError::at_line(path, lines.line_number(), "expected `t_us x_min y_min x_max y_max` (integers)");
     if (v[1] > v[3] || v[2] > v[4]) throw FormatError::at_line(path, lines.line_number(), "box with min > max");
     if (!out.empty() && v[0] < out.back().t) throw FormatError::at_line(path, lines.line_number(), "time goes back");
@@ -55,13 +68,11 @@ void write_object_boxes(const std::string& path, const std::vector<ObjectBox>& b
 std::vector<ObjectBox> read_object_boxes(const std::string& path) {
   LineReader lines(path);
   std::vector<ObjectBox> out;
-  std::string_view line, f[6];
+  std::string_view line;
   while (lines.next(line)) {
     if (line.empty() || line[0] == '#') continue;
     std::int64_t v[6];
-    bool ok = split_fields(line, f, 6) == 6;
-    for (int i = 0; ok && i < 6; ++i) ok = parse_int(f[i], v[i]);
-    if (!ok) throw FormatError::at_line(path, lines.line_number(), "expected `t_us id x_min y_min x_max y_max` (integers)");
+    if (!parse_integers(line, v)) throw FormatError::at_line(path, lines.line_number(), "expected `t_us id x_min y_min x_max y_max` (integers)");
     if (v[1] < 1 || v[1] > 0xffffffffLL) throw FormatError::at_line(path, lines.line_number(), "object id must be 1 to 4294967295");
     if (v[2] > v[4] || v[3] > v[5]) throw FormatError::at_line(path, lines.line_number(), "box with min > max");
     if (!out.empty() && v[0] < out.back().box.t) throw FormatError::at_line(path, lines.line_number(), "time goes back");
