@@ -133,3 +133,16 @@ add_executable(imd
   cli/velocity_options.cpp)
 set_target_properties(imd PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
 target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# imd run for a robot, as a class without middleware (the ROS node in ros/ wraps it), with imd
+# run's own option helpers compiled in, so that its parameters mean what the command line's do.
+add_library(imd_live STATIC
+  live/live_labeller.cpp
+  live/live_settings.cpp
+  cli/classifier_options.cpp
+  cli/harris_options.cpp
+  cli/object_options.cpp
+  cli/tracker_options.cpp
+  cli/velocity_options.cpp)
+set_target_properties(imd_live PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+target_link_libraries(imd_live PUBLIC imd_pipeline imd_vulkan PRIVATE CLI11::CLI11)
