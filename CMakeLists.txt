@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 # The stages' static libraries also go into the Python module, a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
@@ -50,6 +51,9 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# ROS bags: ROS 2's .db3 files (the sqlite3 C API) and ROS 1's bz2 chunks.
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
 find_program(FLATC flatc REQUIRED)
 # The Python package is built with Debian's python3 and pybind11 (not whatever python3 comes
 # first on PATH), so that it imports in the interpreter `make install-python` installs it for.
@@ -60,9 +64,10 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 set(IMD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                OUTPUT_VARIABLE IMD_PYTHON_PLATLIB OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(IMD_PYTHON_INSTALL_DIR ${IMD_PYTHON_PLATLIB} CACHE PATH "where make install-python puts the imd package")
+# Relative to the install prefix, where Debian's python3 looks under both /usr/local (make
+# install-python) and /usr (the .deb); relative, so that --prefix and CPack move it too.
+set(IMD_INSTALL_PYTHONDIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
+    CACHE PATH "where the imd Python package is installed, under the prefix")
 
 # AEDAT 4 flatbuffer schemas → C++ headers at build time.
 set(IMD_FBS io_header event_packet imu_packet)
@@ -86,9 +91,13 @@ if(IMD_FUZZ)
 endif()
 add_subdirectory(python)
 add_subdirectory(examples)
+add_subdirectory(ros)
 add_subdirectory(docs)
 add_subdirectory(tests)
 add_subdirectory(tests/fuzz)
 if(IMD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/install.cmake)
+include(cmake/packaging.cmake)
+add_subdirectory(tests/install)

@@ -22,5 +22,6 @@ add_custom_target(imd_shaders DEPENDS ${IMD_SHADER_HEADERS})
 
 add_library(imd_vulkan STATIC corner_backend.cpp vulkan_context.cpp vulkan_buffer.cpp vulkan_corner_detector.cpp)
 add_dependencies(imd_vulkan imd_shaders)
-target_include_directories(imd_vulkan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${IMD_SHADER_DIR})
+target_include_directories(imd_vulkan PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/imd/host>
+                           PRIVATE ${IMD_SHADER_DIR})
 target_link_libraries(imd_vulkan PUBLIC Vulkan::Vulkan imd_corners)

@@ -14,6 +14,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
   doxygen graphviz
+  dpkg-dev file  # cpack -G DEB: dpkg-shlibdeps, and file to find the ELF files it reads
 )
 [ "${1:-}" = fuzz ] && packages+=(clang libfuzzer-14-dev)
 

@@ -1,10 +1,22 @@
 # Pipeline stages, one library per folder, in data-flow order.
 add_library(imd_events STATIC events/stream_slicer.cpp)
-target_include_directories(imd_events PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Headers are included by their folder ("pipeline/..."): from src/ here, from include/imd installed.
+target_include_directories(imd_events PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/imd>)
 
 add_library(imd_io STATIC
   io/aedat4_format.cpp
   io/atomic_output.cpp
+  io/bag/bag_reader.cpp
+  io/bag/chunk_decompression.cpp
+  io/bag/mcap_reader.cpp
+  io/bag/ros1_bag_reader.cpp
+  io/bag/ros2_bag_folder.cpp
+  io/bag/ros2_sqlite_reader.cpp
+  io/bag/bag_event_stream.cpp
+  io/bag/bag_motion_logs.cpp
+  io/bag/bag_topic_choice.cpp
+  io/bag/event_packet_decoder.cpp
+  io/bag/ros_messages.cpp
   io/binary_input.cpp
   io/dat_format.cpp
   io/decoding_stream.cpp
@@ -27,10 +39,10 @@ add_library(imd_io STATIC
 add_dependencies(imd_io imd_flatbuffers)
 target_include_directories(imd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(imd_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(imd_io PUBLIC imd_events Threads::Threads PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG)
+target_link_libraries(imd_io PUBLIC imd_events Threads::Threads PRIVATE HDF5::HDF5 PkgConfig::LZ4 PkgConfig::ZSTD PNG::PNG SQLite::SQLite3 BZip2::BZip2)
 
 add_library(imd_parallel STATIC parallel/worker_pool.cpp)
-target_include_directories(imd_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(imd_parallel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/imd>)
 target_link_libraries(imd_parallel PUBLIC Threads::Threads)
 
 add_library(imd_corners STATIC
@@ -67,6 +79,7 @@ target_link_libraries(imd_tracking PUBLIC imd_events Eigen3::Eigen)
 
 add_library(imd_egomotion STATIC
   egomotion/adaptive_window_estimator.cpp
+  egomotion/clock_offset_estimator.cpp
   egomotion/egomotion_model.cpp
   egomotion/flow_field_model.cpp
   egomotion/flow_predictor.cpp
@@ -112,6 +125,7 @@ target_link_libraries(imd_eval PUBLIC imd_io nlohmann_json::nlohmann_json)
 
 add_executable(imd
   cli/main.cpp
+  cli/align_command.cpp
   cli/classifier_options.cpp
   cli/convert_command.cpp
   cli/corner_quality_command.cpp
@@ -130,6 +144,7 @@ add_executable(imd
   cli/track_command.cpp
   cli/train_command.cpp
   cli/tracker_options.cpp
+  cli/time_offset_option.cpp
   cli/velocity_options.cpp)
 set_target_properties(imd PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
 target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
