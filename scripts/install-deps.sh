@@ -14,6 +14,10 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
   doxygen graphviz
+  # ROS bags: sqlite3 (ROS 2 .db3) and bz2 (ROS 1 chunks); the tests write bags with Debian's
+  # python3-rosbag (lz4 through python3-roslz4) and MCAP chunks with zstandard and lz4.
+  libsqlite3-dev libbz2-dev
+  python3-rosbag python3-genpy python3-sensor-msgs python3-roslz4 python3-zstandard python3-lz4
   dpkg-dev file  # cpack -G DEB: dpkg-shlibdeps, and file to find the ELF files it reads
 )
 [ "${1:-}" = fuzz ] && packages+=(clang libfuzzer-14-dev)
