@@ -6,7 +6,7 @@ set -euo pipefail
 imd=$1
 out=$2
 rm -rf "$out"
-mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,object_logs,event_array,model_folder,simulation_config}
+mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,object_logs,event_array,bag_reader,model_folder,simulation_config}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -39,6 +39,17 @@ head -c 4000 "$work/run/labelled.imdlab" > "$out/event_array/labelled.imdlab"
 head -c 4000 "$work/run/event_objects.imdarr" > "$out/event_array/event_objects.imdarr"
 cp "$work/rec/objects.txt" "$out/object_logs/objects.txt"
 printf 't_us,id,state,x_min,y_min,x_max,y_max,cx,cy,vx,vy,events,confidence\n10000,1,confirmed,3,4,20,30,11.5,17,120.25,-3,42,0.5\n20000,1,lost,5,4,22,30,13.5,17,120.25,-3,0,0.25\n' > "$out/object_logs/objects.csv"
+
+# Bags as ROS's own python3-rosbag writes them (three chunk compressions) and as the tests' MCAP
+# and sqlite3 writers do; the first byte tells the target which kind of file it is.
+tests=$(cd "$(dirname "$0")/../tests/io" && pwd)
+mkdir -p "$work/ros1" "$work/ros2"
+/usr/bin/python3 "$tests/write_ros1_bags.py" "$work/ros1"
+/usr/bin/python3 "$tests/write_ros2_bags.py" "$work/ros2"
+seed() { { printf "$1"; cat "$2"; } > "$out/bag_reader/$3"; }
+for c in none bz2 lz4; do seed '\0' "$work/ros1/$c.bag" "ros1-$c"; done
+for m in unchunked zstd lz4_nostats zstd_nosummary; do seed '\1' "$work/ros2/$m.mcap" "mcap-$m"; done
+seed '\2' "$work/ros2/split/split_0.db3" sqlite3
 
 # The real recordings, cut to their first 64 KiB (the fuzzer mutates small inputs best).
 data=${IMD_DATA_DIR:-}
