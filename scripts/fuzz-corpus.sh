@@ -6,7 +6,7 @@ set -euo pipefail
 imd=$1
 out=$2
 rm -rf "$out"
-mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,object_logs,event_array,bag_reader,model_folder,simulation_config}
+mkdir -p "$out"/{native,text,evt2,evt3,dat,aedat4,hdf5,yarp,motion_log,object_logs,event_array,bag_reader,bag_messages,model_folder,simulation_config}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -23,6 +23,34 @@ with h5py.File(sys.argv[1], "w") as f:
     g["x"] = np.array([1, 5, 600], np.uint16); g["y"] = np.array([2, 3, 400], np.uint16)
     g["t"] = np.array([0, 10, 20], np.uint32); g["p"] = np.array([1, 0, 1], np.uint8)
     f["t_offset"] = np.int64(1000)
+PY
+# ROS message payloads: ROS 1 as genpy serialises them, CDR built by hand (encapsulation
+# 00 01, then each field aligned to its size).
+/usr/bin/python3 - "$out/bag_messages" <<'PY'
+import io, struct, sys, genpy, genpy.dynamic
+from sensor_msgs.msg import Imu, JointState
+out = sys.argv[1]
+def ros1(name, msg):
+    b = io.BytesIO(); msg.serialize(b); open(out + "/" + name, "wb").write(b.getvalue())
+defs = "Header header\nuint32 height\nuint32 width\nEvent[] events\n" + "=" * 80 + "\nMSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n" + "=" * 80 + "\nMSG: dvs_msgs/Event\nuint16 x\nuint16 y\ntime ts\nbool polarity\n"
+T = genpy.dynamic.generate_dynamic("dvs_msgs/EventArray", defs)
+a = T["dvs_msgs/EventArray"](); a.width, a.height = 240, 180
+for i in range(3):
+    e = T["dvs_msgs/Event"](); e.x, e.y, e.ts, e.polarity = i, 2 * i, genpy.Time(1, 1000 * i), i % 2; a.events.append(e)
+ros1("dvs_event_array.ros1", a)
+m = Imu(); m.angular_velocity.x = 0.5; m.linear_acceleration.z = 9.8; ros1("imu.ros1", m)
+j = JointState(); j.name = ["a", "bb"]; j.position = [0.1, 0.2]; ros1("joint_state.ros1", j)
+class Cdr:
+    def __init__(s): s.b = bytearray(b"\x00\x01\x00\x00")
+    def put(s, fmt, v):
+        n = struct.calcsize(fmt)
+        while (len(s.b) - 4) % n: s.b.append(0)
+        s.b += struct.pack("<" + fmt, v); return s
+    def str(s, t): s.put("I", len(t) + 1); s.b += t.encode() + b"\0"; return s
+p = Cdr().put("i", 5).put("I", 0).str("cam").put("I", 480).put("I", 640).put("Q", 1).put("Q", 0).str("evt3").put("B", 0)
+words = struct.pack("<8H", 0x8001, 0x6002, 0x0007, 0x2809, 0x3064, 0x4801, 0x5002, 0xA201)
+p.put("I", len(words)); p.b += words
+open(out + "/event_packet_evt3.cdr", "wb").write(p.b)
 PY
 head -c 2000 "$work/rec/joints.txt" > "$out/motion_log/joints.txt"
 printf '# t_us gx gy gz\n0 1.5 2.5 3.5\n1000 1.0 2.0 3.0\n' > "$out/motion_log/imu.txt"
@@ -63,5 +91,7 @@ if [ -n "$data" ] && [ -d "$data" ]; then
   cut uzh_event_camera_dataset/shapes_rotation/events.txt text
   cut jstr_davis346_rotation_ball/gyro.txt motion_log
   cut aedat4_davis346_handheld/davis_imu.txt motion_log
+  /usr/bin/python3 -c 'import sqlite3, sys; sys.stdout.buffer.write(sqlite3.connect(sys.argv[1]).execute("select data from messages order by id limit 1").fetchone()[0])' \
+    "$data/rosbag_event_camera_evt3/test_events_1/test_events_1.db3" > "$out/bag_messages/test_events_1_first.cdr"
 fi
 echo "fuzz-corpus: $(find "$out" -type f | wc -l) seeds in $out"

@@ -22,6 +22,8 @@ add_executable(imd_tests
   eval/window_detection_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp
+  io/bag_files_test.cpp
+  io/bag_messages_test.cpp
   io/bag_reader_test.cpp
   io/dsec_hdf5_test.cpp
   io/event_files_test.cpp

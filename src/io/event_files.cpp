@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/aedat4_format.hpp"
+#include "io/bag/bag_event_stream.hpp"
 #include "io/binary_input.hpp"
 #include "io/dat_format.hpp"
 #include "io/dsec_hdf5_format.hpp"
@@ -25,14 +26,15 @@ struct NamedFormat {
   EventFormat format;
   const char* name;
 };
-constexpr std::array<NamedFormat, 8> kFormats = {{{EventFormat::native, "native"},
+constexpr std::array<NamedFormat, 9> kFormats = {{{EventFormat::native, "native"},
                                                   {EventFormat::text, "text"},
                                                   {EventFormat::evt2, "evt2"},
                                                   {EventFormat::evt3, "evt3"},
                                                   {EventFormat::dat, "dat"},
                                                   {EventFormat::aedat4, "aedat4"},
                                                   {EventFormat::hdf5, "hdf5"},
-                                                  {EventFormat::yarp, "yarp"}}};
+                                                  {EventFormat::yarp, "yarp"},
+                                                  {EventFormat::bag, "bag"}}};
 
 std::string extension_of(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -54,9 +56,10 @@ EventFormat parse_format_name(const std::string& name) {
   throw std::invalid_argument("unknown event format \"" + name + "\" (expected one of " + format_names_help() + ")");
 }
 
-const char* format_names_help() { return "native, text, evt2, evt3, dat, aedat4, hdf5, yarp"; }
+const char* format_names_help() { return "native, text, evt2, evt3, dat, aedat4, hdf5, yarp, bag"; }
 
 EventFormat detect_format(const std::string& path) {
+  if (detect_bag_format(path)) return EventFormat::bag;  // before opening: a ROS 2 bag is a folder
   BinaryInput input(path);
   std::array<std::byte, 16> head{};
   const std::size_t n = input.read_some(head);
@@ -105,6 +108,7 @@ std::unique_ptr<EventStream> open_event_reader(const std::string& path, const Re
     case EventFormat::aedat4: return std::make_unique<Aedat4Reader>(path, o.geometry);
     case EventFormat::hdf5: return std::make_unique<DsecHdf5Reader>(path, o.geometry);
     case EventFormat::yarp: return std::make_unique<YarpLogReader>(path, o.geometry, o.yarp);
+    case EventFormat::bag: return std::make_unique<BagEventStream>(path, o.events_topic, o.geometry);
   }
   throw std::logic_error("unhandled event format");
 }

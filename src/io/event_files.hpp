@@ -14,14 +14,15 @@
 namespace imd {
 
 // The formats imd reads (docs/formats.md); native, text and evt2 it also writes.
-enum class EventFormat { native, text, evt2, evt3, dat, aedat4, hdf5, yarp };
+enum class EventFormat { native, text, evt2, evt3, dat, aedat4, hdf5, yarp, bag };
 
 std::string format_name(EventFormat f);  // "native", "text", "evt2" ..., as --from and --to take them
 // Accepts the names format_name() gives; throws std::invalid_argument listing them otherwise.
 EventFormat parse_format_name(const std::string& name);
 const char* format_names_help();  // the names, for help texts
 
-// Magic bytes first ("\x89IMDEVT", "#!AER-DAT4.0", HDF5's signature, a Prophesee '%' header and
+// A ROS bag first (a ROS 1 `.bag`, a ROS 2 folder, `.db3` or `.mcap`: io/bag/bag_reader.hpp),
+// then magic bytes ("\x89IMDEVT", "#!AER-DAT4.0", HDF5's signature, a Prophesee '%' header and
 // its `evt` line, a YARP `N T AE (` line), then the extension; text otherwise.
 EventFormat detect_format(const std::string& path);
 
@@ -31,6 +32,7 @@ struct ReadOptions {
   std::optional<SensorGeometry> geometry;     // override what the file says (or lacks)
   TextTimeUnit text_time = TextTimeUnit::automatic;  // text: µs or seconds, or detected
   YarpOptions yarp;                                   // YARP: tick, clock width, layout, channel
+  std::string events_topic;  // bag: the events' topic; empty = the bag's only topic of events
 };
 
 // A streaming reader of the file's format; throws FormatError naming the file when it cannot be read.
