@@ -22,9 +22,9 @@ add_executable(imd_tests
   eval/window_detection_test.cpp
   events/stream_slicer_test.cpp
   io/aedat4_test.cpp
+  io/bag_reader_test.cpp
   io/bag_files_test.cpp
   io/bag_messages_test.cpp
-  io/bag_reader_test.cpp
   io/dsec_hdf5_test.cpp
   io/event_files_test.cpp
   io/native_format_test.cpp
@@ -54,6 +54,7 @@ add_executable(imd_tests
   host/vulkan_corner_detector_test.cpp
   host/vulkan_device_side_test.cpp
   bench_baseline/time_image_baseline_test.cpp
+  cli/align_cli_test.cpp
   cli/bad_input_matrix_test.cpp
   cli/corner_quality_cli_test.cpp
   cli/corners_cli_test.cpp
@@ -89,13 +90,16 @@ foreach(python_test io stages refusals examples)
 endforeach()
 
 # The documentation's checks (docs/development.md): the generated part of docs/cli.md against
-# `imd --help`, every link between the README and docs/, the README's runnable blocks and its
+# `imd --help`, every link between the README and docs/, no reference to past work in them
+# (sessions, issues, bare commits: docs.history), the README's and the tutorial's runnable blocks and its
 # excerpt of examples/, and the API reference without a Doxygen warning. They test the text,
 # not the code, so the Release build runs them and the sanitizer build does not.
 if(NOT IMD_SANITIZE)
   add_test(NAME docs.cli COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cli-doc.sh --check $<TARGET_FILE:imd>)
   add_test(NAME docs.links COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs.history COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/history_test.sh ${PROJECT_SOURCE_DIR} ${Python_EXECUTABLE})
   add_test(NAME docs.readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${Python_EXECUTABLE})
+  add_test(NAME docs.tutorial COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/tutorial_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${Python_EXECUTABLE})
   add_test(NAME docs.api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/api_test.sh ${CMAKE_BINARY_DIR}/docs/Doxyfile)
   set_tests_properties(docs.readme docs.api PROPERTIES TIMEOUT 600)
 endif()

@@ -16,5 +16,6 @@ void add_track_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_align_command(CLI::App& app);
 
 }  // namespace imd::cli

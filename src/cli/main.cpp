@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   imd::cli::add_train_command(app);
   imd::cli::add_run_command(app);
   imd::cli::add_eval_command(app);
+  imd::cli::add_align_command(app);
   // CLI11 would only say that a subcommand is required.
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;

@@ -14,6 +14,7 @@
 #include "cli/object_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/threads_option.hpp"
+#include "cli/time_offset_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "corner_backend.hpp"
@@ -35,7 +36,7 @@ namespace imd::cli {
 namespace {
 
 struct RunArgs {
-  std::string recording, model, out, velocity = "auto", backend = "auto", oracle = "none";
+  std::string recording, model, out, velocity = "auto", backend = "auto", oracle = "none", time_offset;
   std::size_t batch = 65536;
   unsigned threads = 1;
   HarrisArgs harris;
@@ -139,7 +140,7 @@ void run_pipeline(const RunArgs& a) {
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
   const bool use_oracle = a.oracle == "flow";
   const RecordingPaths paths{a.recording};
-  const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator);
+  const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator, parse_time_offset_us(a.time_offset));
   std::unique_ptr<EventStream> events = open_event_reader(paths.events());
   const SensorGeometry g = events->info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch, a.threads);
@@ -239,6 +240,7 @@ void run_pipeline(const RunArgs& a) {
                       {"time_aligned", classifier.time_aligned},
                       {"fit_covariance", classifier.fit_covariance},
                       {"velocity_source", velocities.source},
+                      {"time_offset_us", parse_time_offset_us(a.time_offset)},
                       {"backend", backend.name},
                       {"device", backend.device},
                       {"threads", backend.threads},
@@ -315,6 +317,7 @@ void add_run_command(CLI::App& app) {
   add_classifier_options(*sub, args->classifier);
   add_object_options(*sub, args->objects);
   add_velocity_options(*sub, args->velocity, args->estimator);
+  add_time_offset_option(*sub, args->time_offset);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   sub->add_flag("--json", args->json, "print the JSON summary");

@@ -9,6 +9,7 @@
 #include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
+#include "cli/time_offset_option.hpp"
 #include "io/event_files.hpp"
 #include "sim/simulator.hpp"
 
@@ -17,7 +18,7 @@ namespace imd::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string preset, config, out, geometry;
+  std::string preset, config, out, geometry, log_offset;
   std::uint64_t seed = 1;
   double duration_s = 0;
   bool json = false;
@@ -49,6 +50,7 @@ void run_simulate(const SimulateArgs& a) {
     config.height = static_cast<int>(g.height);
   }
   if (a.duration_s > 0) config.duration_s = a.duration_s;
+  if (!a.log_offset.empty()) config.log_offset_us = parse_time_offset_us(a.log_offset);
   Progress progress("simulate", a.quiet || a.json);
   const auto summary = sim::simulate(config, a.out, [&](double t, std::uint64_t events) {
     progress.update(events, t / config.duration_s);
@@ -85,6 +87,10 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes");
   sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");
   sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(positive_number());
+  sub->add_option("--log-offset", args->log_offset,
+                  "write joints.txt or imu.txt on a clock this far behind the events' (log time + this = event time: what imd align "
+                  "finds and --time-offset undoes), e.g. --log-offset=-37ms; a bare number is us (default 0)")
+      ->check(time_offset_check());
   sub->add_option("--out", args->out, "recording folder to write")->required();
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");

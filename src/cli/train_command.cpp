@@ -10,6 +10,7 @@
 #include "cli/harris_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/threads_option.hpp"
+#include "cli/time_offset_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "pipeline/model_training.hpp"
@@ -20,7 +21,7 @@ namespace {
 
 struct TrainArgs {
   std::vector<std::string> recordings;
-  std::string out, velocity = "auto";
+  std::string out, velocity = "auto", time_offset;
   HarrisArgs harris;
   TrackerArgs tracker;
   AdaptiveWindowParameters estimator;
@@ -46,6 +47,7 @@ void run_train(const TrainArgs& a) {
   o.kind = paper && !given(a.app, "--model") ? "svr" : a.model;
   o.velocity = parse_velocity_source(a.velocity);
   o.estimator = a.estimator;
+  o.time_offset_us = parse_time_offset_us(a.time_offset);
   o.svr = a.training;
   o.field = a.field;
   std::unique_ptr<Progress> progress;
@@ -100,6 +102,7 @@ void add_train_command(CLI::App& app) {
   sub->add_flag("--time-aligned,!--no-time-aligned", args->run.time_aligned,
                 "pair each cluster with the velocity averaged over its fit's span (default; paper: the sample's velocity)");
   add_velocity_options(*sub, args->velocity, args->estimator);
+  add_time_offset_option(*sub, args->time_offset);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
   add_threads_option(*sub, args->run.corner_threads);

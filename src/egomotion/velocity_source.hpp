@@ -20,6 +20,10 @@ struct VelocitySample {
 
 // Joint velocities from encoder positions, by the adaptive-window estimator, one per sample.
 std::vector<VelocitySample> encoder_velocities(const std::vector<JointSample>& joints, const AdaptiveWindowParameters& parameters);
+// Joint velocities by central differences, (q[k+1] − q[k−1]) / (t[k+1] − t[k−1]) at t[k] (one-sided
+// at the ends): noisier than the estimator above but without its lag, which is what aligning a
+// log's clock with the events' needs (ClockOffsetEstimator).
+std::vector<VelocitySample> central_difference_velocities(const std::vector<JointSample>& joints);
 // The gyroscope's angular velocities as they are, one per sample.
 std::vector<VelocitySample> gyro_velocities(const std::vector<ImuSample>& imu);
 

@@ -26,7 +26,7 @@ TrainedModel train_model(const std::vector<std::string>& recordings, const Model
   for (std::size_t r = 0; r < recordings.size(); ++r) {
     const std::string& rec = recordings[r];
     const RecordingPaths paths{rec};
-    const RecordingVelocities v = recording_velocities(paths, options.velocity, options.estimator);
+    const RecordingVelocities v = recording_velocities(paths, options.velocity, options.estimator, options.time_offset_us);
     if (!source.empty() && v.source != source)
       throw std::runtime_error(rec + ": velocities from " + v.source + ", the other recordings' from " + source);
     source = v.source;

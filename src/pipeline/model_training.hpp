@@ -25,6 +25,7 @@ struct ModelTrainingOptions {
   TrainingRunOptions run;           // corners, tracking and how samples are taken
   VelocitySourceKind velocity = VelocitySourceKind::automatic;  // encoders, gyro, or what the folder has
   AdaptiveWindowParameters estimator;  // the encoder velocity estimator's
+  std::int64_t time_offset_us = 0;     // log time + this = event time, every recording's log (imd align finds it)
   TrainingOptions svr;      // the nu-SVR kinds' grid search
   FlowFieldOptions field;   // the flow-field kind's fit
   // Throws std::invalid_argument naming the first impossible option.

@@ -14,7 +14,8 @@ VelocitySourceKind parse_velocity_source(const std::string& name) {
   throw std::invalid_argument("velocity source \"" + name + "\": expected auto, encoders or gyro");
 }
 
-RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySourceKind kind, const AdaptiveWindowParameters& estimator) {
+RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySourceKind kind, const AdaptiveWindowParameters& estimator,
+                                         std::int64_t time_offset_us) {
   const bool joints = std::filesystem::exists(paths.joints()), imu = std::filesystem::exists(paths.imu());
   if (kind == VelocitySourceKind::automatic) {
     if (!joints && !imu) throw std::runtime_error(paths.dir + ": no joints.txt, imu.txt or gyro.txt: the robot's velocity is needed");
@@ -22,10 +23,14 @@ RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySo
   }
   if (kind == VelocitySourceKind::encoders) {
     if (!joints) throw std::runtime_error(paths.joints() + ": missing (the encoder log)");
-    return {encoder_velocities(read_joint_log(paths.joints()), estimator), "encoders"};
+    std::vector<JointSample> joints_log = read_joint_log(paths.joints());
+    for (JointSample& s : joints_log) s.t += time_offset_us;
+    return {encoder_velocities(joints_log, estimator), "encoders"};
   }
   if (!imu) throw std::runtime_error(paths.imu() + ": missing (the IMU log)");
-  return {gyro_velocities(read_imu_log(paths.imu())), "gyro"};
+  std::vector<ImuSample> imu_log = read_imu_log(paths.imu());
+  for (ImuSample& s : imu_log) s.t += time_offset_us;
+  return {gyro_velocities(imu_log), "gyro"};
 }
 
 }  // namespace imd

@@ -2,6 +2,7 @@
 // A recording's velocity source: the joint encoders (joints.txt, differentiated) or the IMU's
 // gyroscope (imu.txt), chosen by name or by what the folder has.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct RecordingVelocities {
 };
 
 // Throws std::runtime_error naming the file when the chosen (or any, for automatic) log is missing.
-RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySourceKind kind, const AdaptiveWindowParameters& estimator);
+// time_offset_us moves the log onto the events' clock: log time + time_offset_us = event time
+// (what `imd align` measures; 0 for a log already on the events' clock).
+RecordingVelocities recording_velocities(const RecordingPaths& paths, VelocitySourceKind kind, const AdaptiveWindowParameters& estimator,
+                                         std::int64_t time_offset_us = 0);
 
 }  // namespace imd

@@ -140,6 +140,7 @@ void value_from_json(const json& j, T& v) {
 nlohmann::json to_json(const SimulationConfig& config) {
   json j = json::object();
   visit_fields(config, [&](const char* pointer, const auto& value) { j[json::json_pointer(pointer)] = value_to_json(value); });
+  if (config.log_offset_us != 0) j["logs"]["offset_us"] = config.log_offset_us;
   return j;
 }
 
@@ -156,6 +157,14 @@ SimulationConfig apply_json(SimulationConfig c, const nlohmann::json& j) {
       throw std::invalid_argument(std::string("config ") + pointer + ": " + e.what());
     }
   });
+  if (j.contains("logs") && j["logs"].contains("offset_us")) {
+    try {
+      c.log_offset_us = j["logs"]["offset_us"].get<std::int64_t>();
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("config /logs/offset_us: ") + e.what());
+    }
+  }
+  known.insert("/logs/offset_us");
   const json flat = j.flatten();
   for (const auto& [key, value] : flat.items()) {
     bool found = false;
@@ -223,6 +232,7 @@ void validate(const SimulationConfig& c) {
   require(c.encoder_rate_hz > 0 && c.encoder_resolution_deg >= 0 && c.encoder_noise_deg >= 0,
           "encoders: rate > 0, resolution and noise >= 0");
   require(c.roi_period_us >= 100, "roi_period_us must be at least 100");
+  require(c.log_offset_us >= -3600LL * 1000000 && c.log_offset_us <= 3600LL * 1000000, "logs offset_us must be within an hour");
   require(c.gyro.max_rate_deg_s >= 0 && c.gyro.max_rate_deg_s <= 1000 && c.gyro.rate_hz >= 10 && c.gyro.rate_hz <= 10000 &&
               c.gyro.noise_deg_s >= 0 && c.gyro.bias_max_deg_s >= 0,
           "gyro: max_rate_deg_s within [0, 1000], rate_hz within [10, 10000], noise and bias >= 0");

@@ -57,6 +57,11 @@ struct SimulationConfig {
   double encoder_resolution_deg = 0.01;   // quantisation step
   double encoder_noise_deg = 0.005;       // standard deviation
   double roi_period_us = 10000;         // roi.txt's period
+  // The motion log's clock against the events': joints.txt and imu.txt are written with every
+  // time this much early (log time + log_offset_us = event time, what `imd align` finds and
+  // --time-offset undoes). meta.json holds it as logs/offset_us only when it is not 0, so that
+  // recordings made without it keep their bytes.
+  std::int64_t log_offset_us = 0;
 };
 
 // "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10",

@@ -31,7 +31,7 @@ std::vector<JointSample> encoder_log(const World& world, const SimulationConfig&
   for (std::int64_t k = 0; static_cast<double>(k) * period <= c.duration_s + 1e-12; ++k) {
     const double t = static_cast<double>(k) * period;
     JointSample s;
-    s.t = static_cast<std::int64_t>(std::llround(t * 1e6));
+    s.t = static_cast<std::int64_t>(std::llround(t * 1e6)) - c.log_offset_us;
     for (const double q : world.joints(t)) {
       double reading = q + (c.encoder_noise_deg > 0 ? noise(rng) : 0.0);
       if (c.encoder_resolution_deg > 0) reading = std::round(reading / c.encoder_resolution_deg) * c.encoder_resolution_deg;
@@ -56,7 +56,7 @@ void write_gyro_log(const std::string& path, const World& world, const Simulatio
     const Eigen::Vector3d g = rig.angular_velocity_deg_s(t) + rig.bias_deg_s();
     double reading[3];
     for (int a = 0; a < 3; ++a) reading[a] = g[a] + (c.gyro.noise_deg_s > 0 ? noise(rng) : 0.0);
-    std::snprintf(line, sizeof line, "%lld %.4f %.4f %.4f\n", static_cast<long long>(std::llround(t * 1e6)), reading[0], reading[1],
+    std::snprintf(line, sizeof line, "%lld %.4f %.4f %.4f\n", static_cast<long long>(std::llround(t * 1e6) - c.log_offset_us), reading[0], reading[1],
                   reading[2]);
     text += line;
     if (text.size() > (1u << 20)) {  // written as it goes: a day at 1 kHz is gigabytes
