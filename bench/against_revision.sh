@@ -13,7 +13,7 @@
 # The revision is built (imd only, Release) in a git worktree under DIR (default
 # /tmp/imd-against-revision), once; later calls reuse it (`git worktree remove DIR/tree-*` when
 # done). Example, the pipeline when the
-# multi-threaded corner stage began (issue 15's "today's sequential CPU pipeline"):
+# multi-threaded corner stage began (the sequential CPU pipeline the speed target is set against):
 #   bench/against_revision.sh --rev 8285a3c --old-options "--backend cpu"
 set -euo pipefail
 cd "$(dirname "$0")/.."

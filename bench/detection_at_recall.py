@@ -8,7 +8,7 @@ This scores each run again at the T that gives it 40, 60, 70 and 80 % recall: th
 detection rate there (imd.evaluate's, as imd eval scores it), beside the recall, precision and
 detection rate at the run's own labels.
 Runs are laid out as RUNS/CONFIG/SEED/PRESET/labelled.imdlab over the recordings of one
-bench/accuracy.sh run (its recordings/KEY folder: SEED/PRESET); docs/accuracy-tuning.md,
+bench/accuracy.sh run (its recordings/KEY folder: SEED/PRESET); docs/experiments.md,
 "The detection rate at matched recall", used it.
 
     PYTHONPATH=build/python python3 bench/detection_at_recall.py --recordings ACC/recordings/KEY --runs RUNS CONFIG...

@@ -4,7 +4,7 @@
 On a simulated recording and an `imd run` of it: T at the given recall, the mean fit span of the
 background's flow events and of those labelled independent at that T (the false positives), and
 the precision at that recall if events whose fit spans more than each --cap seconds were scored
-as background (an offline what-if; docs/accuracy-tuning.md, "Dense fits only", used it).
+as background (an offline what-if; docs/experiments.md, "Dense fits only", used it).
 
     PYTHONPATH=build/python python3 bench/false_positive_spans.py REC LABELLED.imdlab [--recall 0.4] [--cap 0.21 0.3]
 """

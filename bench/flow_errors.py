@@ -13,7 +13,7 @@ event's fit span, which splits the error into the velocity's own change over the
 average against the truth at the event) and the fit's noise (the fit against that average, beside
 the fit's own standard deviation, from its covariance); and the object's by the part of the hand's swing each event falls
 in (the swings found from the recording's labels: the box is labelled only while it turns).
-docs/accuracy-tuning.md, "Fit travel and a tighter outlier" and
+docs/experiments.md, "Fit travel and a tighter outlier" and
 "The object's lag", used it.
 
     PYTHONPATH=build/python python3 bench/flow_errors.py REC LABELLED.imdlab

@@ -10,7 +10,7 @@ image, as a box turning on its pivot makes). Neighbours farther than --gate stan
 with fewer than two agreeing neighbours keeps its own velocity. Prints, per run and their mean,
 the background's and the object's median relative errors before and after, and how far apart
 the true velocities of two of the object's clusters lie at one time (within 3 ms), which bounds
-what neighbours can tell a cluster. docs/accuracy-tuning.md, "Where the object's error is
+what neighbours can tell a cluster. docs/experiments.md, "Where the object's error is
 left", used it.
 
     PYTHONPATH=build/python python3 bench/neighbour_flow.py REC LABELLED.imdlab [REC LABELLED.imdlab ...]
