@@ -92,6 +92,21 @@ TEST(BagFiles, TopicChoiceNamesTheCandidates) {
   test::expect_format_error([&] { read_bag_joints(motion, "/imu"); }, motion + ": topic /imu is sensor_msgs/Imu, not joints (sensor_msgs/JointState)");
 }
 
+TEST(BagFiles, SensorSizeFromTheCallerWhereMessagesLackItAndEventsOutsideIt) {
+  const std::string no_size = (python_bags() / "no_size.bag").string();
+  test::expect_format_error([&] { BagEventStream(no_size, "", std::nullopt); },
+                            "dvs_msgs/EventArray gives no sensor size (width 0, height 0): give the geometry");
+  BagEventStream sized(no_size, "", SensorGeometry{32, 24});
+  EXPECT_EQ(test::read_all(sized), (EventBuffer{make_event(2000000, 3, 1, 1), make_event(2000001, 20, 1, 1)}));
+  const std::string outside = (python_bags() / "outside.bag").string();
+  test::expect_format_error([&] { test::read_all(*open_event_reader(outside)); }, "event at (8, 1) is outside the 8x8 sensor");
+  try {
+    test::read_all(*open_event_reader(outside));
+  } catch (const FormatError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(outside + ": byte ", 0), 0u) << "the message's byte: " << e.what();
+  }
+}
+
 // The event_camera driver's bags: what event_camera_py's tests assert of them.
 struct UpstreamCounts {
   std::uint64_t off = 0, on = 0, triggers_value_0 = 0, triggers_value_1 = 0;

@@ -9,6 +9,8 @@ python3-sensor-msgs), not by imd, with plain-text references of what they hold:
                    stamped before the one recorded ahead of it)
   OUT/joints.txt   t_us q... (degrees, in the first message's order), sorted by time
   OUT/two_event_topics.bag   /left/events and /right/events, both dvs_msgs/EventArray
+  OUT/no_size.bag  events whose messages give width and height 0
+  OUT/outside.bag  an 8x8 sensor, the second message's event at x 8
 
     /usr/bin/python3 write_test_bags.py OUT
 """
@@ -99,6 +101,18 @@ def main(out):
             msg.width, msg.height = 8, 8
             msg.header.stamp = genpy.Time(1, 0)
             bag.write(topic, msg, msg.header.stamp)
+
+    # Events with no sensor size (width and height 0), and an event outside an 8x8 sensor.
+    for name, size, xs in (("no_size.bag", 0, (3, 20)), ("outside.bag", 8, (3, 8))):
+        with rosbag.Bag(out + "/" + name, "w") as bag:
+            for k, x in enumerate(xs):
+                msg = EventArray()
+                msg.width = msg.height = size
+                e = Event()
+                e.x, e.y, e.polarity, e.ts = x, 1, True, genpy.Time(2, 1000 * k)
+                msg.events.append(e)
+                msg.header.stamp = e.ts
+                bag.write("/dvs/events", msg, e.ts)
 
     with open(out + "/events.txt", "w") as f:
         for e in events_ref:
