@@ -242,7 +242,7 @@ TEST_F(Ros1Bags, TruncationIsRefusedWithTheByte) {
 }
 
 TEST_F(Ros1Bags, CorruptBytesAreRefusedOrRead) {
-  for (const std::string name : {"none", "bz2", "lz4"}) expect_corruption_handled(test::read_bytes(file(name + ".bag")), 9, file("damaged.bag"));
+  for (const std::string name : {"none", "bz2", "lz4"}) expect_corruption_handled(test::read_bytes(file(name + ".bag")), 17, file("damaged.bag"));
 }
 
 TEST_F(Ros1Bags, HugeLengthsAreRefusedWithTheirByte) {
@@ -303,7 +303,7 @@ TEST_F(Ros2Bags, McapCountsFromMessageIndexesWithoutDecompressing) {
 TEST_F(Ros2Bags, McapTruncationIsRefusedWithTheByte) {
   for (const std::string name : {"zstd", "unchunked"}) {
     const std::string bytes = test::read_bytes(file(name + ".mcap"));
-    expect_truncations_refused(bytes, mcap_record_offsets(bytes), 7, file("cut.mcap"));
+    expect_truncations_refused(bytes, mcap_record_offsets(bytes), 13, file("cut.mcap"));
   }
 }
 
