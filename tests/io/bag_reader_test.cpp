@@ -429,6 +429,7 @@ TEST(RealBags, Ros2SqliteCopyHoldsTheSameMessages) {
     EXPECT_EQ(bag->topics()[0].type, kType);
     EXPECT_EQ(bag->topics()[0].encoding, MessageEncoding::cdr);
     EXPECT_EQ(bag->topics()[0].message_count, 517u);
+    EXPECT_TRUE(bag->topics()[0].definition.starts_with("std_msgs/Header header\nuint32 height\n")) << bag->topics()[0].definition;
     const auto messages = read_messages(*bag);
     ASSERT_EQ(messages.size(), expected.size());
     for (std::size_t i = 0; i < messages.size(); ++i) {

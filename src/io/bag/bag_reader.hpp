@@ -24,7 +24,7 @@ struct BagTopic {
   MessageEncoding encoding = MessageEncoding::ros1;
   std::uint64_t message_count = 0;  // from the bag's index or metadata
   std::string md5sum;      // ROS 1's md5 of the message definition ("" where the bag has none)
-  std::string definition;  // the message definition text (ROS 1 connection, MCAP schema), or ""
+  std::string definition;  // the message definition text (connection, schema or message_definitions), or ""
 };
 
 // One message of a selected topic; `data` stays valid until the next call to next().

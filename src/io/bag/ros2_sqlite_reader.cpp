@@ -68,6 +68,7 @@ Ros2SqliteReader::Ros2SqliteReader(std::string path) : path_(std::move(path)) {
       if (serialization != "cdr")
         fail("topic " + t.name + " has serialization format '" + serialization + "'; imd reads cdr");
       t.encoding = MessageEncoding::cdr;
+      t.definition = definition_of(column_text(topics.get(), 2));
       topic_of_id_[id] = merge_topic(topics_, t);
     }
     if (step != SQLITE_DONE) fail(std::string("reading the topics table: ") + sqlite3_errmsg(db_));
@@ -100,6 +101,18 @@ Ros2SqliteReader::~Ros2SqliteReader() {
   order_.reset();
   data_.reset();
   sqlite3_close_v2(db_);
+}
+
+std::string Ros2SqliteReader::definition_of(const std::string& type) const {
+  // Bags of rosbag2's schema 4 and later keep each type's definition; older ones have no table.
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT encoded_message_definition FROM message_definitions WHERE topic_type = ?", -1, &raw, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(raw);
+    return "";
+  }
+  const Statement s(raw);
+  sqlite3_bind_text(s.get(), 1, type.c_str(), static_cast<int>(type.size()), SQLITE_TRANSIENT);
+  return sqlite3_step(s.get()) == SQLITE_ROW ? column_text(s.get(), 0) : std::string();
 }
 
 void Ros2SqliteReader::check_file_size() const {

@@ -41,6 +41,7 @@ class Ros2SqliteReader : public BagReader {
   using Statement = std::unique_ptr<sqlite3_stmt, StatementDeleter>;
 
   void check_file_size() const;
+  std::string definition_of(const std::string& type) const;  // "" when the bag has none
   Statement prepare(const char* sql) const;
   [[noreturn]] void fail(const std::string& what) const;
 
