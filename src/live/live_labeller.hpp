@@ -96,6 +96,10 @@ class LiveLabeller {
 
   // Events handed in whose labels are not yet handed out.
   bool pending() const { return status_.events_received > status_.events_labelled; }
+  // The newest event's and motion sample's time in the current stream (nullopt before its
+  // first, and after finish()): what the next one must not precede.
+  std::optional<std::int64_t> stream_event_us() const { return have_events_ ? std::optional(status_.newest_event_us) : std::nullopt; }
+  std::optional<std::int64_t> stream_motion_us() const { return have_motion_ ? std::optional(status_.newest_motion_us) : std::nullopt; }  // as stream_event_us
   // The counters, with rates and latencies over the second before `now`.
   LiveStatus status(Clock::time_point now = Clock::now());
   const LiveSettings& settings() const { return settings_; }  // as given
