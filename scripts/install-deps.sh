@@ -19,6 +19,10 @@ packages=(
   libsqlite3-dev libbz2-dev
   python3-rosbag python3-genpy python3-sensor-msgs python3-roslz4 python3-zstandard python3-lz4
   dpkg-dev file  # cpack -G DEB: dpkg-shlibdeps, and file to find the ELF files it reads
+  # The ROS 1 node (ros/, docs/ros.md) and its test: roscpp and the message packages, roscore
+  # (python3-roslaunch), rospy and the Python messages the test reads.
+  libroscpp-dev libtopic-tools-dev libsensor-msgs-dev libstd-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev
+  libgeometry-msgs-dev rosout python3-roslaunch python3-rospy python3-rosgraph python3-std-msgs python3-diagnostic-msgs
 )
 [ "${1:-}" = fuzz ] && packages+=(clang libfuzzer-14-dev)
 
