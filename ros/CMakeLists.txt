@@ -24,7 +24,7 @@ endforeach()
 # installed: CI installs it (scripts/install-deps.sh).
 set(IMD_ROS_NODE ${CMAKE_BINARY_DIR}/bin/imd_ros_node)
 add_test(NAME ros.node COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_node_test.py
-  --imd $<TARGET_FILE:imd> --node ${IMD_ROS_NODE} --missing "${IMD_ROS_MISSING}")
+  --imd $<TARGET_FILE:imd> --node ${IMD_ROS_NODE} --package-path ${CMAKE_BINARY_DIR}/ros-package --missing "${IMD_ROS_MISSING}")
 set_tests_properties(ros.node PROPERTIES TIMEOUT 180 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
 if(IMD_ROS_MISSING)
@@ -50,3 +50,12 @@ target_include_directories(imd_ros_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # ROS's headers are not warning-clean under -Wconversion -Wshadow.
 target_include_directories(imd_ros_node SYSTEM PRIVATE ${IMD_ROS_INCLUDE_DIRS})
 target_link_libraries(imd_ros_node PRIVATE $<LINK_ONLY:imd_ros_core> ${IMD_ROS_LIBRARIES})
+# roslaunch finds a node through its package: build/ros-package/imd holds package.xml, the node
+# and the launch files (ROS_PACKAGE_PATH=build/ros-package; docs/ros.md).
+set(IMD_ROS_PACKAGE_DIR ${CMAKE_BINARY_DIR}/ros-package/imd)
+add_custom_command(TARGET imd_ros_node POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${IMD_ROS_PACKAGE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/package.xml ${IMD_ROS_PACKAGE_DIR}/package.xml
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:imd_ros_node> ${IMD_ROS_PACKAGE_DIR}/imd_ros_node
+  COMMAND ${CMAKE_COMMAND} -E create_symlink ${CMAKE_CURRENT_SOURCE_DIR}/launch ${IMD_ROS_PACKAGE_DIR}/launch
+  VERBATIM)

@@ -6,7 +6,8 @@ static-scene preset) are made with imd; a converter here, not imd, writes them a
 with python3-rosbag: dvs_msgs/EventArray packets of 1 ms (the type built by genpy from its
 definition text) and sensor_msgs/JointState at 100 Hz, positions in radians, each joint
 message recorded 5 ms after its time, so that events keep arriving before the motion that
-covers them. A roscore on a free port, the node, `rosbag play`; a rospy subscriber collects the
+covers them. A roscore on a free port, the node (roslaunch imd imd.launch), `rosbag play`; a
+rospy subscriber collects the
 node's PointCloud2 of independent events and its objects table. They must equal imd run's on
 the recording whose joints.txt holds the angles the node reads from the bag (the radians times
 180/pi, as imd converts them): every independent event (time, pixel, polarity, object id and
@@ -178,13 +179,16 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--imd", required=True)
     parser.add_argument("--node", required=True)
+    parser.add_argument("--package-path", required=True, help="the folder holding the imd package (build/ros-package)")
     parser.add_argument("--missing", default="")
     a = parser.parse_args()
     if a.missing:
         fail("ROS 1 was not found when the build was configured (missing: %s); scripts/install-deps.sh installs it" % a.missing)
     if not os.path.exists(a.node):
         fail(a.node + " was not built")
-    for tool in ("roscore", "rosbag"):
+    if os.path.realpath(a.package_path + "/imd/imd_ros_node") != os.path.realpath(a.node):
+        fail(a.package_path + "/imd/imd_ros_node does not lead to " + a.node)
+    for tool in ("roscore", "rosbag", "roslaunch"):
         if not shutil.which(tool):
             fail(tool + " is missing (scripts/install-deps.sh installs ROS 1)")
     try:
@@ -230,7 +234,7 @@ def main():
 
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=tmp + "/ros_home", ROS_LOG_DIR=tmp + "/ros_log",
-                   ROS_IP="127.0.0.1")
+                   ROS_IP="127.0.0.1", ROS_PACKAGE_PATH=a.package_path + ":" + os.environ.get("ROS_PACKAGE_PATH", "/usr/share"))
         env.pop("ROS_HOSTNAME", None)
         os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", "ROS_LOG_DIR", "ROS_IP")})
         os.environ.pop("ROS_HOSTNAME", None)
@@ -246,9 +250,9 @@ def main():
 
         node_log_path = tmp + "/node.log"
         node_log = open(node_log_path, "w")
-        node = subprocess.Popen([a.node, "__name:=imd", "_model:=" + tmp + "/model", "_events_topic:=/dvs/events",
-                                 "_joints_topic:=/joint_states", "_velocity:=encoders", "_flush_after:=1.0", "_status_period:=0.2",
-                                 "_queue_size:=100000"],
+        node = subprocess.Popen(["roslaunch", "imd", "imd.launch", "model:=" + tmp + "/model", "events:=/dvs/events",
+                                 "joints:=/joint_states", "velocity:=encoders", "flush_after:=1.0", "status_period:=0.2",
+                                 "queue_size:=100000"],
                                 env=env, stdout=node_log, stderr=subprocess.STDOUT)
         processes.append(node)
 
@@ -270,7 +274,7 @@ def main():
         deadline = time.time() + 30
         while True:
             if node.poll() is not None:
-                node_failed("imd_ros_node exited %d" % node.returncode)
+                node_failed("roslaunch exited %d" % node.returncode)
             state = master.getSystemState()
             subscribed = {topic for topic, nodes in state[1] if "/imd" in nodes}
             if {"/dvs/events", "/joint_states"} <= subscribed and all(s.get_num_connections() > 0 for s in subscribers):
@@ -292,7 +296,7 @@ def main():
         deadline = time.time() + 60
         while True:
             if node.poll() is not None:
-                node_failed("imd_ros_node exited %d" % node.returncode)
+                node_failed("roslaunch exited %d" % node.returncode)
             last = values(statuses[-1]) if statuses else {}
             received = sum(c.width for c in clouds)
             if (last.get("streams_finished", 0) >= 1 and last.get("events_labelled") == len(events)
@@ -367,8 +371,11 @@ def main():
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
-        if len(processes) > 1 and processes[1].returncode not in (0, None, -signal.SIGINT):
-            print("ros.node: FAIL: imd_ros_node exited %d on SIGINT:\n%s" % (processes[1].returncode, open(tmp + "/node.log").read()), file=sys.stderr)
+        # roslaunch stops the node; a sanitizer's report or a death of the node is in its output.
+        log = open(tmp + "/node.log").read() if os.path.exists(tmp + "/node.log") else ""
+        if len(processes) > 1 and (processes[1].returncode not in (0, None, -signal.SIGINT) or "Sanitizer" in log
+                                   or "runtime error:" in log or "process has died" in log):
+            print("ros.node: FAIL: the node did not stop cleanly (roslaunch exited %s):\n%s" % (processes[1].returncode, log), file=sys.stderr)
             shutil.rmtree(tmp, ignore_errors=True)
             sys.exit(1)
         shutil.rmtree(tmp, ignore_errors=True)
