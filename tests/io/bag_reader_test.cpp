@@ -271,6 +271,43 @@ TEST_F(Ros1Bags, HugeLengthsAreRefusedWithTheirByte) {
                                   std::to_string(le32(bytes, size_field)) + " bytes, it declares 4294967280");
 }
 
+TEST_F(Ros1Bags, EncryptedBagIsRefused) {
+  // The bag header record with rosbag's encryptor field added, its padding shortened to match.
+  const std::string bytes = test::read_bytes(file("none.bag"));
+  const std::size_t header_length = le32(bytes, 13);
+  const std::string field = "encryptor=rosbag/AesCbcEncryptor";
+  std::string header = bytes.substr(17, header_length);
+  header += std::string(1, static_cast<char>(field.size())) + std::string(3, '\0') + field;
+  const std::size_t padding = le32(bytes, 17 + header_length) - field.size() - 4;
+  auto u32 = [](std::size_t v) {
+    std::string out(4, '\0');
+    const auto v32 = static_cast<std::uint32_t>(v);
+    std::memcpy(out.data(), &v32, 4);
+    return out;
+  };
+  const std::string damaged = bytes.substr(0, 13) + u32(header.size()) + header + u32(padding) + std::string(padding, ' ') +
+                              bytes.substr(13 + 8 + header_length + le32(bytes, 17 + header_length));
+  ASSERT_EQ(damaged.size(), bytes.size());
+  const std::string path = file("encrypted.bag");
+  test::write_bytes(path, damaged);
+  EXPECT_EQ(read_error(path), path + ": byte 13: an encrypted bag (rosbag/AesCbcEncryptor); imd reads unencrypted bags");
+}
+
+TEST_F(Ros2Bags, OtherEncodingsAreRefusedNamingTheTopic) {
+  std::string bytes = test::read_bytes(file("zstd.mcap"));
+  const std::string cdr("\x03\0\0\0cdr", 7);
+  for (std::size_t at = bytes.find(cdr); at != std::string::npos; at = bytes.find(cdr, at)) bytes.replace(at, 7, std::string("\x03\0\0\0xyz", 7));
+  const std::string path = file("json.mcap");
+  test::write_bytes(path, bytes);
+  test::expect_format_error([&] { open_bag(path); }, "channel 1 (/chatter) has message encoding 'xyz'; imd reads cdr and ros1 messages");
+  fs::copy_file(file("split/split_0.db3"), file("json.db3"));
+  const auto result = test::run_command("/usr/bin/python3 -c \"import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); "
+                                        "db.execute(\\\"UPDATE topics SET serialization_format = 'json' WHERE id = 3\\\"); db.commit()\" " +
+                                        file("json.db3"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  test::expect_format_error([&] { open_bag(file("json.db3")); }, file("json.db3") + ": topic /odd has serialization format 'json'; imd reads cdr");
+}
+
 TEST_F(Ros2Bags, McapInEveryLayoutAndCompression) {
   for (const std::string name : {"unchunked", "plain", "zstd", "lz4", "lz4_nostats", "zstd_nosummary"}) {
     const auto expected = read_manifest(file(name + ".manifest"), false);

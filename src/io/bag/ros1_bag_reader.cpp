@@ -128,6 +128,8 @@ Ros1BagReader::Ros1BagReader(std::string path) : input_(std::move(path)) {
   const Ros1Header header(file_record_header(bag));
   if (header.op() != kOpBagHeader)
     throw FormatError::at_byte(input_.path(), bag.offset, "expected the bag header record (op 0x03), found op " + hex_op(header.op()));
+  if (header.has("encryptor"))
+    throw FormatError::at_byte(input_.path(), bag.offset, "an encrypted bag (" + header.text("encryptor") + "); imd reads unencrypted bags");
   const auto index_pos = header.integer<std::uint64_t>("index_pos");
   const auto connection_count = header.integer<std::uint32_t>("conn_count");
   const auto chunk_count = header.integer<std::uint32_t>("chunk_count");
