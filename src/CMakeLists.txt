@@ -157,6 +157,8 @@ add_library(imd_live STATIC
   cli/classifier_options.cpp
   cli/harris_options.cpp
   cli/object_options.cpp
+  cli/read_options.cpp
+  cli/time_offset_option.cpp
   cli/tracker_options.cpp
   cli/velocity_options.cpp)
 set_target_properties(imd_live PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)

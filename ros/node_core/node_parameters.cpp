@@ -8,7 +8,8 @@ namespace imd {
 
 const std::vector<OptionParameter> kOptionParameters{
     {"model", "--model"},     {"threshold", "--threshold"}, {"objects", "--objects"}, {"velocity", "--velocity"},
-    {"backend", "--backend"}, {"threads", "--threads"},     {"preset", "--preset"},   {"max_wait", "--max-wait"}};
+    {"backend", "--backend"}, {"threads", "--threads"},     {"preset", "--preset"},   {"max_wait", "--max-wait"},
+    {"time_offset", "--time-offset"}};
 
 std::vector<std::string> live_arguments(const ParameterLookup& lookup) {
   std::vector<std::string> args;

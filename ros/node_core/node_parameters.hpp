@@ -19,8 +19,9 @@ struct OptionParameter {
   const char* option;  // imd run's option, e.g. "--threshold"
 };
 
-// model, threshold, objects, velocity, backend, threads, preset, max_wait (imd run's names with
-// '_' for '-'); every other imd run option goes in the string parameter "options".
+// model, threshold, objects, velocity, backend, threads, preset, max_wait, time_offset (imd
+// run's names with '_' for '-'); every other imd run option goes in the string parameter
+// "options".
 extern const std::vector<OptionParameter> kOptionParameters;
 
 // The node's own parameters, with their defaults.

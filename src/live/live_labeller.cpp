@@ -69,7 +69,10 @@ void LiveLabeller::add_events(EventSpan events, SensorGeometry geometry, LiveOut
   release(out, false);
 }
 
-void LiveLabeller::add_joints(const JointSample& sample, LiveOutput& out) {
+void LiveLabeller::add_joints(const JointSample& logged, LiveOutput& out) {
+  // On the events' clock, as imd run moves a log (recording_velocities).
+  JointSample sample = logged;
+  sample.t += settings_.time_offset_us;
   if (source_ == VelocitySourceKind::gyro) {
     ++status_.motion_ignored;
     return;
@@ -84,7 +87,9 @@ void LiveLabeller::add_joints(const JointSample& sample, LiveOutput& out) {
   add_velocity({sample.t, estimator_->add(sample.t, sample.q)}, VelocitySourceKind::encoders, out);
 }
 
-void LiveLabeller::add_imu(const ImuSample& sample, LiveOutput& out) {
+void LiveLabeller::add_imu(const ImuSample& logged, LiveOutput& out) {
+  ImuSample sample = logged;
+  sample.t += settings_.time_offset_us;
   if (source_ == VelocitySourceKind::encoders) {
     ++status_.motion_ignored;
     return;

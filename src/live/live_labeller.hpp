@@ -82,7 +82,8 @@ class LiveLabeller {
   // std::invalid_argument, taking nothing of the packet, for events out of order, outside the
   // sensor, or a sensor that changed.
   void add_events(EventSpan events, SensorGeometry geometry, LiveOutput& out, Clock::time_point arrival = Clock::now());
-  // An encoder reading (degrees), its time after the last one's; its velocity comes from the
+  // An encoder reading (degrees) on the motion log's clock (moved by --time-offset), its time
+  // after the last one's; its velocity comes from the
   // same estimator as imd run's (egomotion/velocity_source.hpp). Appends what it releases.
   // Throws std::invalid_argument for a time that does not increase or a joint count that is
   // not the model's; ignored (and counted) when the gyro is the source in use.

@@ -6,6 +6,7 @@
 #include "cli/harris_options.hpp"
 #include "cli/object_options.hpp"
 #include "cli/threads_option.hpp"
+#include "cli/time_offset_option.hpp"
 #include "cli/tracker_options.hpp"
 #include "cli/velocity_options.hpp"
 
@@ -15,7 +16,7 @@ LiveSettings parse_live_settings(const std::vector<std::string>& args) {
   // The same option helpers as imd run's (cli/run_command.cpp), on an app of their own.
   CLI::App app("imd live labeller");
   LiveSettings s;
-  std::string backend = "auto", velocity = "auto", overlap = "on";
+  std::string backend = "auto", velocity = "auto", overlap = "on", time_offset;
   cli::HarrisArgs harris;
   cli::TrackerArgs tracker;
   cli::ClassifierArgs classifier;
@@ -29,6 +30,7 @@ LiveSettings parse_live_settings(const std::vector<std::string>& args) {
   cli::add_classifier_options(app, classifier);
   cli::add_object_options(app, objects);
   cli::add_velocity_options(app, velocity, s.estimator);
+  cli::add_time_offset_option(app, time_offset);
   cli::add_tracker_options(app, tracker);
   cli::add_harris_options(app, harris);
   try {
@@ -38,6 +40,7 @@ LiveSettings parse_live_settings(const std::vector<std::string>& args) {
     s.overlap = overlap != "off";
     s.velocity = parse_velocity_source(velocity);
     s.estimator.validate();
+    s.time_offset_us = cli::parse_time_offset_us(time_offset);
     s.harris = harris.resolved();
     s.tracker = tracker.resolved(harris.paper());
     s.classifier = classifier.resolved(harris.paper());

@@ -33,6 +33,8 @@ struct LiveSettings {
   // arrives (a stream has no folder to look into, as imd run does).
   VelocitySourceKind velocity = VelocitySourceKind::automatic;
   AdaptiveWindowParameters estimator;                           // the encoders' velocity estimator
+  // --time-offset: motion time + this = event time (what `imd align` measures), µs.
+  std::int64_t time_offset_us = 0;
   // Longest an event waits for the motion log to reach its time, in event time (s): once the
   // newest event is this far past the newest motion sample, older events run without it.
   double max_wait_s = 0.1;

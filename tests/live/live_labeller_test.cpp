@@ -2,7 +2,8 @@
 // command line, then fed to a LiveLabeller in packets of random sizes with each encoder sample
 // arriving after the events it covers (up to 20 ms late), gives imd run's independent events
 // (time, pixel, flow distance, object id) and objects.csv's rows exactly; with the object stage
-// off, labelled.imdlab's independent flow events. Refusals and the bounded wait for motion.
+// off (and --time-offset), labelled.imdlab's independent flow events. Refusals and the bounded
+// wait for motion.
 
 #include "live/live_labeller.hpp"
 
@@ -155,12 +156,13 @@ TEST_F(LiveLabellerTest, GivesImdRunsEventsAndObjectsWithMotionArrivingLate) {
 }
 
 TEST_F(LiveLabellerTest, GivesImdRunsIndependentFlowEventsWithTheObjectStageOff) {
-  const std::string out = imd_run("--objects off --threshold 3", "run-off");
+  // With the motion log's clock 3 ms off the events' too.
+  const std::string out = imd_run("--objects off --threshold 3 --time-offset 3ms", "run-off");
   std::vector<IndependentEvent> expected;
   for (const LabelledEvent& l : read_array<LabelledEvent>(out + "/labelled.imdlab"))
     if (l.independent) expected.push_back({l.flow.event.t, l.flow.event.x, l.flow.event.y, l.flow.event.p, l.distance, 0});
   ASSERT_GT(expected.size(), 50u);
-  const LiveRun live = run_live({"--model", file("model"), "--objects", "off", "--threshold", "3"}, file("test"), 3);
+  const LiveRun live = run_live({"--model", file("model"), "--objects", "off", "--threshold", "3", "--time-offset", "3ms"}, file("test"), 3);
   ASSERT_EQ(live.independent.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) expect_same_event(live.independent[i], expected[i], i);
   EXPECT_TRUE(live.objects.empty());
