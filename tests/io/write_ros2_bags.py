@@ -44,10 +44,12 @@ def ros1_imu(i):
     return buf.getvalue()
 
 
-# (channel id, topic, schema name, message encoding, schema encoding, schema text)
+# (channel id, schema id, topic, schema name, message encoding, schema encoding, schema text).
+# Channels 1 and 3 are one topic (two publishers, as a recorder sees them): one topic to imd.
 CHANNELS = [
-    (1, "/chatter", "std_msgs/msg/String", "cdr", "ros2msg", "string data\n"),
-    (2, "/imu", "sensor_msgs/Imu", "ros1", "ros1msg", Imu._full_text),
+    (1, 1, "/chatter", "std_msgs/msg/String", "cdr", "ros2msg", "string data\n"),
+    (2, 2, "/imu", "sensor_msgs/Imu", "ros1", "ros1msg", Imu._full_text),
+    (3, 1, "/chatter", "std_msgs/msg/String", "cdr", "ros2msg", "string data\n"),
 ]
 
 
@@ -61,7 +63,7 @@ def messages(count=40, t0=1_744_000_000_000_000_000):
         if i % 4 == 3:
             out.append((2, t, ros1_imu(i)))
         else:
-            out.append((1, t, cdr_string("hello %d " % i + "y" * (i * 7))))
+            out.append((3 if i % 5 == 0 else 1, t, cdr_string("hello %d " % i + "y" * (i * 7))))
     return out
 
 
@@ -79,13 +81,19 @@ def record(opcode, body):
 
 
 def schema_record(ch):
-    cid, _, name, _, enc, text = ch
-    return record(0x03, struct.pack("<H", cid) + s(name) + s(enc) + b(text.encode()))
+    _, sid, _, name, _, enc, text = ch
+    return record(0x03, struct.pack("<H", sid) + s(name) + s(enc) + b(text.encode()))
 
 
 def channel_record(ch):
-    cid, topic, _, msg_enc, _, _ = ch
-    return record(0x04, struct.pack("<HH", cid, cid) + s(topic) + s(msg_enc) + struct.pack("<I", 0))
+    cid, sid, topic, _, msg_enc, _, _ = ch
+    return record(0x04, struct.pack("<HH", cid, sid) + s(topic) + s(msg_enc) + struct.pack("<I", 0))
+
+
+def definitions():
+    """Each schema once, then the channels."""
+    schemas = {ch[1]: schema_record(ch) for ch in CHANNELS}
+    return b"".join(schemas.values()) + b"".join(channel_record(ch) for ch in CHANNELS)
 
 
 def message_record(channel, t, data, seq):
@@ -97,8 +105,7 @@ def write_mcap(path, msgs, compression=None, statistics=True, summary=True, per_
     out = bytearray(MAGIC)
     out += record(0x01, s("ros2") + s("imd-test-writer"))
     if not definitions_in_chunk:
-        for ch in CHANNELS:
-            out += schema_record(ch) + channel_record(ch)
+        out += definitions()
     chunk_indexes = []
     if compression is None:
         for seq, (c, t, d) in enumerate(msgs):
@@ -108,8 +115,7 @@ def write_mcap(path, msgs, compression=None, statistics=True, summary=True, per_
             group = msgs[first:first + per_chunk]
             records = bytearray()
             if definitions_in_chunk and first == 0:
-                for ch in CHANNELS:
-                    records += schema_record(ch) + channel_record(ch)
+                records += definitions()
             index = {}
             for seq, (c, t, d) in enumerate(group, first):
                 index.setdefault(c, []).append((t, len(records)))
@@ -134,14 +140,13 @@ def write_mcap(path, msgs, compression=None, statistics=True, summary=True, per_
     summary_start = 0
     if summary:
         summary_start = len(out)
-        for ch in CHANNELS:
-            out += schema_record(ch) + channel_record(ch)
+        out += definitions()
         if statistics:
             counts = {}
             for c, _, _ in msgs:
                 counts[c] = counts.get(c, 0) + 1
             times = [t for _, t, _ in msgs]
-            out += record(0x0B, struct.pack("<QHIIIIQQ", len(msgs), len(CHANNELS), len(CHANNELS), 0, 0, len(chunk_indexes),
+            out += record(0x0B, struct.pack("<QHIIIIQQ", len(msgs), 2, len(CHANNELS), 0, 0, len(chunk_indexes),
                                             min(times), max(times))
                           + b(b"".join(struct.pack("<HQ", c, n) for c, n in sorted(counts.items()))))
         for ci in chunk_indexes:
@@ -153,7 +158,7 @@ def write_mcap(path, msgs, compression=None, statistics=True, summary=True, per_
 
 
 def manifest_line(channel, t, data):
-    _, topic, schema, enc, _, _ = CHANNELS[channel - 1]
+    _, _, topic, schema, enc, _, _ = CHANNELS[channel - 1]
     return f"{topic} {schema.replace('/msg/', '/')} {enc} {t} {data.hex()}\n"
 
 
