@@ -356,10 +356,11 @@ TEST(RosMessages, CorruptLengthsAndValuesAreRefused) {
   late.header(0, 1, 1000000000, "");
   test::expect_format_error([&] { decode_event_array(late.payload(), ros1, kSource); },
                             kAt + "dvs_msgs/EventArray field header.stamp: expected nanoseconds below 1e9, found 1000000000");
-  // A gyroscope value that is not a number.
+  // A gyroscope value that is not a number (an orientation of NaN, unused, is let through).
   MessageBytes nan_imu(cdr);
   nan_imu.header(0, 1, 2, "");
-  for (int i = 0; i < 13; ++i) nan_imu.put(0.0);
+  for (int i = 0; i < 4; ++i) nan_imu.put(std::nan(""));
+  for (int i = 0; i < 9; ++i) nan_imu.put(0.0);
   nan_imu.put(std::nan(""));
   for (int i = 0; i < 9 + 3 + 9 + 2; ++i) nan_imu.put(0.0);
   test::expect_format_error([&] { decode_imu(nan_imu.payload(), cdr, kSource); },

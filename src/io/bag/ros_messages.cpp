@@ -75,8 +75,9 @@ class PayloadReader {
     pos_ += n;
     return s;
   }
+  // Doubles imd does not use, unchecked (drivers without an orientation may fill it with NaN).
   void skip_f64s(const char* field, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) f64(field);
+    for (std::size_t i = 0; i < n; ++i) integer(field, 8);
   }
 
   [[noreturn]] void fail(const std::string& field, const std::string& expected) const {

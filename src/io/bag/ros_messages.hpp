@@ -76,7 +76,8 @@ EventPacketMessage decode_event_packet(std::span<const std::uint8_t> payload, Me
                                        const MessageSource& source);
 // sensor_msgs/Imu as imd's sample: t = header.stamp in µs (rounded down), angular_velocity
 // rad/s → gyroscope °/s, linear_acceleration m/s² → accelerometer g (standard gravity
-// 9.80665 m/s²); temperature and magnetometer 0. Non-finite values are errors.
+// 9.80665 m/s²); temperature and magnetometer 0. A non-finite velocity or acceleration is an
+// error (the orientation and covariances, unused, are not checked).
 ImuSample decode_imu(std::span<const std::uint8_t> payload, MessageEncoding encoding, const MessageSource& source);
 // sensor_msgs/JointState's header, names and positions (velocity and effort are not kept).
 JointStateMessage decode_joint_state(std::span<const std::uint8_t> payload, MessageEncoding encoding,
