@@ -361,6 +361,13 @@ TEST_F(Ros2Bags, SqliteBagInTwoFilesInTimestampOrder) {
   }
   auto first = open_bag(file("split/split_0.db3"));
   EXPECT_EQ(read_messages(*first), std::vector<Message>(expected.begin(), expected.begin() + 4));
+  // A message's location names the file inside the folder that holds it, and its row there.
+  auto folder = open_bag(file("split"));
+  std::vector<std::string> locations;
+  for (BagMessage m; folder->next(m);) locations.push_back(folder->message_location(m));
+  EXPECT_EQ(locations, (std::vector<std::string>{file("split/split_0.db3") + ": messages row 2", file("split/split_0.db3") + ": messages row 4",
+                                                 file("split/split_0.db3") + ": messages row 1", file("split/split_0.db3") + ": messages row 3",
+                                                 file("split/split_1.db3") + ": messages row 1", file("split/split_1.db3") + ": messages row 2"}));
 }
 
 TEST_F(Ros2Bags, McapBagInTwoFiles) {
@@ -369,6 +376,10 @@ TEST_F(Ros2Bags, McapBagInTwoFiles) {
   const auto expected = read_manifest(file("mcap_split.manifest"), false);
   expect_topics_of(*bag, expected);
   EXPECT_EQ(read_messages(*bag), expected);
+  auto again = open_bag(file("mcap_split"));
+  BagMessage m;
+  ASSERT_TRUE(again->next(m));
+  EXPECT_EQ(again->message_location(m).rfind(file("mcap_split/part_0.mcap") + ": byte ", 0), 0u) << again->message_location(m);
 }
 
 TEST_F(Ros2Bags, SqliteDamageIsRefusedNamingTheFile) {

@@ -47,6 +47,10 @@ class BagReader {
   // throws FormatError naming the file and byte offset (or the sqlite row).
   virtual bool next(BagMessage& out) = 0;
   virtual double fraction_done() const = 0;  // in [0, 1], for progress displays
+  // Where the message next() gave last lies, as an error message about it begins: "FILE: byte N"
+  // (its record, or the compressed chunk holding it) or "FILE: messages row N" (a .db3), FILE
+  // being the bag's file that holds it (inside a folder too).
+  virtual std::string message_location(const BagMessage& m) const { return path() + ": byte " + std::to_string(m.file_offset); }
 };
 
 // A ROS 1 `.bag`, a ROS 2 bag folder (metadata.yaml beside its .db3 or .mcap files), a `.db3`

@@ -1,5 +1,6 @@
 #include "io/bag/ros2_bag_folder.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -172,6 +173,10 @@ bool Ros2BagFolder::next(BagMessage& out) {
     }
   }
   return false;
+}
+
+std::string Ros2BagFolder::message_location(const BagMessage& m) const {
+  return files_[std::min(current_, files_.size() - 1)]->message_location(m);
 }
 
 double Ros2BagFolder::fraction_done() const {

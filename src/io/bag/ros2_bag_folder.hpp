@@ -35,6 +35,7 @@ class Ros2BagFolder : public BagReader {
   void select_topics(std::span<const std::size_t> topics) override;
   bool next(BagMessage& out) override;
   double fraction_done() const override;
+  std::string message_location(const BagMessage& m) const override;
 
  private:
   std::string path_;

@@ -33,6 +33,9 @@ class Ros2SqliteReader : public BagReader {
   void select_topics(std::span<const std::size_t> topics) override { selection_.select(topics); }
   bool next(BagMessage& out) override;
   double fraction_done() const override;
+  std::string message_location(const BagMessage& m) const override {
+    return path_ + ": messages row " + std::to_string(m.file_offset);
+  }
 
  private:
   struct StatementDeleter {
