@@ -8,6 +8,7 @@ add_executable(imd_tests
   corners/cpu_reference_detector_test.cpp
   corners/strip_threaded_detector_test.cpp
   egomotion/adaptive_window_estimator_test.cpp
+  egomotion/clock_offset_estimator_test.cpp
   egomotion/egomotion_model_test.cpp
   egomotion/flow_field_model_test.cpp
   egomotion/velocity_history_test.cpp

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -46,7 +47,7 @@ void write_outputs(const ClockOffset& r, const nlohmann::json& j, const std::str
   }
   write_file_atomically(dir + "/correlation.csv", csv);
   char title[160];
-  std::snprintf(title, sizeof title, "squared event rate against the squared speed of the log: offset %.2f ± %.2f ms", r.offset_us / 1000, r.uncertainty_us / 1000);
+  std::snprintf(title, sizeof title, "event rate against the speed of the log: offset %.2f ± %.2f ms", r.offset_us / 1000, r.uncertainty_us / 1000);
   char marker[96];
   std::snprintf(marker, sizeof marker, "set arrow from %.4f, graph 0 to %.4f, graph 1 nohead lc rgb '#d02020' dt 2\n", r.offset_us / 1000,
                 r.offset_us / 1000);
@@ -121,7 +122,8 @@ void add_align_command(CLI::App& app) {
   sub->add_option("REC", args->recording, "a recording folder: events plus joints.txt or imu.txt")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--search", args->search, "offsets tried: within ± this (default 500ms)");
   sub->add_option("--bin", args->bin, "the curves' time step (default 2ms)");
-  sub->add_option("--highpass", args->highpass, "a moving average this long taken from the rate and the log's curves first (default 0: none)");
+  sub->add_option("--highpass", args->highpass, "a moving average this long taken from the rate and the log's speed first (default 0: none; e.g. 100ms for a "
+                  "recording whose speed drifts the whole way)");
   sub->add_option("--velocity", args->velocity, "the log: auto (joints.txt if present), encoders or gyro")
       ->check(CLI::IsMember({"auto", "encoders", "gyro"}));
   sub->add_option("--out", args->out, "folder for align.json, correlation.csv and correlation.png (the correlation against the offset)");

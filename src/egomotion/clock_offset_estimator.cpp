@@ -6,8 +6,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Dense>
-
 namespace imd {
 
 void ClockOffsetOptions::validate() const {
@@ -18,6 +16,7 @@ void ClockOffsetOptions::validate() const {
   if (blocks < 2 || blocks > 1000) throw std::invalid_argument("clock offset: the jackknife's blocks must be within 2..1000");
   if (!(min_correlation >= 0 && min_correlation < 1)) throw std::invalid_argument("clock offset: the least peak correlation must be within [0, 1)");
   if (!(max_second_peak > 0 && max_second_peak <= 1)) throw std::invalid_argument("clock offset: the second-peak ratio must be within (0, 1]");
+  if (!(max_uncertainty_us > 0)) throw std::invalid_argument("clock offset: the largest uncertainty must be positive");
   if (!(min_speed_variation >= 0)) throw std::invalid_argument("clock offset: the least speed variation must not be negative");
 }
 
@@ -40,35 +39,37 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Curves on the bins, with the bins they are known on.
-struct Curves {
-  std::vector<std::vector<double>> value;  // per curve, per bin
-  std::vector<char> known;                 // per bin
+// A curve on the bins, with the bins it is known on.
+struct Curve {
+  std::vector<double> value;
+  std::vector<char> known;
 };
 
-// Series sampled at the log's times, each averaged over every bin [t0 + j·bin, t0 + (j+1)·bin)
-// for j in [first, first + count): the piecewise-linear series integrated exactly, so a log
-// sampled faster than the bins is averaged, not aliased. Known where the bin lies within the
-// log's span.
-Curves binned(const std::vector<double>& t, const std::vector<std::vector<double>>& series, std::int64_t t0, std::int64_t bin,
-              std::int64_t first, std::size_t count) {
-  Curves c{std::vector<std::vector<double>>(series.size(), std::vector<double>(count, 0.0)), std::vector<char>(count, 0)};
-  for (std::size_t q = 0; q < series.size(); ++q) {
-    const std::vector<double>& s = series[q];
-    std::vector<double> integral(t.size(), 0.0);
-    for (std::size_t k = 1; k < t.size(); ++k) integral[k] = integral[k - 1] + 0.5 * (s[k - 1] + s[k]) * (t[k] - t[k - 1]);
-    const auto integral_to = [&](double x) {
-      const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), x) - t.begin()) - 1;
-      if (k + 1 >= t.size()) return integral.back();
-      const double tau = x - t[k], h = t[k + 1] - t[k];
-      return integral[k] + s[k] * tau + (s[k + 1] - s[k]) * tau * tau / (2 * h);
-    };
-    for (std::size_t j = 0; j < count; ++j) {
-      const double a = static_cast<double>(t0 + (first + static_cast<std::int64_t>(j)) * bin), b = a + static_cast<double>(bin);
-      if (a < t.front() || b > t.back()) continue;
-      c.value[q][j] = (integral_to(b) - integral_to(a)) / (b - a);
-      c.known[j] = 1;
-    }
+// The log's speed (the norm of each sample's velocities) averaged over each bin [t0 + j·bin,
+// t0 + (j+1)·bin) for j in [first, first + count): the piecewise-linear speed integrated
+// exactly, so a log sampled faster than the bins is averaged, not aliased. Known where the bin
+// lies within the log's span.
+Curve binned_speed(const std::vector<VelocitySample>& log, std::int64_t t0, std::int64_t bin, std::int64_t first, std::size_t count) {
+  Curve c{std::vector<double>(count, 0.0), std::vector<char>(count, 0)};
+  std::vector<double> t(log.size()), s(log.size()), integral(log.size(), 0.0);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    t[k] = static_cast<double>(log[k].t);
+    double sq = 0;
+    for (const double v : log[k].v) sq += v * v;
+    s[k] = std::sqrt(sq);
+    if (k > 0) integral[k] = integral[k - 1] + 0.5 * (s[k - 1] + s[k]) * (t[k] - t[k - 1]);
+  }
+  const auto integral_to = [&](double x) {
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), x) - t.begin()) - 1;
+    if (k + 1 >= t.size()) return integral.back();
+    const double tau = x - t[k], h = t[k + 1] - t[k];
+    return integral[k] + s[k] * tau + (s[k + 1] - s[k]) * tau * tau / (2 * h);
+  };
+  for (std::size_t j = 0; j < count; ++j) {
+    const double a = static_cast<double>(t0 + (first + static_cast<std::int64_t>(j)) * bin), b = a + static_cast<double>(bin);
+    if (a < t.front() || b > t.back()) continue;
+    c.value[j] = (integral_to(b) - integral_to(a)) / (b - a);
+    c.known[j] = 1;
   }
   return c;
 }
@@ -90,37 +91,33 @@ void high_pass(std::vector<double>& value, const std::vector<char>& known, std::
   }
 }
 
-// The normal equations of y on x (a constant first among the x), accumulated over pairs.
-struct Regression {
-  explicit Regression(std::size_t regressors) : xx(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(regressors), static_cast<Eigen::Index>(regressors))),
-                                                 xy(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(regressors))) {}
-  Eigen::MatrixXd xx;  // upper triangle filled
-  Eigen::VectorXd xy;
-  double yy = 0, n = 0;
-  void add(const double* x, double y) {
-    const Eigen::Index p = xx.rows();
-    for (Eigen::Index a = 0; a < p; ++a) {
-      for (Eigen::Index b = a; b < p; ++b) xx(a, b) += x[a] * x[b];
-      xy(a) += x[a] * y;
-    }
-    yy += y * y;
+// The sums a correlation needs, over some pairs.
+struct PairSums {
+  double n = 0, a = 0, b = 0, ab = 0, aa = 0, bb = 0;
+  void add(double x, double y) {
     n += 1;
+    a += x;
+    b += y;
+    ab += x * y;
+    aa += x * x;
+    bb += y * y;
   }
-  void subtract(const Regression& o) {
-    xx -= o.xx;
-    xy -= o.xy;
-    yy -= o.yy;
-    n -= o.n;
+  PairSums& operator+=(const PairSums& o) {
+    n += o.n;
+    a += o.a;
+    b += o.b;
+    ab += o.ab;
+    aa += o.aa;
+    bb += o.bb;
+    return *this;
   }
-  // The multiple correlation (the square root of R²); NaN with fewer than `min_pairs` or no variation.
+  PairSums operator-(const PairSums& o) const { return {n - o.n, a - o.a, b - o.b, ab - o.ab, aa - o.aa, bb - o.bb}; }
+  // Pearson's correlation of the pairs; NaN with fewer than `min_pairs` or no variation.
   double correlation(double min_pairs) const {
     if (n < min_pairs) return kNaN;
-    const double total = yy - xy(0) * xy(0) / n;
-    if (total <= 0) return kNaN;
-    const Eigen::MatrixXd full = xx.selfadjointView<Eigen::Upper>();
-    const Eigen::VectorXd beta = full.ldlt().solve(xy);
-    const double explained = beta.dot(xy) - xy(0) * xy(0) / n;
-    return std::sqrt(std::clamp(explained / total, 0.0, 1.0));
+    const double cov = ab - a * b / n, va = aa - a * a / n, vb = bb - b * b / n;
+    if (va <= 0 || vb <= 0) return kNaN;
+    return cov / std::sqrt(va * vb);
   }
 };
 
@@ -160,28 +157,14 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
     r.refusal = "the motion log has fewer than two samples";
     return r;
   }
-  // The log's series: its speed (for the check that it moves) and its square (the regressor).
-  std::vector<double> t(log.size());
-  std::vector<std::vector<double>> series(2, std::vector<double>(log.size()));
-  for (std::size_t k = 0; k < log.size(); ++k) {
-    t[k] = static_cast<double>(log[k].t);
-    double sq = 0;
-    for (const double v : log[k].v) sq += v * v;
-    series[0][k] = std::sqrt(sq);
-    series[1][k] = sq;
-  }
   // On the events' bins widened by the window each way: log bin j (index j + lags) pairs with
   // event bin j + lag for an offset of lag bins.
-  Curves x = binned(t, series, t0_, bin, -static_cast<std::int64_t>(lags), n + 2 * lags);
+  Curve speed = binned_speed(log, t0_, bin, -static_cast<std::int64_t>(lags), n + 2 * lags);
   {
-    double m = 0, mm = 0, k = 0;
-    for (std::size_t j = 0; j < x.known.size(); ++j)
-      if (x.known[j]) {
-        m += x.value[0][j];
-        mm += x.value[0][j] * x.value[0][j];
-        k += 1;
-      }
-    r.log_speed_variation = k > 1 ? std::sqrt(std::max(0.0, (mm - m * m / k) / (k - 1))) : 0.0;
+    PairSums s;
+    for (std::size_t j = 0; j < speed.value.size(); ++j)
+      if (speed.known[j]) s.add(speed.value[j], 0);
+    r.log_speed_variation = s.n > 1 ? std::sqrt(std::max(0.0, (s.aa - s.a * s.a / s.n) / (s.n - 1))) : 0.0;
   }
   if (r.log_speed_variation < options_.min_speed_variation) {
     char what[200];
@@ -190,34 +173,31 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
     r.refusal = what;
     return r;
   }
-  std::vector<double> y(n);
-  for (std::size_t i = 0; i < n; ++i) y[i] = rate_[i] * rate_[i];
+  Curve rate{std::vector<double>(rate_.begin(), rate_.begin() + static_cast<std::ptrdiff_t>(n)), std::vector<char>(n, 1)};
   const auto window = static_cast<std::size_t>(options_.highpass_us / bin);
-  high_pass(y, std::vector<char>(n, 1), window);
-  for (std::size_t q = 1; q < x.value.size(); ++q) high_pass(x.value[q], x.known, window);
+  high_pass(rate.value, rate.known, window);
+  high_pass(speed.value, speed.known, window);
 
-  const std::size_t p = x.value.size();  // a constant, then the squared speed
+  // One pass per lag gives every block's sums, so the jackknife's curves come with the full one.
+  const auto blocks = static_cast<std::size_t>(options_.blocks);
   const std::size_t curve_size = 2 * lags + 1;
-  // Offset lag = l - lags: event bin i pairs with log bin i - lag, index i + 2·lags - l.
-  const auto accumulate = [&](std::size_t l, std::size_t from, std::size_t to, Regression& into) {
-    std::vector<double> row(p);
-    row[0] = 1;
-    for (std::size_t i = from; i < to; ++i) {
+  std::vector<PairSums> sums(curve_size * blocks);
+  for (std::size_t l = 0; l < curve_size; ++l) {
+    // Offset lag = l - lags: event bin i pairs with log bin i - lag, index i + 2·lags - l.
+    for (std::size_t i = 0; i < n; ++i) {
       const std::size_t j = i + 2 * lags - l;
-      if (!x.known[j]) continue;
-      for (std::size_t q = 1; q < p; ++q) row[q] = x.value[q][j];
-      into.add(row.data(), y[i]);
+      if (speed.known[j]) sums[l * blocks + i * blocks / n].add(rate.value[i], speed.value[j]);
     }
-  };
+  }
   // A lag whose overlap is under half the recording's bins is not tried: its few pairs could
   // correlate by chance.
-  const double min_pairs = std::max(10.0 + static_cast<double>(p), 0.5 * static_cast<double>(n));
+  const double min_pairs = std::max(10.0, 0.5 * static_cast<double>(n));
   r.correlation.assign(curve_size, kNaN);
   r.lags_us.resize(curve_size);
+  std::vector<PairSums> total(curve_size);
   for (std::size_t l = 0; l < curve_size; ++l) {
-    Regression total(p);
-    accumulate(l, 0, n, total);
-    r.correlation[l] = total.correlation(min_pairs);
+    for (std::size_t b = 0; b < blocks; ++b) total[l] += sums[l * blocks + b];
+    r.correlation[l] = total[l].correlation(min_pairs);
     r.lags_us[l] = static_cast<double>((static_cast<std::int64_t>(l) - static_cast<std::int64_t>(lags)) * bin);
   }
   std::size_t tried_lo = curve_size, tried_hi = 0;
@@ -246,32 +226,14 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
   for (std::size_t l = tried_lo; l <= tried_hi; ++l)
     if ((l < lobe_lo || l > lobe_hi) && !std::isnan(r.correlation[l])) r.second_peak = std::max(r.second_peak, r.correlation[l]);
 
-  // The jackknife: each block left out in turn, the peak found again near the full one's.
-  const auto blocks = static_cast<std::size_t>(options_.blocks);
-  const std::size_t reach = 25, near_lo = std::max(lobe_lo, at > reach ? at - reach : 0), near_hi = std::min(lobe_hi, at + reach);
-  std::vector<Regression> totals, parts;
-  for (std::size_t l = near_lo; l <= near_hi; ++l) {
-    totals.emplace_back(p);
-    for (std::size_t b = 0; b < blocks; ++b) {
-      parts.emplace_back(p);
-      accumulate(l, b * n / blocks, (b + 1) * n / blocks, parts.back());
-      totals.back().xx += parts.back().xx;
-      totals.back().xy += parts.back().xy;
-      totals.back().yy += parts.back().yy;
-      totals.back().n += parts.back().n;
-    }
-  }
+  // The jackknife: each block left out in turn, the peak found again within the main lobe.
   std::vector<double> without(curve_size, kNaN);
   double mean = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    for (std::size_t l = near_lo; l <= near_hi; ++l) {
-      Regression rest = totals[l - near_lo];
-      rest.subtract(parts[(l - near_lo) * blocks + b]);
-      without[l] = rest.correlation(10.0 + static_cast<double>(p));
-    }
+    for (std::size_t l = lobe_lo; l <= lobe_hi; ++l) without[l] = (total[l] - sums[l * blocks + b]).correlation(10.0);
     std::size_t block_at = 0;
     double block_position = 0;
-    if (!refined_peak(without, near_lo, near_hi, block_at, block_position)) block_position = position;
+    if (!refined_peak(without, lobe_lo, lobe_hi, block_at, block_position)) block_position = position;
     r.block_offsets_us.push_back((block_position - static_cast<double>(lags)) * static_cast<double>(bin));
     mean += r.block_offsets_us.back() / static_cast<double>(blocks);
   }
@@ -294,6 +256,12 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
                   "ambiguous: a second peak (correlation %.3f) nearly as high as the best (%.3f at %.1f ms); a periodic or too "
                   "short motion, or a narrower --search may help",
                   r.second_peak, r.peak_correlation, r.offset_us / 1000);
+    r.refusal = what;
+  } else if (r.uncertainty_us > options_.max_uncertainty_us) {
+    std::snprintf(what, sizeof what,
+                  "unstable: %.1f ms, but leaving out each of %d stretches of the recording in turn gives ±%.1f ms (the "
+                  "jackknife; at most %.1f accepted); a recording-long trend may need --highpass (e.g. 100ms), or a longer recording",
+                  r.offset_us / 1000, options_.blocks, r.uncertainty_us / 1000, options_.max_uncertainty_us / 1000);
     r.refusal = what;
   }
   return r;

@@ -1,18 +1,16 @@
 #pragma once
 // The offset between a motion log's clock and the events' clock, from the data. The event rate
 // of a camera turning over a static scene grows with its image speed at no delay (an event is
-// the moment a pixel sees the change), so the events per bin and the log's speed in the same
-// bins are alike up to a scale and the clock offset. At each offset tried, the squared rate is
-// regressed on the log's squared speed (their normalised cross-correlation); the offset whose
-// fit explains most of the rate wins.
-// (Weighing each axis by the data, the squared rate fitted by every product of two velocities,
-// was tried and overfits: a second peak nearly as high at any offset on 1.5 s recordings.)
-// The peak is refined to a fraction of a bin by a parabola through it and its two
-// neighbours; its uncertainty is a delete-a-block jackknife (the recording cut into blocks, the
-// offset found again without each block in turn), which measures how much the peak depends on
-// which stretch of the recording one has, with no model of the noise. The log's velocities must
-// not lag (encoders differentiated by central differences, not the causal estimator): a lag
-// reads as clock offset.
+// the moment a pixel sees the change), so the events per bin and the log's speed (the norm of
+// its velocities) in the same bins are alike up to a scale and the clock offset: the offset
+// whose normalised cross-correlation of the two is highest wins. The peak is refined to a
+// fraction of a bin by a parabola through it and its two neighbours. Its uncertainty is a
+// delete-a-block jackknife (the recording cut into blocks, the offset found again without each
+// block in turn): the rate also follows the scene's texture passing by, which biases the peak
+// by a different amount in each stretch of motion, and how much the answer depends on which
+// stretches one has is what the jackknife measures, with no model of the noise.
+// The log's velocities must not lag (encoders differentiated by central differences, not the
+// causal estimator): a lag reads as clock offset.
 
 #include <cstdint>
 #include <span>
@@ -41,6 +39,9 @@ struct ClockOffsetOptions {
   // The log's speed must vary by at least this much (standard deviation of its bins, in its
   // units: °/s) for there to be motion to align with.
   double min_speed_variation = 0.5;
+  // A jackknife spread beyond this (µs) means the peak depends on which stretch of the recording
+  // one has: no answer.
+  double max_uncertainty_us = 20000;
   // Throws std::invalid_argument naming the first impossible value.
   void validate() const;
 };
