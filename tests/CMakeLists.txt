@@ -36,6 +36,7 @@ add_executable(imd_tests
   io/text_format_test.cpp
   io/yarp_log_test.cpp
   live/live_labeller_test.cpp
+  live/live_node_core_test.cpp
   objects/normal_flow_test.cpp
   objects/object_segmenter_test.cpp
   parallel/worker_pool_test.cpp
@@ -69,7 +70,7 @@ target_include_directories(imd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE
 target_include_directories(imd_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(imd_tests PRIVATE IMD_BINARY="$<TARGET_FILE:imd>")
 add_dependencies(imd_tests imd)
-target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan imd_live GTest::gtest_main ${HDF5_C_LIBRARIES}
+target_link_libraries(imd_tests PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan imd_live imd_ros_core GTest::gtest_main ${HDF5_C_LIBRARIES}
   PkgConfig::LZ4 PkgConfig::ZSTD nlohmann_json::nlohmann_json)
 gtest_discover_tests(imd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
