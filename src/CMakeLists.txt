@@ -137,6 +137,7 @@ add_executable(imd
   cli/object_options.cpp
   cli/interruption.cpp
   cli/progress.cpp
+  cli/bag_topic_options.cpp
   cli/read_options.cpp
   cli/render_command.cpp
   cli/run_command.cpp
@@ -154,6 +155,7 @@ target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pi
 add_library(imd_live STATIC
   live/live_labeller.cpp
   live/live_settings.cpp
+  cli/bag_topic_options.cpp
   cli/classifier_options.cpp
   cli/harris_options.cpp
   cli/object_options.cpp

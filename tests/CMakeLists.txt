@@ -85,6 +85,12 @@ if(IMD_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE IMD_LIBUBSAN OUTPUT_STRIP_TRAILING_WHITESPACE)
   list(APPEND IMD_PYTHON_TEST_ENV "LD_PRELOAD=${IMD_LIBASAN} ${IMD_LIBUBSAN}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+# A ROS 1 bag written by rosbag from a simulated recording, against the folder it came from.
+add_test(NAME cli.bag_recording
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/bag_recording_test.py --imd $<TARGET_FILE:imd>
+          --work ${CMAKE_CURRENT_BINARY_DIR}/bag_recording)
+set_tests_properties(cli.bag_recording PROPERTIES TIMEOUT 300 ENVIRONMENT "${IMD_PYTHON_TEST_ENV}")
+
 foreach(python_test io stages refusals examples)
   add_test(NAME python.${python_test}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${python_test}.py)

@@ -13,6 +13,8 @@
 #include "errors.hpp"
 #include "keywords.hpp"
 #include "events/stream_slicer.hpp"
+#include "io/bag/bag_motion_logs.hpp"
+#include "io/bag/bag_reader.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
 #include "io/proprioception_logs.hpp"
@@ -23,7 +25,7 @@ namespace imd::python {
 namespace {
 
 // format, geometry and the command line's reader options: text_time ("auto", "us", "s"),
-// yarp_layout ("2017", "24bit"), yarp_channel, yarp_tick_ns, yarp_timestamp_bits.
+// yarp_layout ("2017", "24bit"), yarp_channel, yarp_tick_ns, yarp_timestamp_bits, and a bag's events_topic.
 ReadOptions read_options(const std::optional<std::string>& format, const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry,
                          const py::kwargs& kwargs) {
   ReadOptions o;
@@ -40,6 +42,7 @@ ReadOptions read_options(const std::optional<std::string>& format, const std::op
   k.take("yarp_channel", o.yarp.channel);
   k.take("yarp_tick_ns", o.yarp.tick_ns);
   k.take("yarp_timestamp_bits", bits);
+  k.take("events_topic", o.events_topic);
   k.finish("read");
   o.text_time = parse_text_time_unit(text_time);
   o.yarp.layout = parse_yarp_layout(layout);
@@ -190,8 +193,10 @@ void bind_io(py::module_& m) {
         "An imd per-event array: labels.imdarr (uint8), velocity.imdarr (vx, vy), corner scores (int64), flow events\n"
         "(.imdflow) or labelled flow events (labelled.imdlab, what `imd run` writes), as a numpy array.");
 
-  m.def("read_joints", [](const std::string& path) {
-          const std::vector<JointSample> joints = with_files([&] { return read_joint_log(path); });
+  m.def("read_joints", [](const std::string& path, const std::string& topic) {
+          const std::vector<JointSample> joints = with_files([&] {
+            return detect_bag_format(path) ? read_bag_joints(path, topic) : read_joint_log(path);
+          });
           const std::size_t width = joints.empty() ? 0 : joints.front().q.size();
           py::array_t<std::int64_t> t(static_cast<py::ssize_t>(joints.size()));
           py::array_t<double> q({static_cast<py::ssize_t>(joints.size()), static_cast<py::ssize_t>(width)});
@@ -202,10 +207,12 @@ void bind_io(py::module_& m) {
             for (std::size_t j = 0; j < width; ++j) qv(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = joints[i].q[j];
           }
           return py::make_tuple(t, q);
-        }, py::arg("path"), "A joint encoder log (joints.txt) as (t int64 µs, q float64 degrees, one column per joint).");
+        }, py::arg("path"), py::arg("topic") = "",
+        "A joint encoder log (joints.txt, or a bag's sensor_msgs/JointState topic) as (t int64 µs, q float64 degrees, one\n"
+        "column per joint).");
 
-  m.def("read_imu", [](const std::string& path) {
-          const std::vector<ImuSample> imu = with_files([&] { return read_imu_log(path); });
+  m.def("read_imu", [](const std::string& path, const std::string& topic) {
+          const std::vector<ImuSample> imu = with_files([&] { return detect_bag_format(path) ? read_bag_imu(path, topic) : read_imu_log(path); });
           py::array_t<std::int64_t> t(static_cast<py::ssize_t>(imu.size()));
           py::array_t<float> gyro({static_cast<py::ssize_t>(imu.size()), py::ssize_t{3}});
           py::array_t<float> accel({static_cast<py::ssize_t>(imu.size()), py::ssize_t{3}});
@@ -221,7 +228,9 @@ void bind_io(py::module_& m) {
             }
           }
           return py::make_tuple(t, gyro, accel);
-        }, py::arg("path"), "An IMU log (imu.txt) as (t int64 µs, gyroscope float32 °/s (N, 3), accelerometer float32 g (N, 3)).");
+        }, py::arg("path"), py::arg("topic") = "",
+        "An IMU log (imu.txt, or a bag's sensor_msgs/Imu topic) as (t int64 µs, gyroscope float32 °/s (N, 3), accelerometer\n"
+        "float32 g (N, 3)).");
 
   m.def("recording_velocities", [](const std::string& recording, const std::string& source, int window, double noise_bound, int velocity_fit) {
           AdaptiveWindowParameters estimator;

@@ -227,14 +227,21 @@ def read_array(path):
     return _imd.read_array(str(path))
 
 
-def read_joints(path):
-    """A joint encoder log (joints.txt) as (t int64 µs, q float64 (N, joints) degrees)."""
-    return _imd.read_joints(str(path))
+def read_joints(path, topic=None):
+    """A joint encoder log (joints.txt) as (t int64 µs, q float64 (N, joints) degrees).
+
+    path may be a ROS bag: its sensor_msgs/JointState topic (topic, or the bag's only one), the
+    positions in degrees in the first message's joint order, on ROS time.
+    """
+    return _imd.read_joints(str(path), topic or "")
 
 
-def read_imu(path):
-    """An IMU log (imu.txt) as (t int64 µs, gyroscope float32 (N, 3) °/s, accelerometer float32 (N, 3) g)."""
-    return _imd.read_imu(str(path))
+def read_imu(path, topic=None):
+    """An IMU log (imu.txt) as (t int64 µs, gyroscope float32 (N, 3) °/s, accelerometer float32 (N, 3) g).
+
+    path may be a ROS bag: its sensor_msgs/Imu topic (topic, or the bag's only one), on ROS time.
+    """
+    return _imd.read_imu(str(path), topic or "")
 
 
 def recording_velocities(recording, source="auto", window=20, noise_bound=0.02, velocity_fit=2):

@@ -31,11 +31,12 @@ def read(path, format=None, geometry=None, **options):
     """Every event of a file, and what the file says of itself.
 
     path: any format imd reads (native .imdev, text, EVT 2.0/3.0 .raw, .dat, AEDAT 4, DSEC HDF5,
-    YARP logs), detected by its magic bytes, else its extension. format: a name to skip the
-    detection ("native", "text", "evt2", "evt3", "dat", "aedat4", "hdf5", "yarp"). geometry:
-    (width, height) for files that lack or misstate it. options: the command line's reader
-    options, text_time ("auto", "us", "s"), yarp_layout ("2017", "24bit"), yarp_channel,
-    yarp_tick_ns, yarp_timestamp_bits.
+    YARP logs, ROS 1 and ROS 2 bags), detected by its magic bytes, else its extension. format: a
+    name to skip the detection ("native", "text", "evt2", "evt3", "dat", "aedat4", "hdf5",
+    "yarp", "bag"). geometry: (width, height) for files that lack or misstate it. options: the
+    command line's reader options, text_time ("auto", "us", "s"), yarp_layout ("2017", "24bit"),
+    yarp_channel, yarp_tick_ns, yarp_timestamp_bits, and events_topic (a bag's topic of events;
+    default its only one).
 
     Returns (events, info): an array of EVENT_DTYPE, and a dict with path, format, width, height.
     Raises OSError naming the file and the byte or line for a missing, truncated or corrupt file.

@@ -10,12 +10,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 #include "egomotion/clock_offset_estimator.hpp"
 #include "eval/gnuplot_figure.hpp"
 #include "io/atomic_output.hpp"
+#include "io/bag/bag_motion_logs.hpp"
 #include "io/event_files.hpp"
 #include "io/proprioception_logs.hpp"
 #include "pipeline/recording_velocities.hpp"
@@ -26,13 +28,21 @@ namespace {
 
 struct AlignArgs {
   std::string recording, out, velocity = "auto";
+  BagTopics topics;
   std::string search = "500ms", bin = "2ms", highpass = "0";
   bool json = false, quiet = false;
 };
 
-// The log's file name, for messages.
+// The log's file name (or the bag's), for messages.
 std::string log_name(const RecordingPaths& paths, const std::string& source) {
+  if (const std::string bag = paths.motion_bag(); !bag.empty()) return std::filesystem::path(bag).filename().string();
   return std::filesystem::path(source == "encoders" ? paths.joints() : paths.imu()).filename().string();
+}
+
+// The encoder positions the source was chosen from, from the bag or joints.txt.
+std::vector<JointSample> joint_positions(const RecordingPaths& paths) {
+  if (const std::string bag = paths.motion_bag(); !bag.empty()) return read_bag_joints(bag, paths.topics.joints);
+  return read_joint_log(paths.joints());
 }
 
 void write_outputs(const ClockOffset& r, const nlohmann::json& j, const std::string& dir) {
@@ -64,12 +74,12 @@ void run_align(const AlignArgs& a) {
   options.bin_us = parse_duration_us(a.bin);
   options.highpass_us = parse_duration_us(a.highpass);
   ClockOffsetEstimator estimator(options);
-  const RecordingPaths paths{a.recording};
+  const RecordingPaths paths{a.recording, a.topics};
   // The source chosen (and its file checked) as train and run choose it; encoder positions
   // differentiated without lag, though, since a lag would read as clock offset.
   RecordingVelocities log = recording_velocities(paths, parse_velocity_source(a.velocity), AdaptiveWindowParameters{});
-  if (log.source == "encoders") log.samples = central_difference_velocities(read_joint_log(paths.joints()));
-  std::unique_ptr<EventStream> events = open_event_reader(paths.events());
+  if (log.source == "encoders") log.samples = central_difference_velocities(joint_positions(paths));
+  std::unique_ptr<EventStream> events = open_recording_events(paths);
   Progress progress("align", a.quiet || a.json);
   EventBuffer block(1 << 16);
   std::uint64_t seen = 0;
@@ -119,7 +129,10 @@ void add_align_command(CLI::App& app) {
   auto args = std::make_shared<AlignArgs>();
   CLI::App* sub = app.add_subcommand("align", "find the offset between a recording's motion log clock and its events' clock (what "
                                               "--time-offset takes), from the events' rate against the log's speed");
-  sub->add_option("REC", args->recording, "a recording folder: events plus joints.txt or imu.txt")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("REC", args->recording, "a recording: a folder of events plus joints.txt or imu.txt, or a ROS bag with events and sensor_msgs/JointState or Imu")
+      ->required()
+      ->check(CLI::ExistingPath);
+  add_bag_topic_options(*sub, args->topics);
   sub->add_option("--search", args->search, "offsets tried: within ± this (default 500ms)");
   sub->add_option("--bin", args->bin, "the curves' time step (default 2ms)");
   sub->add_option("--highpass", args->highpass, "a moving average this long taken from the rate and the log's speed first (default 0: none; e.g. 100ms for a "

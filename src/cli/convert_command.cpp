@@ -68,7 +68,7 @@ void run_convert(const ConvertArgs& a) {
 void add_convert_command(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
   CLI::App* sub = app.add_subcommand("convert", "rewrite an event file in another format, optionally cut to [start, end)");
-  sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
+  sub->add_option("IN", args->in, "input event file or ROS bag")->required()->check(CLI::ExistingPath);
   sub->add_option("OUT", args->out, "output file; written under a temporary name and renamed when complete")->required();
   add_read_options(*sub, args->read);
   sub->add_option("--to", args->to, "output format: native, text or evt2 (default from OUT's extension: .txt text, .raw evt2, else native)");

@@ -114,7 +114,7 @@ void run_corners(const CornersArgs& a) {
 void add_corners_command(CLI::App& app) {
   auto args = std::make_shared<CornersArgs>();
   CLI::App* sub = app.add_subcommand("corners", "event-based Harris corners on local surfaces (exact integer scores)");
-  sub->add_option("IN", args->in, "input event file")->required()->check(CLI::ExistingFile);
+  sub->add_option("IN", args->in, "input event file or ROS bag")->required()->check(CLI::ExistingPath);
   sub->add_option("--out", args->out, "the corner events, as an event file (format from the extension)")->required();
   sub->add_option("--scores", args->scores, "also write every event's score, aligned with the input (per-event array)");
   sub->add_option("--backend", args->backend,

@@ -1,13 +1,16 @@
-// imd info FILE: what a recording holds, in one streaming pass.
+// imd info FILE: what a recording holds, in one streaming pass; for a ROS bag, its topics first.
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "io/bag/bag_event_stream.hpp"
+#include "io/bag/bag_reader.hpp"
 
 namespace imd::cli {
 
@@ -20,7 +23,48 @@ struct InfoArgs {
   bool quiet = false;
 };
 
+const char* encoding_name(MessageEncoding e) { return e == MessageEncoding::cdr ? "cdr" : "ros1"; }
+
+bool is_event_type(const std::string& type) {
+  for (const char* t : kEventMessageTypes)
+    if (type == t) return true;
+  return false;
+}
+
+// A bag's topics; whether its events can be read without naming a topic (exactly one events
+// topic) or a topic was named.
+struct BagContents {
+  nlohmann::json topics = nlohmann::json::array();
+  std::size_t event_topics = 0;
+  bool events_readable = false;
+};
+
+BagContents bag_contents(const std::string& path, const std::string& events_topic, bool print) {
+  const std::unique_ptr<BagReader> bag = open_bag(path);
+  BagContents c;
+  if (print) std::printf("file:      %s\nbag:       %s\ntopics:\n", path.c_str(), bag->format_name().c_str());
+  for (const BagTopic& t : bag->topics()) {
+    c.topics.push_back({{"name", t.name}, {"type", t.type}, {"encoding", encoding_name(t.encoding)}, {"messages", t.message_count}});
+    if (print)
+      std::printf("  %-32s %-36s %-5s %llu messages\n", t.name.c_str(), t.type.c_str(), encoding_name(t.encoding),
+                  static_cast<unsigned long long>(t.message_count));
+    c.event_topics += is_event_type(t.type);
+  }
+  c.events_readable = !events_topic.empty() || c.event_topics == 1;
+  return c;
+}
+
 void run_info(const InfoArgs& a) {
+  std::optional<BagContents> bag;
+  if (detect_bag_format(a.file) && (a.read.from.empty() || a.read.from == "bag")) {
+    bag = bag_contents(a.file, a.read.events_topic, !a.json);
+    if (!bag->events_readable) {
+      if (a.json) std::printf("%s\n", nlohmann::json({{"file", a.file}, {"topics", bag->topics}}).dump(2).c_str());
+      else if (bag->event_topics == 0) std::printf("(no topic of events)\n");
+      else std::printf("(%zu topics of events: --events-topic NAME summarises one)\n", bag->event_topics);
+      return;
+    }
+  }
   auto stream = open_event_reader(a.file, a.read.to_options());
   Progress progress("info", a.quiet || a.json);
   EventBuffer block(1 << 16);
@@ -40,11 +84,13 @@ void run_info(const InfoArgs& a) {
     nlohmann::json j = {{"file", a.file},         {"format", info.format}, {"width", info.geometry.width},
                         {"height", info.geometry.height}, {"events", count}, {"t_first_us", first},
                         {"t_last_us", last},       {"duration_s", duration_s}, {"mean_rate_mev_per_s", rate}};
+    if (bag) j["topics"] = bag->topics;
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  std::printf("file:      %s\nformat:    %s\nsensor:    %s\nevents:    %llu\n", a.file.c_str(), info.format.c_str(),
-              info.geometry.to_string().c_str(), static_cast<unsigned long long>(count));
+  if (!bag) std::printf("file:      %s\n", a.file.c_str());
+  std::printf("format:    %s\nsensor:    %s\nevents:    %llu\n", info.format.c_str(), info.geometry.to_string().c_str(),
+              static_cast<unsigned long long>(count));
   if (count > 0)
     std::printf("first t:   %lld us\nlast t:    %lld us\nduration:  %.6f s\nmean rate: %.3f M ev/s\n",
                 static_cast<long long>(first), static_cast<long long>(last), duration_s, rate);
@@ -55,7 +101,7 @@ void run_info(const InfoArgs& a) {
 void add_info_command(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* sub = app.add_subcommand("info", "format, sensor size, event count, first and last time, duration, mean rate");
-  sub->add_option("FILE", args->file, "event file (any supported format)")->required()->check(CLI::ExistingFile);
+  sub->add_option("FILE", args->file, "event file (any supported format) or ROS bag (a ROS 2 bag may be its folder)")->required()->check(CLI::ExistingPath);
   add_read_options(*sub, args->read);
   sub->add_flag("--json", args->json, "print JSON instead of text");
   sub->add_flag("--quiet", args->quiet, "no progress display");

@@ -1,4 +1,5 @@
 #include "cli/read_options.hpp"
+#include "cli/bag_topic_options.hpp"
 #include "cli/positive_number.hpp"
 
 #include <cmath>
@@ -19,6 +20,7 @@ void add_read_options(CLI::App& app, ReadArgs& a) {
       ->check(positive_number());
   app.add_option("--yarp-timestamp-bits", a.yarp_timestamp_bits, "YARP timestamp width before it wraps (default 24 for 2017, 30 for 24bit)")
       ->check(CLI::Range(8, 31));
+  add_events_topic_option(app, a.events_topic);
 }
 
 ReadOptions ReadArgs::to_options() const {
@@ -30,6 +32,7 @@ ReadOptions ReadArgs::to_options() const {
   o.yarp.channel = yarp_channel;
   o.yarp.tick_ns = yarp_tick_ns;
   o.yarp.timestamp_bits = imd::yarp_timestamp_bits(o.yarp.layout, yarp_timestamp_bits);
+  o.events_topic = events_topic;
   return o;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The reader options every subcommand that reads events shares: --from, --geometry, text time
-// unit and the YARP codec settings.
+// unit, the YARP codec settings and a bag's events topic.
 
 #include <string>
 
@@ -18,6 +18,7 @@ struct ReadArgs {
   unsigned yarp_channel = 0;
   double yarp_tick_ns = 80.0;
   unsigned yarp_timestamp_bits = 0;  // 0: the layout's own (24 for 2017, 30 for 24bit)
+  std::string events_topic;          // a bag's; empty: its only events topic
 
   ReadOptions to_options() const;
 };

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/positive_number.hpp"
+#include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
@@ -26,7 +27,7 @@ namespace imd::cli {
 namespace {
 
 struct RenderArgs {
-  std::string recording, out, labelled, event_labels, objects, window = "10ms";
+  std::string recording, out, labelled, event_labels, objects, window = "10ms", events_topic;
   double arrow_seconds = 0.2;
   unsigned every = 1;
   unsigned max_frames = 0;
@@ -65,9 +66,8 @@ class LabelledWindows {
 };
 
 void run_render(const RenderArgs& a) {
-  const RecordingPaths rec{a.recording};
-  const std::string events_path = std::filesystem::is_directory(a.recording) ? rec.events() : a.recording;
-  auto stream = open_event_reader(events_path);
+  const RecordingPaths rec{a.recording, {a.events_topic, {}, {}}};
+  auto stream = open_recording_events(rec);
   std::unique_ptr<EventArrayReader<EventLabel>> labels;
   if (std::filesystem::is_directory(a.recording) && std::filesystem::exists(rec.labels()))
     labels = std::make_unique<EventArrayReader<EventLabel>>(rec.labels());
@@ -172,7 +172,8 @@ void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* sub = app.add_subcommand("render", "event frames as PNG: ON blue, OFF red; with a simulator's labels, "
                                                "object events green (ON) and orange (OFF); with --labelled, the pipeline's labels");
-  sub->add_option("REC", args->recording, "recording folder (or an event file)")->required()->check(CLI::ExistingPath);
+  sub->add_option("REC", args->recording, "recording folder (or an event file, or a ROS bag)")->required()->check(CLI::ExistingPath);
+  add_events_topic_option(*sub, args->events_topic);
   sub->add_option("--out", args->out, "folder for frame_NNNNN.png and frames.json")->required();
   sub->add_option("--labelled", args->labelled, "labelled flow events of this recording (from imd run) drawn over the events")
       ->check(CLI::ExistingFile);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/classifier_options.hpp"
+#include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/object_options.hpp"
@@ -44,6 +45,7 @@ struct RunArgs {
   ClassifierArgs classifier;
   ObjectArgs objects;
   AdaptiveWindowParameters estimator;
+  BagTopics topics;
   std::string overlap = "on";
   bool json = false, quiet = false;
 };
@@ -139,9 +141,9 @@ void run_pipeline(const RunArgs& a) {
   const std::string model_kind = model->kind();
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
   const bool use_oracle = a.oracle == "flow";
-  const RecordingPaths paths{a.recording};
+  const RecordingPaths paths{a.recording, a.topics};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator, parse_time_offset_us(a.time_offset));
-  std::unique_ptr<EventStream> events = open_event_reader(paths.events());
+  std::unique_ptr<EventStream> events = open_recording_events(paths);
   const SensorGeometry g = events->info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch, a.threads);
   if (!backend.fallback_reason.empty())
@@ -296,7 +298,8 @@ void run_pipeline(const RunArgs& a) {
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand("run", "the whole pipeline: label a recording's events ego-motion or independent motion");
-  sub->add_option("REC", args->recording, "a recording folder: events plus joints.txt or imu.txt")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("REC", args->recording, "a recording: a folder of events plus joints.txt or imu.txt, or a ROS bag with events and sensor_msgs/JointState or Imu")->required()->check(CLI::ExistingPath);
+  add_bag_topic_options(*sub, args->topics);
   sub->add_option("--model", args->model, "a model folder from imd train")->required();
   sub->add_option("--out", args->out, "folder for labelled.imdlab (the labelled flow events) and run.json")->required();
   sub->add_option("--backend", args->backend,

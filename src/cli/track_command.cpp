@@ -16,6 +16,7 @@
 #include "cli/tracker_options.hpp"
 #include "corners/cpu_detector.hpp"
 #include "eval/flow_quality.hpp"
+#include "io/bag/bag_reader.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
 #include "io/recording.hpp"
@@ -36,7 +37,7 @@ struct TrackArgs {
 };
 
 void run_track(const TrackArgs& a) {
-  const bool recording = std::filesystem::is_directory(a.in);
+  const bool recording = std::filesystem::is_directory(a.in) && !detect_bag_format(a.in);
   const RecordingPaths paths{a.in};
   auto stream = open_event_reader(recording ? paths.events() : a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/given_option.hpp"
 #include "cli/harris_options.hpp"
@@ -25,6 +26,7 @@ struct TrainArgs {
   HarrisArgs harris;
   TrackerArgs tracker;
   AdaptiveWindowParameters estimator;
+  BagTopics topics;
   TrainingOptions training;
   FlowFieldOptions field;
   TrainingRunOptions run;
@@ -36,6 +38,7 @@ struct TrainArgs {
 void run_train(const TrainArgs& a) {
   const bool paper = a.harris.paper();
   ModelTrainingOptions o;
+  o.topics = a.topics;
   o.run = a.run;
   o.run.harris = a.harris.resolved();
   o.run.tracker = a.tracker.resolved(paper);
@@ -81,9 +84,10 @@ void run_train(const TrainArgs& a) {
 void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* sub = app.add_subcommand("train", "learn the ego-motion model (a flow field by default; --model svr: the paper's five nu-SVR regressors) from recordings of a static scene");
-  sub->add_option("REC", args->recordings, "recording folders: events plus joints.txt (encoders) or imu.txt (gyro)")
+  sub->add_option("REC", args->recordings, "recordings: folders of events plus joints.txt (encoders) or imu.txt (gyro), or ROS bags")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(CLI::ExistingPath);
+  add_bag_topic_options(*sub, args->topics);
   sub->add_option("--out", args->out, "the model folder to write")->required();
   sub->add_option("--cv", args->training.folds, "cross-validation folds");
   // One argument each, comma-separated, so that they never swallow the recordings after them.

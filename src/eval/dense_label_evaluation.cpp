@@ -109,7 +109,7 @@ struct ObjectWindows {
 DenseEvaluation evaluate_dense_labels(const DenseEvaluationInputs& in) {
   const RecordingPaths paths{in.recording};
   const std::string events_path = paths.events();
-  auto events = open_event_reader(events_path);
+  auto events = open_recording_events(paths);
 
   // The truth.
   std::unique_ptr<RoiTruth> roi;

@@ -17,7 +17,7 @@ void LabelEvaluationOptions::validate() const {
 // order), saying of each whether it truly belongs to the moving object.
 class LabelEvaluator::RecordingTruth {
  public:
-  RecordingTruth(const std::string& dir, bool roi) : paths_{dir}, events_(open_event_reader(paths_.events())), use_roi_(roi) {
+  RecordingTruth(const std::string& dir, bool roi) : paths_{dir}, events_(open_recording_events(paths_)), use_roi_(roi) {
     if (roi) {
       rois_ = read_roi_log(paths_.roi());
       // A box holds for the log's period: the smallest gap between two boxes (none: forever).

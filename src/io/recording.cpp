@@ -3,13 +3,16 @@
 #include <filesystem>
 
 #include "io/atomic_output.hpp"
+#include "io/bag/bag_reader.hpp"
+#include "io/event_files.hpp"
 #include "io/format_error.hpp"
 #include "io/line_reader.hpp"
 
 namespace imd {
 
 std::string RecordingPaths::events() const {
-  for (const char* ext : {"imdev", "txt", "raw", "aedat4", "dat", "h5", "hdf5"})
+  if (!std::filesystem::is_directory(dir) || detect_bag_format(dir)) return dir;
+  for (const char* ext : {"imdev", "txt", "raw", "aedat4", "dat", "h5", "hdf5", "bag", "mcap", "db3"})
     if (std::filesystem::exists(dir + "/events." + ext)) return dir + "/events." + ext;
   return dir + "/events.imdev";
 }
@@ -17,6 +20,19 @@ std::string RecordingPaths::events() const {
 std::string RecordingPaths::imu() const {
   if (!std::filesystem::exists(dir + "/imu.txt") && std::filesystem::exists(dir + "/gyro.txt")) return dir + "/gyro.txt";
   return dir + "/imu.txt";
+}
+
+std::string RecordingPaths::motion_bag() const {
+  if (detect_bag_format(dir)) return dir;
+  if (std::filesystem::exists(joints()) || std::filesystem::exists(imu())) return {};
+  const std::string e = events();
+  return detect_bag_format(e) ? e : std::string();
+}
+
+std::unique_ptr<EventStream> open_recording_events(const RecordingPaths& paths) {
+  ReadOptions options;
+  options.events_topic = paths.topics.events;
+  return open_event_reader(paths.events(), options);
 }
 
 namespace {

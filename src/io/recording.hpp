@@ -14,19 +14,42 @@
 //
 // A recording of one's own needs events plus joints.txt or imu.txt (`t_us gx gy gz`, or
 // gyro.txt). Its events may be in any format imd reads, named events.EXT: events.imdev
-// first, then events.txt, .raw, .aedat4, .dat, .h5, .hdf5.
+// first, then events.txt, .raw, .aedat4, .dat, .h5, .hdf5, .bag, .mcap, .db3.
+//
+// A ROS bag is a recording too (io/bag/bag_reader.hpp): its events topic gives the events and
+// its sensor_msgs/JointState or sensor_msgs/Imu topic the motion; so is a folder whose events
+// are a bag and that has no joints.txt or imu.txt beside it.
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "events/event_stream.hpp"
 #include "events/ground_truth.hpp"
 
 namespace imd {
 
+// Which topics of a bag hold the events and the motion; an empty name means the bag's only
+// topic of that kind.
+struct BagTopics {
+  std::string events;  // dvs_msgs/EventArray, prophesee_event_msgs/EventArray or event_camera_msgs/EventPacket
+  std::string imu;     // sensor_msgs/Imu
+  std::string joints;  // sensor_msgs/JointState
+};
+
 // The files of a recording folder, by name.
 struct RecordingPaths {
-  std::string dir;  // the folder
-  std::string events() const;  // the first of the names above that exists; else events.imdev
+  // A folder or a bag, and the bag's topics (automatic by default).
+  explicit RecordingPaths(std::string recording, BagTopics bag_topics = {}) : dir(std::move(recording)), topics(std::move(bag_topics)) {}
+
+  std::string dir;  // the folder, or a ROS bag
+  BagTopics topics;  // where the events and the motion are when they come from a bag
+  // A bag or an event file itself; else the first of the names above that exists, else events.imdev.
+  std::string events() const;
+  // The bag the motion comes from: the recording itself, or its events bag when the folder has no
+  // joints.txt, imu.txt or gyro.txt; empty for a recording with text logs.
+  std::string motion_bag() const;
   std::string joints() const { return dir + "/joints.txt"; }  // encoder positions
   std::string imu() const;  // imu.txt, else gyro.txt if that exists
   std::string labels() const { return dir + "/labels.imdarr"; }      // per-event truth
@@ -36,6 +59,10 @@ struct RecordingPaths {
   std::string objects() const { return dir + "/objects.txt"; }          // each object's box over time
   std::string meta() const { return dir + "/meta.json"; }            // how a simulated recording was made
 };
+
+// The recording's events (from its bag's events topic where they are in a bag); throws
+// FormatError naming the file when they cannot be read.
+std::unique_ptr<EventStream> open_recording_events(const RecordingPaths& paths);
 
 // roi.txt: `t_us x_min y_min x_max y_max` per line, written whole or not at all.
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi);

@@ -25,12 +25,12 @@ TrainedModel train_model(const std::vector<std::string>& recordings, const Model
   std::string source;
   for (std::size_t r = 0; r < recordings.size(); ++r) {
     const std::string& rec = recordings[r];
-    const RecordingPaths paths{rec};
+    const RecordingPaths paths{rec, options.topics};
     const RecordingVelocities v = recording_velocities(paths, options.velocity, options.estimator, options.time_offset_us);
     if (!source.empty() && v.source != source)
       throw std::runtime_error(rec + ": velocities from " + v.source + ", the other recordings' from " + source);
     source = v.source;
-    auto events = open_event_reader(paths.events());
+    auto events = open_recording_events(paths);
     if (geometry.valid() && !(events->info().geometry == geometry))
       throw std::runtime_error(rec + ": sensor " + events->info().geometry.to_string() + ", the other recordings' " + geometry.to_string());
     geometry = events->info().geometry;

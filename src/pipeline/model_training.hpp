@@ -1,6 +1,6 @@
 #pragma once
 // `imd train` as a library call: the ego-motion model of any kind from recording folders of a
-// static scene (events plus joints.txt or imu.txt), with the report the command prints. The
+// static scene (events plus joints.txt or imu.txt, or ROS bags), with the report the command prints. The
 // command line and the Python package both train through it, so the same options give the same
 // model whichever is used.
 
@@ -26,6 +26,7 @@ struct ModelTrainingOptions {
   VelocitySourceKind velocity = VelocitySourceKind::automatic;  // encoders, gyro, or what the folder has
   AdaptiveWindowParameters estimator;  // the encoder velocity estimator's
   std::int64_t time_offset_us = 0;     // log time + this = event time, every recording's log (imd align finds it)
+  BagTopics topics;                    // where the events and motion are in recordings that are bags
   TrainingOptions svr;      // the nu-SVR kinds' grid search
   FlowFieldOptions field;   // the flow-field kind's fit
   // Throws std::invalid_argument naming the first impossible option.

@@ -1,6 +1,7 @@
 #pragma once
-// A recording's velocity source: the joint encoders (joints.txt, differentiated) or the IMU's
-// gyroscope (imu.txt), chosen by name or by what the folder has.
+// A recording's velocity source: the joint encoders (joints.txt, or a bag's sensor_msgs/JointState
+// topic, differentiated) or the IMU's gyroscope (imu.txt, or a bag's sensor_msgs/Imu topic),
+// chosen by name or by what the recording has.
 
 #include <cstdint>
 #include <string>
@@ -11,7 +12,7 @@
 
 namespace imd {
 
-// Where a recording's velocities come from: joints.txt, imu.txt, or automatic (encoders if present).
+// Where a recording's velocities come from: the encoders, the gyroscope, or automatic (encoders if present).
 enum class VelocitySourceKind { automatic, encoders, gyro };
 
 VelocitySourceKind parse_velocity_source(const std::string& name);  // "auto", "encoders", "gyro"

@@ -144,3 +144,18 @@ def test_motion_logs_as_arrays(test_recording, data_dir):
     gyro = np.loadtxt(data_dir / "jstr_davis346_rotation_ball/gyro.txt", comments="#")
     assert source == "gyro" and v.shape == (len(gyro), 3)
     assert np.array_equal(t, gyro[:, 1].astype(np.int64)) and np.allclose(v, gyro[:, 2:5], atol=1e-4)
+
+
+# The event_camera bags, with the counts event_camera_py's own tests assert (the data's README).
+@pytest.mark.parametrize("name, off, on", [
+    ("rosbag_event_camera_evt3/test_events_1.bag", 218_291, 125_183),
+    ("rosbag_event_camera_evt3/test_events_1", 218_291, 125_183),  # the ROS 2 folder (.db3)
+    ("rosbag_event_camera_evt3/test_events_2/test_events_2_0.mcap", 360_223, 211_043),
+])
+def test_bags_read_as_upstream_counts_them(name, off, on, data_dir):
+    events, info = imd.read(data_dir / name, events_topic="/event_camera/events")
+    assert info["format"] == "bag"
+    assert (np.count_nonzero(events["p"] == 0), np.count_nonzero(events["p"] == 1)) == (off, on)
+    assert same_events(imd.concatenate(list(imd.open(data_dir / name).chunks(count=50_000))), events)
+    with pytest.raises(OSError, match="no_such_topic"):
+        imd.read(data_dir / name, events_topic="/no_such_topic")

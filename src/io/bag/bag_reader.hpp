@@ -18,10 +18,11 @@ namespace imd {
 // (a 4-byte encapsulation header, then aligned fields).
 enum class MessageEncoding { ros1, cdr };
 
+// One topic of a bag: its name, message type, encoding and how many messages it holds.
 struct BagTopic {
   std::string name;               // e.g. "/event_camera/events"
   std::string type;               // "pkg/Type" (ROS 2's "pkg/msg/Type" is given as "pkg/Type")
-  MessageEncoding encoding = MessageEncoding::ros1;
+  MessageEncoding encoding = MessageEncoding::ros1;  // how its messages are serialised
   std::uint64_t message_count = 0;  // from the bag's index or metadata
   std::string md5sum;      // ROS 1's md5 of the message definition ("" where the bag has none)
   std::string definition;  // the message definition text (connection, schema or message_definitions), or ""
@@ -35,12 +36,13 @@ struct BagMessage {
   std::span<const std::uint8_t> data;  // the serialised message
 };
 
+// A bag opened for reading: its topics, then the selected topics' messages in recording order.
 class BagReader {
  public:
   virtual ~BagReader() = default;
-  virtual const std::string& path() const = 0;
+  virtual const std::string& path() const = 0;  // the bag as opened (a ROS 2 bag's folder, or its file)
   virtual std::string format_name() const = 0;  // "ros1-bag", "ros2-sqlite3", "ros2-mcap"
-  virtual const std::vector<BagTopic>& topics() const = 0;
+  virtual const std::vector<BagTopic>& topics() const = 0;  // every topic, known once the bag is open
   // Only these topics' messages (indices into topics()) come out of next(); all by default.
   virtual void select_topics(std::span<const std::size_t> topics) = 0;
   // The next selected message in recording order; false at the end. Corrupt or truncated input
