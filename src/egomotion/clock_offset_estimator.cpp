@@ -29,7 +29,13 @@ void ClockOffsetEstimator::add_events(EventSpan events) {
       t0_ = e.t;
     }
     const auto bin = static_cast<std::size_t>((e.t - t0_) / options_.bin_us);
-    if (bin >= rate_.size()) rate_.resize(bin + 1, 0.0);
+    if (bin >= rate_.size()) {
+      // A day of bins at most: beyond, a timestamp has jumped (or the bins are far too fine).
+      if (bin >= static_cast<std::size_t>(86400LL * 1000000 / options_.bin_us))
+        throw std::runtime_error("clock offset: the events span more than a day (" + std::to_string(t0_) + " to " + std::to_string(e.t) +
+                                 " us); align a cut of the recording");
+      rate_.resize(bin + 1, 0.0);
+    }
     rate_[bin] += 1;
   }
   events_ += events.size();
@@ -160,6 +166,20 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
   // On the events' bins widened by the window each way: log bin j (index j + lags) pairs with
   // event bin j + lag for an offset of lag bins.
   Curve speed = binned_speed(log, t0_, bin, -static_cast<std::int64_t>(lags), n + 2 * lags);
+  // Why no offset could be tried: the two spans, for a log on another clock altogether.
+  const auto no_overlap = [&] {
+    char what[300];
+    std::snprintf(what, sizeof what,
+                  "the log (%lld to %lld us) and the events (%lld to %lld us) do not overlap for half the recording at any offset "
+                  "within ±%lld ms: another clock altogether, or a wider --search",
+                  static_cast<long long>(log.front().t), static_cast<long long>(log.back().t), static_cast<long long>(t0_),
+                  static_cast<long long>(t0_ + static_cast<std::int64_t>(rate_.size()) * bin), static_cast<long long>(options_.search_us / 1000));
+    return std::string(what);
+  };
+  if (std::count(speed.known.begin(), speed.known.end(), 1) < static_cast<std::ptrdiff_t>(n / 2)) {
+    r.refusal = no_overlap();
+    return r;
+  }
   {
     PairSums s;
     for (std::size_t j = 0; j < speed.value.size(); ++j)
@@ -209,7 +229,7 @@ ClockOffset ClockOffsetEstimator::estimate(const std::vector<VelocitySample>& lo
   std::size_t at = 0;
   double position = 0;
   if (tried_lo > tried_hi || !refined_peak(r.correlation, tried_lo, tried_hi, at, position)) {
-    r.refusal = "the log and the events do not overlap for half the recording at any offset tried";
+    r.refusal = no_overlap();
     return r;
   }
   r.searched_us = static_cast<double>(std::min(lags - std::min(lags, tried_lo), tried_hi - std::min(tried_hi, lags)) * static_cast<std::size_t>(bin));

@@ -26,9 +26,8 @@ namespace imd {
 struct ClockOffsetOptions {
   std::int64_t bin_us = 2000;        // the curves' time step
   std::int64_t search_us = 500000;   // offsets tried: within ±this
-  // A centred moving average this long taken from the rate and every regressor (0: none): a
-  // linear filter keeps the model, and takes out slow shares (the scene's texture passing by)
-  // that correlate at every offset.
+  // A centred moving average this long taken from the rate and the log's speed (0: none): a
+  // trend the whole recording long (a turn slowing throughout) correlates at every offset.
   std::int64_t highpass_us = 0;
   int blocks = 8;                    // the jackknife's blocks
   // Below this peak correlation the curves are too unlike for the peak to mean an offset.
@@ -58,8 +57,8 @@ struct ClockOffset {
   std::vector<double> correlation;       // the correlation at each (NaN where the overlap is too short)
   double log_speed_variation = 0;  // standard deviation of the log's binned speed
   std::uint64_t events = 0;        // events seen
-  // Empty when the estimate holds; else why it does not (no motion, a weak or ambiguous peak,
-  // a peak at the window's edge), in words for a user.
+  // Empty when the estimate holds; else why it does not (no motion, a weak, ambiguous or
+  // unstable peak, a peak at the window's edge), in words for a user.
   std::string refusal;
 };
 

@@ -79,6 +79,13 @@ TEST(ClockOffsetEstimator, RefusesAPeriodicMotionAsAmbiguous) {
   EXPECT_NEAR(n.offset_us, 30000, 100);
 }
 
+TEST(ClockOffsetEstimator, RefusesALogOnAnotherClockAltogether) {
+  // 5 s apart, beyond the ±500 ms searched: the message gives both spans.
+  const ClockOffset r = align(bumps, 2.0, -5000000);
+  EXPECT_NE(r.refusal.find("do not overlap"), std::string::npos) << r.refusal;
+  EXPECT_NE(r.refusal.find("the log (4700000 to 7300000 us)"), std::string::npos) << r.refusal;
+}
+
 TEST(ClockOffsetEstimator, RefusesImpossibleOptions) {
   ClockOffsetOptions o;
   o.bin_us = 0;
