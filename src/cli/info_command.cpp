@@ -35,19 +35,21 @@ bool is_event_type(const std::string& type) {
 // topic) or a topic was named.
 struct BagContents {
   nlohmann::json topics = nlohmann::json::array();
+  std::string text;  // the topics as `imd info` prints them
   std::size_t event_topics = 0;
   bool events_readable = false;
 };
 
-BagContents bag_contents(const std::string& path, const std::string& events_topic, bool print) {
+BagContents bag_contents(const std::string& path, const std::string& events_topic) {
   const std::unique_ptr<BagReader> bag = open_bag(path);
   BagContents c;
-  if (print) std::printf("file:      %s\nbag:       %s\ntopics:\n", path.c_str(), bag->format_name().c_str());
+  c.text = "file:      " + path + "\nbag:       " + bag->format_name() + "\ntopics:\n";
   for (const BagTopic& t : bag->topics()) {
     c.topics.push_back({{"name", t.name}, {"type", t.type}, {"encoding", encoding_name(t.encoding)}, {"messages", t.message_count}});
-    if (print)
-      std::printf("  %-32s %-36s %-5s %llu messages\n", t.name.c_str(), t.type.c_str(), encoding_name(t.encoding),
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-32s %-36s %-5s %llu messages\n", t.name.c_str(), t.type.c_str(), encoding_name(t.encoding),
                   static_cast<unsigned long long>(t.message_count));
+    c.text += line;
     c.event_topics += is_event_type(t.type);
   }
   c.events_readable = !events_topic.empty() || c.event_topics == 1;
@@ -57,15 +59,17 @@ BagContents bag_contents(const std::string& path, const std::string& events_topi
 void run_info(const InfoArgs& a) {
   std::optional<BagContents> bag;
   if (detect_bag_format(a.file) && (a.read.from.empty() || a.read.from == "bag")) {
-    bag = bag_contents(a.file, a.read.events_topic, !a.json);
+    bag = bag_contents(a.file, a.read.events_topic);
     if (!bag->events_readable) {
+      if (!a.json) std::fputs(bag->text.c_str(), stdout);
       if (a.json) std::printf("%s\n", nlohmann::json({{"file", a.file}, {"topics", bag->topics}}).dump(2).c_str());
       else if (bag->event_topics == 0) std::printf("(no topic of events)\n");
       else std::printf("(%zu topics of events: --events-topic NAME summarises one)\n", bag->event_topics);
       return;
     }
   }
-  auto stream = open_event_reader(a.file, a.read.to_options());
+  auto stream = open_event_reader(a.file, a.read.to_options());  // refuses a topic that is not there before anything is printed
+  if (bag && !a.json) std::fputs(bag->text.c_str(), stdout);
   Progress progress("info", a.quiet || a.json);
   EventBuffer block(1 << 16);
   std::uint64_t count = 0;

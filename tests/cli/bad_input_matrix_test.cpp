@@ -27,8 +27,15 @@ struct BadInput {
 };
 
 const BadInput kCases[] = {
-    {"info: a missing file", "info {D}/missing.imdev", 2, "File does not exist: {D}/missing.imdev", ""},
-    {"info: a folder for a file", "info {D}/folder", 2, "{D}/folder", ""},
+    {"info: a missing file", "info {D}/missing.imdev", 2, "Path does not exist: {D}/missing.imdev", ""},
+    {"info: a folder for a file", "info {D}/folder", 1, "{D}/folder: not a regular file", ""},
+    {"info: a truncated bag", "info {D}/cut.bag", 1, "{D}/cut.bag: byte ", ""},
+    {"info: a bag's topic that is not there", "info --events-topic /nope {D}/events.bag", 1, "{D}/events.bag: ", ""},
+    {"info: an empty topic name", "info --events-topic '' {D}/events.bag", 2, "--events-topic", ""},
+    {"run: a bag without motion", "run {D}/events.bag --model {D}/model --out {D}/r", 1,
+     "{D}/events.bag: no sensor_msgs/JointState or sensor_msgs/Imu topic", "r/run.json"},
+    {"run: a bag's IMU topic that is not there", "run {D}/events.bag --model {D}/model --out {D}/r --velocity gyro --imu-topic /imu", 1,
+     "{D}/events.bag: ", "r/run.json"},
     {"info: an empty file", "info {D}/empty.imdev", 1, "{D}/empty.imdev: empty file (0 bytes)", ""},
     {"info: the wrong format", "info {D}/image.imdev", 1, "{D}/image.imdev: line 1: expected `t x y p`", ""},
     {"info: text out of time order", "info {D}/unsorted.txt", 1, "{D}/unsorted.txt: line 3: time goes back from 5 us to 3 us", ""},
@@ -88,6 +95,11 @@ class BadInputs {
     prepare(imd + " train --quiet " + d + "/rec --out " + d + "/model");
     prepare(imd + " run --quiet " + d + "/rec --model " + d + "/model --out " + d + "/run");
     fs::create_directories(d + "/folder");
+    // A real bag (events only, no motion topic) and a copy cut inside its first chunk.
+    if (test::data_dir().empty()) throw std::runtime_error("IMD_DATA_DIR is not set: the bag rows need its rosbag_event_camera_evt3");
+    const std::string bag = test::read_bytes(test::data_dir() + "/rosbag_event_camera_evt3/test_events_1.bag");
+    test::write_bytes(d + "/events.bag", bag);
+    test::write_bytes(d + "/cut.bag", bag.substr(0, 10000));
     test::write_bytes(d + "/empty.imdev", "");
     test::write_bytes(d + "/image.imdev", "\x89PNG\r\n\x1a\n not events");
     test::write_bytes(d + "/unsorted.txt", "# geometry 10x10\n5 1 1 1\n3 1 1 1\n");
