@@ -232,7 +232,8 @@ void bind_io(py::module_& m) {
         "An IMU log (imu.txt, or a bag's sensor_msgs/Imu topic) as (t int64 µs, gyroscope float32 °/s (N, 3), accelerometer\n"
         "float32 g (N, 3)).");
 
-  m.def("recording_velocities", [](const std::string& recording, const std::string& source, int window, double noise_bound, int velocity_fit) {
+  m.def("recording_velocities", [](const std::string& recording, const std::string& source, int window, double noise_bound, int velocity_fit,
+                                   std::int64_t time_offset_us) {
           AdaptiveWindowParameters estimator;
           estimator.max_window = window;
           estimator.noise_bound = noise_bound;
@@ -240,7 +241,7 @@ void bind_io(py::module_& m) {
           estimator.validate();
           const RecordingVelocities v = with_files([&] {
             py::gil_scoped_release release;
-            return imd::recording_velocities(RecordingPaths{recording}, parse_velocity_source(source), estimator);
+            return imd::recording_velocities(RecordingPaths{recording}, parse_velocity_source(source), estimator, time_offset_us);
           });
           const std::size_t width = v.samples.empty() ? 0 : v.samples.front().v.size();
           py::array_t<std::int64_t> t(static_cast<py::ssize_t>(v.samples.size()));
@@ -253,9 +254,10 @@ void bind_io(py::module_& m) {
           }
           return py::make_tuple(t, values, v.source);
         }, py::arg("recording"), py::arg("source") = "auto", py::arg("window") = 20, py::arg("noise_bound") = 0.02,
-        py::arg("velocity_fit") = 2,
+        py::arg("velocity_fit") = 2, py::arg("time_offset_us") = 0,
         "The robot's velocity over a recording as `imd train` and `imd run` see it: (t int64 µs, v float64 (N, dims), source),\n"
-        "from joints.txt differentiated by the adaptive-window estimator (°/s) or imu.txt's gyroscope. source: auto, encoders, gyro.");
+        "from joints.txt differentiated by the adaptive-window estimator (°/s) or imu.txt's gyroscope. source: auto, encoders, gyro.\n"
+        "time_offset_us: the log's clock against the events' (log time + it = event time; `imd align` finds it).");
 }
 
 }  // namespace imd::python

@@ -83,6 +83,7 @@ ModelTrainingOptions training_from(Keywords& k, bool paper, const std::string& k
   k.take("window", o.estimator.max_window);
   k.take("noise_bound", o.estimator.noise_bound);
   k.take("velocity_fit", o.estimator.order);
+  k.take("time_offset_us", o.time_offset_us);
   k.take("cv", o.svr.folds);
   k.take("c_grid", o.svr.c_grid);
   k.take("gamma_grid", o.svr.gamma_grid);

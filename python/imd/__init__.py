@@ -244,15 +244,16 @@ def read_imu(path, topic=None):
     return _imd.read_imu(str(path), topic or "")
 
 
-def recording_velocities(recording, source="auto", window=20, noise_bound=0.02, velocity_fit=2):
+def recording_velocities(recording, source="auto", window=20, noise_bound=0.02, velocity_fit=2, time_offset_us=0):
     """The robot's velocity over a recording folder, as `imd train` and `imd run` see it.
 
     Returns (t int64 µs, v float64 (N, dims), source): joints.txt differentiated by the
     adaptive-window estimator (°/s; window, noise_bound, velocity_fit are its options), or
     imu.txt / gyro.txt's gyroscope. source: "auto" (encoders where the folder has them),
-    "encoders" or "gyro".
+    "encoders" or "gyro". time_offset_us: the log's clock against the events' (log time + it =
+    event time, as `imd align` finds it and --time-offset takes it).
     """
-    return _imd.recording_velocities(str(recording), source, int(window), float(noise_bound), int(velocity_fit))
+    return _imd.recording_velocities(str(recording), source, int(window), float(noise_bound), int(velocity_fit), int(time_offset_us))
 
 
 def simulation_presets():

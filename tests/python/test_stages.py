@@ -81,6 +81,26 @@ def test_model_trained_in_python_equals_imd_train(kind, options, cli_options, im
         assert np.array_equal(a, b)
 
 
+def test_time_offset_moves_a_shifted_log_back(train_recording, tmp_path):
+    # The training log rewritten 37.4 ms late beside the same events: time_offset_us=-37400 gives
+    # the original's velocities and the same model as the original.
+    shifted = tmp_path / "shifted"
+    shifted.mkdir()
+    (shifted / "events.imdev").symlink_to(train_recording / "events.imdev")
+    lines = [l.split(" ", 1) for l in (train_recording / "joints.txt").read_text().splitlines() if not l.startswith("#")]
+    (shifted / "joints.txt").write_text("".join(f"{int(t) + 37400} {rest}\n" for t, rest in lines))
+    t0, v0, _ = imd.recording_velocities(train_recording)
+    t1, v1, _ = imd.recording_velocities(shifted, time_offset_us=-37400)
+    assert np.array_equal(t0, t1) and np.array_equal(v0, v1)
+    t2, _, _ = imd.recording_velocities(shifted)
+    assert np.array_equal(t2, t0 + 37400)
+    imd.Model.train([train_recording]).save(tmp_path / "a")
+    imd.Model.train([shifted], time_offset_us=-37400).save(tmp_path / "b")
+    a, b = model_files(tmp_path / "a"), model_files(tmp_path / "b")
+    a["model.json"].pop("training_seconds", None), b["model.json"].pop("training_seconds", None)
+    assert a == b
+
+
 def test_prediction_is_symmetric_positive_definite(cli_model):
     model = imd.Model.load(cli_model)
     means, covariances = model.predict(np.zeros((4, model.input_dimensions)), x=[0, 100, 200, 303], y=[0, 50, 100, 239])
