@@ -157,12 +157,13 @@ SimulationConfig apply_json(SimulationConfig c, const nlohmann::json& j) {
       throw std::invalid_argument(std::string("config ") + pointer + ": " + e.what());
     }
   });
+  // Outside visit_fields: to_json writes it only when set (see the header).
   if (j.contains("logs") && j["logs"].contains("offset_us")) {
-    try {
-      c.log_offset_us = j["logs"]["offset_us"].get<std::int64_t>();
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(std::string("config /logs/offset_us: ") + e.what());
-    }
+    const json& offset = j["logs"]["offset_us"];
+    // An integer only: a float's conversion could overflow.
+    if (!offset.is_number_integer() || (offset.is_number_unsigned() && offset.get<std::uint64_t>() > 3600ULL * 1000000))
+      throw std::invalid_argument("config /logs/offset_us: expected whole microseconds within an hour");
+    c.log_offset_us = offset.get<std::int64_t>();
   }
   known.insert("/logs/offset_us");
   const json flat = j.flatten();

@@ -516,6 +516,11 @@ TEST(Simulator, ConfigErrorsNameTheParameter) {
   EXPECT_NE(message({{"ball", {{"enabled", true}, {"speed_min_px_s", -1}}}}).find("ball: radius_m"), std::string::npos);
   EXPECT_NE(message({{"slider", {{"enabled", true}, {"flow_factor", 1}}}}).find("slider: size_m"), std::string::npos);
   EXPECT_NE(message({{"duration_s", -1}}).find("duration_s must be within"), std::string::npos);
+  EXPECT_NE(message({{"logs", {{"offset_us", 1.5}}}}).find("config /logs/offset_us: expected whole microseconds"), std::string::npos);
+  EXPECT_NE(message({{"logs", {{"offset_us", 18446744073709551615ULL}}}}).find("config /logs/offset_us:"), std::string::npos);
+  EXPECT_NE(message({{"logs", {{"offset_us", -3600000001LL}}}}).find("logs offset_us must be within an hour"), std::string::npos);
+  EXPECT_EQ(message({{"logs", {{"offset_us", -37400}}}}), "accepted");
+  EXPECT_EQ(message({{"logs", {{"offsett_us", 1}}}}), "config /logs/offsett_us: unknown parameter");
   EXPECT_NE(message({{"pixels", {{"contrast_on", 0}}}}).find("pixels: contrasts > 0"), std::string::npos);
   EXPECT_NE(message({{"pixels", {{"hot_pixel_fraction", 0.5}}}}).find("hot_pixel_fraction within"), std::string::npos);
   EXPECT_NE(message({{"flicker", {{"x", 300}, {"width", 10}}}}).find("flicker: the rectangle"), std::string::npos);
