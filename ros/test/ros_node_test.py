@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """ros.node: imd_ros_node labels a played ROS 1 bag as imd run labels the same recording.
 
-A 1 s simulated recording (imd simulate, test-hand-130) and a model (imd train, 3 s of the
+A 1 s simulated recording (imd simulate, test-hand-130) and a model (imd train, 1 s of the
 static-scene preset) are made with imd; a converter here, not imd, writes them as a ROS 1 bag
 with python3-rosbag: dvs_msgs/EventArray packets of 1 ms (the type built by genpy from its
 definition text) and sensor_msgs/JointState at 100 Hz, positions in radians, each joint
@@ -205,7 +205,7 @@ def main():
     try:
         started = time.time()
         imd = a.imd
-        run([imd, "simulate", "--quiet", "--preset", "train", "--duration", "3", "--out", tmp + "/train"])
+        run([imd, "simulate", "--quiet", "--preset", "train", "--duration", "1", "--out", tmp + "/train"])
         run([imd, "simulate", "--quiet", "--preset", "test-hand-130", "--duration", "1", "--out", tmp + "/test"])
         run([imd, "train", "--quiet", tmp + "/train", "--out", tmp + "/model"])
         events = read_events(tmp + "/test/events.imdev")

@@ -29,12 +29,20 @@ class LiveLabellerTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
     const std::string imd = test::imd_binary();
-    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 3 --out " + dir_->file("train"),
-                                 imd + " simulate --quiet --preset test-hand-130 --duration 1 --out " + dir_->file("test"),
+    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 1 --out " + dir_->file("train"),
                                  imd + " train --quiet " + dir_->file("train") + " --out " + dir_->file("model")}) {
       const auto r = test::run_command(c);
       ASSERT_EQ(r.exit_code, 0) << c << "\n" << r.output;
     }
+  }
+  // The 1 s test recording, simulated at its first use (not every test needs it).
+  static std::string recording() {
+    const std::string rec = dir_->file("test");
+    if (!std::filesystem::exists(rec + "/joints.txt")) {
+      const auto r = test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + rec);
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
+    return rec;
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -43,7 +51,7 @@ class LiveLabellerTest : public ::testing::Test {
   static std::string file(const std::string& name) { return dir_->file(name); }
   // imd run on the test recording with these options; its output folder.
   static std::string imd_run(const std::string& options, const std::string& out) {
-    const std::string c = test::imd_binary() + " run --quiet " + file("test") + " --model " + file("model") + " --out " + file(out) + " " + options;
+    const std::string c = test::imd_binary() + " run --quiet " + recording() + " --model " + file("model") + " --out " + file(out) + " " + options;
     const auto r = test::run_command(c);
     EXPECT_EQ(r.exit_code, 0) << c << "\n" << r.output;
     return file(out);
@@ -124,7 +132,7 @@ TEST_F(LiveLabellerTest, GivesImdRunsEventsAndObjectsWithMotionArrivingLate) {
   const std::string out = imd_run("", "run");
   // imd run's independent events: event_labels.imdarr's ones, with event_objects.imdarr's ids
   // and, where the event is a flow event, labelled.imdlab's distance.
-  auto reader = open_event_reader(file("test/events.imdev"));
+  auto reader = open_event_reader(recording() + "/events.imdev");
   const EventBuffer events = test::read_all(*reader);
   const auto labels = read_array<EventLabel>(out + "/event_labels.imdarr");
   const auto objects = read_array<ObjectId>(out + "/event_objects.imdarr");
@@ -146,7 +154,7 @@ TEST_F(LiveLabellerTest, GivesImdRunsEventsAndObjectsWithMotionArrivingLate) {
   const std::vector<ObjectTrack> tracks = read_object_tracks(out + "/objects.csv");
   ASSERT_FALSE(tracks.empty());
   for (const std::uint32_t seed : {1u, 2u}) {
-    const LiveRun live = run_live({"--model", file("model")}, file("test"), seed);
+    const LiveRun live = run_live({"--model", file("model")}, recording(), seed);
     ASSERT_EQ(live.independent.size(), expected.size()) << "seed " << seed;
     for (std::size_t i = 0; i < expected.size(); ++i) expect_same_event(live.independent[i], expected[i], i);
     EXPECT_EQ(live.objects, tracks) << "seed " << seed;
@@ -162,7 +170,7 @@ TEST_F(LiveLabellerTest, GivesImdRunsIndependentFlowEventsWithTheObjectStageOff)
   for (const LabelledEvent& l : read_array<LabelledEvent>(out + "/labelled.imdlab"))
     if (l.independent) expected.push_back({l.flow.event.t, l.flow.event.x, l.flow.event.y, l.flow.event.p, l.distance, 0});
   ASSERT_GT(expected.size(), 50u);
-  const LiveRun live = run_live({"--model", file("model"), "--objects", "off", "--threshold", "3", "--time-offset", "3ms"}, file("test"), 3);
+  const LiveRun live = run_live({"--model", file("model"), "--objects", "off", "--threshold", "3", "--time-offset", "3ms"}, recording(), 3);
   ASSERT_EQ(live.independent.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) expect_same_event(live.independent[i], expected[i], i);
   EXPECT_TRUE(live.objects.empty());
@@ -197,9 +205,9 @@ TEST_F(LiveLabellerTest, RunsEventsAheadOfALateMotionLogWithoutWaiting) {
   // --max-wait 0: no event waits, so the motion (up to 20 ms late) reaches the stages after
   // events past its time; each sample then applies from the newest event run on.
   LiveLabeller live(parse_live_settings({"--model", file("model"), "--max-wait", "0"}));
-  auto reader = open_event_reader(file("test/events.imdev"));
+  auto reader = open_event_reader(recording() + "/events.imdev");
   const EventBuffer events = test::read_all(*reader);
-  const std::vector<JointSample> joints = read_joint_log(file("test/joints.txt"));
+  const std::vector<JointSample> joints = read_joint_log(recording() + "/joints.txt");
   LiveOutput out;
   std::size_t next_joint = 0;
   for (std::size_t i = 0; i < events.size(); i += 1000) {

@@ -12,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <numbers>
 
@@ -134,12 +135,20 @@ class LiveNodeCoreTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
     const std::string imd = test::imd_binary();
-    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 3 --out " + dir_->file("train"),
-                                 imd + " simulate --quiet --preset test-hand-130 --duration 1 --out " + dir_->file("test"),
+    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 1 --out " + dir_->file("train"),
                                  imd + " train --quiet " + dir_->file("train") + " --out " + dir_->file("model")}) {
       const auto r = test::run_command(c);
       ASSERT_EQ(r.exit_code, 0) << c << "\n" << r.output;
     }
+  }
+  // The 1 s test recording, simulated at its first use (not every test needs it).
+  static std::string recording() {
+    const std::string rec = dir_->file("test");
+    if (!std::filesystem::exists(rec + "/joints.txt")) {
+      const auto r = test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + rec);
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
+    return rec;
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -157,10 +166,10 @@ ParameterLookup parameters(const std::map<std::string, std::string>& values) {
 }
 
 TEST_F(LiveNodeCoreTest, PublishesWhatTheLabellerDecidesFromCdrEventArraysAndEventPackets) {
-  auto reader = open_event_reader(dir_->file("test/events.imdev"));
+  auto reader = open_event_reader(recording() + "/events.imdev");
   const SensorGeometry g = reader->info().geometry;
   const EventBuffer events = test::read_all(*reader);
-  const std::vector<JointSample> joints = read_joint_log(dir_->file("test/joints.txt"));
+  const std::vector<JointSample> joints = read_joint_log(recording() + "/joints.txt");
   // The reference: a LiveLabeller fed the events and the degrees the node reads (the radians
   // times 180/pi, as imd converts them), every sample before the events after it.
   LiveLabeller direct(parse_live_settings({"--model", dir_->file("model")}));
