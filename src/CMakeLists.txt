@@ -32,6 +32,7 @@ add_library(imd_io STATIC
   io/png_file.cpp
   io/proprioception_logs.cpp
   io/read_ahead_stream.cpp
+  io/reordering_stream.cpp
   io/recording.cpp
   io/temporary_files.cpp
   io/text_format.cpp
@@ -140,6 +141,7 @@ add_executable(imd
   cli/bag_topic_options.cpp
   cli/read_options.cpp
   cli/render_command.cpp
+  cli/reorder_window_option.cpp
   cli/run_command.cpp
   cli/simulate_command.cpp
   cli/track_command.cpp
@@ -160,6 +162,7 @@ add_library(imd_live STATIC
   cli/harris_options.cpp
   cli/object_options.cpp
   cli/read_options.cpp
+  cli/reorder_window_option.cpp
   cli/time_offset_option.cpp
   cli/tracker_options.cpp
   cli/velocity_options.cpp)

@@ -33,6 +33,7 @@ add_executable(imd_tests
   io/prophesee_test.cpp
   io/proprioception_logs_test.cpp
   io/read_ahead_stream_test.cpp
+  io/reordering_stream_test.cpp
   io/text_format_test.cpp
   io/yarp_log_test.cpp
   live/live_labeller_test.cpp
@@ -63,6 +64,7 @@ add_executable(imd_tests
   cli/eval_dense_cli_test.cpp
   cli/imd_cli_test.cpp
   cli/interruption_cli_test.cpp
+  cli/option_values_test.cpp
   cli/track_cli_test.cpp
   cli/train_run_cli_test.cpp)
 set_target_properties(imd_tests PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)

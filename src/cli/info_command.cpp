@@ -84,10 +84,14 @@ void run_info(const InfoArgs& a) {
   const StreamInfo& info = stream->info();
   const double duration_s = count > 0 ? static_cast<double>(last - first) / 1e6 : 0.0;
   const double rate = duration_s > 0 ? static_cast<double>(count) / duration_s / 1e6 : 0.0;
+  const ReorderCounts& reordered = stream->counts();
   if (a.json) {
     nlohmann::json j = {{"file", a.file},         {"format", info.format}, {"width", info.geometry.width},
                         {"height", info.geometry.height}, {"events", count}, {"t_first_us", first},
                         {"t_last_us", last},       {"duration_s", duration_s}, {"mean_rate_mev_per_s", rate}};
+    j["reorder_window_us"] = stream->window_us();
+    j["reordered_events"] = reordered.events;
+    j["max_reorder_us"] = reordered.max_step_us;
     if (bag) j["topics"] = bag->topics;
     std::printf("%s\n", j.dump(2).c_str());
     return;
@@ -98,6 +102,10 @@ void run_info(const InfoArgs& a) {
   if (count > 0)
     std::printf("first t:   %lld us\nlast t:    %lld us\nduration:  %.6f s\nmean rate: %.3f M ev/s\n",
                 static_cast<long long>(first), static_cast<long long>(last), duration_s, rate);
+  if (reordered.events > 0)
+    std::printf("reordered: %llu events put back in time order (up to %lld us back; window %lld us)\n",
+                static_cast<unsigned long long>(reordered.events), static_cast<long long>(reordered.max_step_us),
+                static_cast<long long>(stream->window_us()));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "cli/read_options.hpp"
 #include "cli/bag_topic_options.hpp"
 #include "cli/positive_number.hpp"
+#include "cli/reorder_window_option.hpp"
 
 #include <cmath>
 #include <regex>
@@ -21,6 +22,7 @@ void add_read_options(CLI::App& app, ReadArgs& a) {
   app.add_option("--yarp-timestamp-bits", a.yarp_timestamp_bits, "YARP timestamp width before it wraps (default 24 for 2017, 30 for 24bit)")
       ->check(CLI::Range(8, 31));
   add_events_topic_option(app, a.events_topic);
+  add_reorder_window_option(app, a.reorder_window_us);
 }
 
 ReadOptions ReadArgs::to_options() const {
@@ -33,6 +35,7 @@ ReadOptions ReadArgs::to_options() const {
   o.yarp.tick_ns = yarp_tick_ns;
   o.yarp.timestamp_bits = imd::yarp_timestamp_bits(o.yarp.layout, yarp_timestamp_bits);
   o.events_topic = events_topic;
+  o.reorder_window_us = reorder_window_us;
   return o;
 }
 

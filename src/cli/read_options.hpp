@@ -1,6 +1,6 @@
 #pragma once
 // The reader options every subcommand that reads events shares: --from, --geometry, text time
-// unit, the YARP codec settings and a bag's events topic.
+// unit, the YARP codec settings, a bag's events topic and the reorder window.
 
 #include <string>
 
@@ -19,6 +19,7 @@ struct ReadArgs {
   double yarp_tick_ns = 80.0;
   unsigned yarp_timestamp_bits = 0;  // 0: the layout's own (24 for 2017, 30 for 24bit)
   std::string events_topic;          // a bag's; empty: its only events topic
+  std::int64_t reorder_window_us = kDefaultReorderWindowUs;  // --reorder-window
 
   ReadOptions to_options() const;
 };

@@ -62,7 +62,8 @@ flatbuffers::Verifier make_verifier(const std::uint8_t* data, std::size_t size) 
 
 }  // namespace
 
-Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry, bool collect_imu)
+Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry, bool collect_imu,
+                           std::int64_t reorder_window_us)
     : input_(path), collect_imu_(collect_imu) {
   std::array<std::byte, 14> magic;
   input_.read_exact(magic, "the AEDAT 4 magic");
@@ -106,7 +107,7 @@ Aedat4Reader::Aedat4Reader(const std::string& path, std::optional<SensorGeometry
   if (event_stream_ >= 0 && !info_.geometry.valid())
     throw FormatError::in_file(path, "the event stream has no valid sizeX/sizeY; pass --geometry WxH");
   if (event_stream_ < 0 && !geometry) info_.geometry = {1, 1};  // an IMU-only file
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 const std::vector<std::uint8_t>& Aedat4Reader::decompress(std::uint64_t offset, std::size_t size) {

@@ -26,8 +26,9 @@ class Aedat4Reader : public DecodingStream {
  public:
   // With collect_imu, IMU samples accumulate until take_imu(); without, IMU packets are skipped
   // and memory stays constant however long the recording.
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
   explicit Aedat4Reader(const std::string& path, std::optional<SensorGeometry> geometry = std::nullopt,
-                        bool collect_imu = false);
+                        bool collect_imu = false, std::int64_t reorder_window_us = 0);
 
   // Moves the IMU samples decoded so far (in file order) to the end of `out`.
   void take_imu(std::vector<ImuSample>& out);

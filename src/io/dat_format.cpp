@@ -7,7 +7,7 @@
 
 namespace imd {
 
-DatReader::DatReader(const std::string& path, std::optional<SensorGeometry> geometry)
+DatReader::DatReader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us)
     : input_(path), words_(1 << 16) {
   const PropheseeHeader h = read_prophesee_header(input_);
   info_.path = path;
@@ -19,7 +19,7 @@ DatReader::DatReader(const std::string& path, std::optional<SensorGeometry> geom
     throw FormatError::at_byte(path, input_.offset() - 1,
                                "event size " + std::to_string(std::to_integer<int>(type_size[1])) + " (expected 8)");
   input_.require_whole_records(8, "an 8-byte event");
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 bool DatReader::decode_more(EventBuffer& out) {

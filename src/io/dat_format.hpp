@@ -17,7 +17,8 @@ namespace imd {
 
 class DatReader : public DecodingStream {
  public:
-  DatReader(const std::string& path, std::optional<SensorGeometry> geometry);
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  DatReader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us = 0);
 
   double fraction_done() const override { return input_.fraction_done(); }
 

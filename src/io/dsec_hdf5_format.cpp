@@ -37,7 +37,7 @@ void read_block(hid_t dataset, hid_t type, std::uint64_t start, std::size_t n, v
 
 }  // namespace
 
-DsecHdf5Reader::DsecHdf5Reader(const std::string& path, std::optional<SensorGeometry> geometry)
+DsecHdf5Reader::DsecHdf5Reader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us)
     : x_(kBlock), y_(kBlock), t_(kBlock), p_(kBlock) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become FormatError, not stderr noise
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -62,7 +62,7 @@ DsecHdf5Reader::DsecHdf5Reader(const std::string& path, std::optional<SensorGeom
   info_.path = path;
   info_.format = "hdf5 (DSEC)";
   info_.geometry = geometry.value_or(SensorGeometry{640, 480});
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 DsecHdf5Reader::~DsecHdf5Reader() {

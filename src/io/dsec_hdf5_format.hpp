@@ -16,7 +16,8 @@ namespace imd {
 
 class DsecHdf5Reader : public DecodingStream {
  public:
-  DsecHdf5Reader(const std::string& path, std::optional<SensorGeometry> geometry);
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  DsecHdf5Reader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us = 0);
   ~DsecHdf5Reader() override;
   std::uint64_t event_count() const { return count_; }
   double fraction_done() const override { return count_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(count_); }

@@ -87,30 +87,40 @@ EventFormat detect_format(const std::string& path) {
   return EventFormat::text;
 }
 
-std::unique_ptr<EventStream> open_event_reader(const std::string& path, const ReadOptions& o) {
+namespace {
+
+std::unique_ptr<EventStream> open_format_reader(const std::string& path, const ReadOptions& o) {
   // Every format has something in a file without events (a header, a comment naming the
   // sensor), so an empty file is a mistake: a copy that failed, a recording never written.
   if (std::error_code ec; std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec)
     throw FormatError::in_file(path, "empty file (0 bytes): not an event file in any format");
   const EventFormat f = o.format ? *o.format : detect_format(path);
+  const std::int64_t w = o.reorder_window_us;
   switch (f) {
     case EventFormat::native: {
-      auto r = std::make_unique<NativeReader>(path);
+      auto r = std::make_unique<NativeReader>(path, w);
       if (o.geometry && !(*o.geometry == r->info().geometry))
         throw FormatError::in_file(path, "native files carry their geometry (" + r->info().geometry.to_string() +
                                              "); --geometry " + o.geometry->to_string() + " contradicts it");
       return r;
     }
-    case EventFormat::text: return std::make_unique<TextReader>(path, o.geometry, o.text_time);
-    case EventFormat::evt2: return std::make_unique<Evt2Reader>(path, o.geometry);
-    case EventFormat::evt3: return std::make_unique<Evt3Reader>(path, o.geometry);
-    case EventFormat::dat: return std::make_unique<DatReader>(path, o.geometry);
-    case EventFormat::aedat4: return std::make_unique<Aedat4Reader>(path, o.geometry);
-    case EventFormat::hdf5: return std::make_unique<DsecHdf5Reader>(path, o.geometry);
-    case EventFormat::yarp: return std::make_unique<YarpLogReader>(path, o.geometry, o.yarp);
-    case EventFormat::bag: return std::make_unique<BagEventStream>(path, o.events_topic, o.geometry);
+    case EventFormat::text: return std::make_unique<TextReader>(path, o.geometry, o.text_time, w);
+    case EventFormat::evt2: return std::make_unique<Evt2Reader>(path, o.geometry, w);
+    case EventFormat::evt3: return std::make_unique<Evt3Reader>(path, o.geometry, w);
+    case EventFormat::dat: return std::make_unique<DatReader>(path, o.geometry, w);
+    case EventFormat::aedat4: return std::make_unique<Aedat4Reader>(path, o.geometry, false, w);
+    case EventFormat::hdf5: return std::make_unique<DsecHdf5Reader>(path, o.geometry, w);
+    case EventFormat::yarp: return std::make_unique<YarpLogReader>(path, o.geometry, o.yarp, w);
+    case EventFormat::bag: return std::make_unique<BagEventStream>(path, o.events_topic, o.geometry, w);
   }
   throw std::logic_error("unhandled event format");
+}
+
+}  // namespace
+
+std::unique_ptr<ReorderingStream> open_event_reader(const std::string& path, const ReadOptions& o) {
+  if (o.reorder_window_us < 0) throw std::invalid_argument("negative reorder window " + std::to_string(o.reorder_window_us) + " us");
+  return std::make_unique<ReorderingStream>(open_format_reader(path, o), o.reorder_window_us);
 }
 
 std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGeometry geometry,

@@ -8,6 +8,7 @@
 
 #include "events/event_stream.hpp"
 #include "io/event_writer.hpp"
+#include "io/reordering_stream.hpp"
 #include "io/text_format.hpp"
 #include "io/yarp_log_format.hpp"
 
@@ -33,10 +34,14 @@ struct ReadOptions {
   TextTimeUnit text_time = TextTimeUnit::automatic;  // text: µs or seconds, or detected
   YarpOptions yarp;                                   // YARP: tick, clock width, layout, channel
   std::string events_topic;  // bag: the events' topic; empty = the bag's only topic of events
+  // µs an event may lie before the latest time so far and be put back in order (counted);
+  // further back is refused naming its byte or line. 0: strict time order.
+  std::int64_t reorder_window_us = kDefaultReorderWindowUs;
 };
 
-// A streaming reader of the file's format; throws FormatError naming the file when it cannot be read.
-std::unique_ptr<EventStream> open_event_reader(const std::string& path, const ReadOptions& options = {});
+// A streaming reader of the file's format, in time order within options.reorder_window_us
+// (io/reordering_stream.hpp); throws FormatError naming the file when it cannot be read.
+std::unique_ptr<ReorderingStream> open_event_reader(const std::string& path, const ReadOptions& options = {});
 
 // Writable formats: native, text, evt2. Without a name: `.txt`/`.csv` text, `.raw` EVT 2.0,
 // anything else native.

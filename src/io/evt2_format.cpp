@@ -9,7 +9,7 @@ namespace {
 constexpr std::int64_t kMaxTime = (std::int64_t{1} << 34) - 1;  // what one time-high can hold
 }  // namespace
 
-Evt2Reader::Evt2Reader(const std::string& path, std::optional<SensorGeometry> geometry)
+Evt2Reader::Evt2Reader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us)
     : input_(path), words_(1 << 16) {
   const PropheseeHeader h = read_prophesee_header(input_);
   if (!h.encoding.empty() && h.encoding != "EVT2")
@@ -18,7 +18,7 @@ Evt2Reader::Evt2Reader(const std::string& path, std::optional<SensorGeometry> ge
   info_.format = "evt2";
   info_.geometry = raw_file_geometry(h, geometry, path);
   input_.require_whole_records(4, "a 32-bit word");
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 bool Evt2Reader::decode_more(EventBuffer& out) {

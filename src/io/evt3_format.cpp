@@ -5,7 +5,7 @@
 
 namespace imd {
 
-Evt3Reader::Evt3Reader(const std::string& path, std::optional<SensorGeometry> geometry)
+Evt3Reader::Evt3Reader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us)
     : input_(path), words_(1 << 17) {
   const PropheseeHeader h = read_prophesee_header(input_);
   if (!h.encoding.empty() && h.encoding != "EVT3")
@@ -14,7 +14,7 @@ Evt3Reader::Evt3Reader(const std::string& path, std::optional<SensorGeometry> ge
   info_.format = "evt3";
   info_.geometry = raw_file_geometry(h, geometry, path);
   input_.require_whole_records(2, "a 16-bit word");
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 namespace {

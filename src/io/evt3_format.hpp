@@ -15,7 +15,8 @@ namespace imd {
 
 class Evt3Reader : public DecodingStream {
  public:
-  Evt3Reader(const std::string& path, std::optional<SensorGeometry> geometry);
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  Evt3Reader(const std::string& path, std::optional<SensorGeometry> geometry, std::int64_t reorder_window_us = 0);
 
   double fraction_done() const override { return input_.fraction_done(); }
 

@@ -22,7 +22,7 @@ std::array<std::byte, kNativeHeaderSize> make_header(SensorGeometry g, std::uint
 
 }  // namespace
 
-NativeReader::NativeReader(const std::string& path) : input_(path) {
+NativeReader::NativeReader(const std::string& path, std::int64_t reorder_window_us) : input_(path) {
   std::array<std::byte, kNativeHeaderSize> h;
   input_.read_exact(h, "the 32-byte native header");
   if (std::memcmp(h.data(), kNativeMagic.data(), 8) != 0)
@@ -45,7 +45,7 @@ NativeReader::NativeReader(const std::string& path) : input_(path) {
                                "header says " + std::to_string(count_) + " events (" +
                                    std::to_string(count_) + " x 16 bytes) but " +
                                    std::to_string(body) + " bytes follow the header");
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 std::size_t NativeReader::read(std::span<Event> out) {

@@ -30,7 +30,8 @@ inline constexpr std::uint64_t kNativeHeaderSize = 32;
 
 class NativeReader : public EventStream {
  public:
-  explicit NativeReader(const std::string& path);
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  explicit NativeReader(const std::string& path, std::int64_t reorder_window_us = 0);
   const StreamInfo& info() const override { return info_; }
   std::size_t read(std::span<Event> out) override;
   double fraction_done() const override { return input_.fraction_done(); }

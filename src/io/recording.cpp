@@ -29,9 +29,10 @@ std::string RecordingPaths::motion_bag() const {
   return detect_bag_format(e) ? e : std::string();
 }
 
-std::unique_ptr<EventStream> open_recording_events(const RecordingPaths& paths) {
+std::unique_ptr<ReorderingStream> open_recording_events(const RecordingPaths& paths) {
   ReadOptions options;
   options.events_topic = paths.topics.events;
+  options.reorder_window_us = paths.reorder_window_us;
   return open_event_reader(paths.events(), options);
 }
 

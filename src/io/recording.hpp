@@ -27,6 +27,7 @@
 
 #include "events/event_stream.hpp"
 #include "events/ground_truth.hpp"
+#include "io/reordering_stream.hpp"
 
 namespace imd {
 
@@ -40,11 +41,14 @@ struct BagTopics {
 
 // The files of a recording folder, by name.
 struct RecordingPaths {
-  // A folder or a bag, and the bag's topics (automatic by default).
-  explicit RecordingPaths(std::string recording, BagTopics bag_topics = {}) : dir(std::move(recording)), topics(std::move(bag_topics)) {}
+  // A folder or a bag, the bag's topics (automatic by default), and how far out of time order
+  // its events may be (io/reordering_stream.hpp).
+  explicit RecordingPaths(std::string recording, BagTopics bag_topics = {}, std::int64_t events_reorder_window_us = kDefaultReorderWindowUs)
+      : dir(std::move(recording)), topics(std::move(bag_topics)), reorder_window_us(events_reorder_window_us) {}
 
   std::string dir;  // the folder, or a ROS bag
   BagTopics topics;  // where the events and the motion are when they come from a bag
+  std::int64_t reorder_window_us;  // the events' reorder window, µs (0: strict order)
   // A bag or an event file itself; else the first of the names above that exists, else events.imdev.
   std::string events() const;
   // The bag the motion comes from: the recording itself, or its events bag when the folder has no
@@ -60,9 +64,9 @@ struct RecordingPaths {
   std::string meta() const { return dir + "/meta.json"; }            // how a simulated recording was made
 };
 
-// The recording's events (from its bag's events topic where they are in a bag); throws
-// FormatError naming the file when they cannot be read.
-std::unique_ptr<EventStream> open_recording_events(const RecordingPaths& paths);
+// The recording's events (from its bag's events topic where they are in a bag), put in order
+// within its reorder window; throws FormatError naming the file when they cannot be read.
+std::unique_ptr<ReorderingStream> open_recording_events(const RecordingPaths& paths);
 
 // roi.txt: `t_us x_min y_min x_max y_max` per line, written whole or not at all.
 void write_roi_log(const std::string& path, const std::vector<RegionOfInterest>& roi);

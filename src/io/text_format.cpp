@@ -22,7 +22,8 @@ std::optional<SensorGeometry> geometry_in_comment(std::string_view comment) {
 
 }  // namespace
 
-TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> geometry, TextTimeUnit unit)
+TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> geometry, TextTimeUnit unit,
+                       std::int64_t reorder_window_us)
     : lines_(std::make_unique<LineReader>(path)), unit_(unit) {
   info_.path = path;
   info_.format = "text";
@@ -60,7 +61,7 @@ TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> ge
     }
     info_.geometry = g;
   }
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
   lines_ = std::make_unique<LineReader>(path);
 }
 

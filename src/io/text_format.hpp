@@ -21,8 +21,9 @@ enum class TextTimeUnit { automatic, microseconds, seconds };
 
 class TextReader : public DecodingStream {
  public:
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
   TextReader(const std::string& path, std::optional<SensorGeometry> geometry,
-             TextTimeUnit unit = TextTimeUnit::automatic);
+             TextTimeUnit unit = TextTimeUnit::automatic, std::int64_t reorder_window_us = 0);
 
   double fraction_done() const override { return lines_->fraction_done(); }
 

@@ -6,7 +6,8 @@
 
 namespace imd {
 
-YarpLogReader::YarpLogReader(const std::string& path, std::optional<SensorGeometry> geometry, YarpOptions options)
+YarpLogReader::YarpLogReader(const std::string& path, std::optional<SensorGeometry> geometry, YarpOptions options,
+                             std::int64_t reorder_window_us)
     : lines_(path), options_(options) {
   if (options.channel > 1) throw FormatError::in_file(path, "YARP channel must be 0 (left) or 1 (right)");
   if (!(options.tick_ns > 0)) throw FormatError::in_file(path, "YARP tick must be a positive number of ns");
@@ -15,7 +16,7 @@ YarpLogReader::YarpLogReader(const std::string& path, std::optional<SensorGeomet
   info_.path = path;
   info_.format = options.layout == YarpLayout::codec2017 ? "yarp (2017 codec)" : "yarp (24-bit codec)";
   info_.geometry = geometry.value_or(SensorGeometry{304, 240});  // the iCub's ATIS
-  validator_ = EventValidator(path, info_.geometry);
+  validator_ = EventValidator(path, info_.geometry, reorder_window_us);
 }
 
 bool YarpLogReader::decode_more(EventBuffer& out) {

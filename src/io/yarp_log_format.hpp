@@ -28,7 +28,9 @@ struct YarpOptions {
 
 class YarpLogReader : public DecodingStream {
  public:
-  YarpLogReader(const std::string& path, std::optional<SensorGeometry> geometry, YarpOptions options = {});
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  YarpLogReader(const std::string& path, std::optional<SensorGeometry> geometry, YarpOptions options = {},
+                std::int64_t reorder_window_us = 0);
 
   double fraction_done() const override { return lines_.fraction_done(); }
 

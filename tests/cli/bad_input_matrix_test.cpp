@@ -38,7 +38,7 @@ const BadInput kCases[] = {
      "{D}/events.bag: ", "r/run.json"},
     {"info: an empty file", "info {D}/empty.imdev", 1, "{D}/empty.imdev: empty file (0 bytes)", ""},
     {"info: the wrong format", "info {D}/image.imdev", 1, "{D}/image.imdev: line 1: expected `t x y p`", ""},
-    {"info: text out of time order", "info {D}/unsorted.txt", 1, "{D}/unsorted.txt: line 3: time goes back from 5 us to 3 us", ""},
+    {"info: text out of time order", "info {D}/unsorted.txt", 1, "{D}/unsorted.txt: line 3: time goes back from 5000 us to 3 us, 4997 us back, beyond the reorder window of 500 us", ""},
     {"info: text outside the sensor", "info {D}/outside.txt", 1, "{D}/outside.txt: line 3: event at (11, 1) is outside the 10x10 sensor", ""},
     {"info: an impossible geometry", "info --geometry 0x5 {D}/unsorted.txt", 1, "geometry", ""},
     {"convert: an empty file", "convert {D}/empty.imdev {D}/out.txt", 1, "{D}/empty.imdev: empty file", "out.txt"},
@@ -102,7 +102,7 @@ class BadInputs {
     test::write_bytes(d + "/cut.bag", bag.substr(0, 10000));
     test::write_bytes(d + "/empty.imdev", "");
     test::write_bytes(d + "/image.imdev", "\x89PNG\r\n\x1a\n not events");
-    test::write_bytes(d + "/unsorted.txt", "# geometry 10x10\n5 1 1 1\n3 1 1 1\n");
+    test::write_bytes(d + "/unsorted.txt", "# geometry 10x10\n5000 1 1 1\n3 1 1 1\n");  // beyond the 500 us reorder window
     test::write_bytes(d + "/outside.txt", "# geometry 10x10\n5 1 1 1\n6 11 1 1\n");
     fs::copy(d + "/model", d + "/model_missing");
     fs::remove(d + "/model_missing/model.json");

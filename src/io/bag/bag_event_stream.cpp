@@ -5,7 +5,8 @@
 
 namespace imd {
 
-BagEventStream::BagEventStream(const std::string& path, const std::string& topic, std::optional<SensorGeometry> geometry)
+BagEventStream::BagEventStream(const std::string& path, const std::string& topic, std::optional<SensorGeometry> geometry,
+                               std::int64_t reorder_window_us)
     : reader_(open_bag(path)), geometry_given_(geometry.has_value()) {
   const std::size_t index = choose_topic(*reader_, topic, kEventMessageTypes, "events");
   topic_ = reader_->topics()[index];
@@ -21,7 +22,7 @@ BagEventStream::BagEventStream(const std::string& path, const std::string& topic
   info_.path = path;
   info_.format = "bag";
   info_.geometry = size;
-  validator_ = EventValidator(path, size);
+  validator_ = EventValidator(path, size, reorder_window_us);
 }
 
 bool BagEventStream::next_message(EventBuffer& events, std::uint64_t& offset, SensorGeometry& size) {

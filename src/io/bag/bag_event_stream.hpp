@@ -28,7 +28,9 @@ class BagEventStream : public DecodingStream {
   // `topic` empty: the bag's only topic of an event type. Throws FormatError naming the bag
   // when the topic cannot be chosen, has no messages, or gives no sensor size and `geometry`
   // is not given.
-  BagEventStream(const std::string& path, const std::string& topic, std::optional<SensorGeometry> geometry);
+  // `reorder_window_us`: how far back in time an event may be (io/event_validator.hpp); 0 strict.
+  BagEventStream(const std::string& path, const std::string& topic, std::optional<SensorGeometry> geometry,
+                 std::int64_t reorder_window_us = 0);
 
   double fraction_done() const override { return reader_->fraction_done(); }
   // The topic read, as the bag lists it.
