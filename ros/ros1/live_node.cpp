@@ -66,7 +66,15 @@ void LiveNode::on_message(const topic_tools::ShapeShifter::ConstPtr& message, co
   bytes_.resize(message->size());
   ros::serialization::OStream stream(bytes_.data(), static_cast<std::uint32_t>(bytes_.size()));
   message->write(stream);
-  const FeedResult r = core_->feed(message->getDataType(), bytes_.data(), bytes_.size(), false, topic, out_, arrival);
+  FeedResult r = FeedResult::used;
+  try {
+    r = core_->feed(message->getDataType(), bytes_.data(), bytes_.size(), false, topic, out_, arrival);
+  } catch (const std::exception& e) {
+    // Bad messages are dropped inside; anything else (a model folder gone at a new stream) ends the node.
+    ROS_FATAL("imd: %s", e.what());
+    ros::shutdown();
+    return;
+  }
   if (r == FeedResult::dropped || r == FeedResult::unknown_type) ROS_WARN_THROTTLE(5, "imd: dropped a message: %s", core_->error().c_str());
   if (r == FeedResult::restarted) ROS_INFO("imd: time went back on %s: the stream was finished and a new one begun", topic.c_str());
   if (!backend_logged_ && !core_->backend().empty()) {
@@ -79,7 +87,13 @@ void LiveNode::on_message(const topic_tools::ShapeShifter::ConstPtr& message, co
 void LiveNode::on_tick(const ros::WallTimerEvent&) {
   const auto now = std::chrono::steady_clock::now();
   if (core_->flush_due(now)) {
-    core_->finish(out_);
+    try {
+      core_->finish(out_);
+    } catch (const std::exception& e) {
+      ROS_FATAL("imd: %s", e.what());
+      ros::shutdown();
+      return;
+    }
     publish(out_);
     publish_status();
     return;
