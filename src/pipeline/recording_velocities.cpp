@@ -26,7 +26,8 @@ void shift(std::vector<Sample>& log, std::int64_t offset_us) {
 
 // Whether the bag has a topic of `type` (or the named one, when a name is given).
 bool bag_has_topic(const std::string& bag, const char* type, const std::string& name) {
-  for (const BagTopic& t : open_bag(bag)->topics())
+  const std::unique_ptr<BagReader> reader = open_bag(bag);
+  for (const BagTopic& t : reader->topics())
     if (name.empty() ? t.type == type : t.name == name) return true;
   return false;
 }
