@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "cli/reorder_window_option.hpp"
 #include "egomotion/clock_offset_estimator.hpp"
 #include "eval/gnuplot_figure.hpp"
 #include "io/atomic_output.hpp"
@@ -29,6 +30,7 @@ namespace {
 struct AlignArgs {
   std::string recording, out, velocity = "auto";
   BagTopics topics;
+  std::int64_t reorder_window_us = kDefaultReorderWindowUs;
   std::string search = "500ms", bin = "2ms", highpass = "0";
   bool json = false, quiet = false;
 };
@@ -74,7 +76,7 @@ void run_align(const AlignArgs& a) {
   options.bin_us = parse_duration_us(a.bin);
   options.highpass_us = parse_duration_us(a.highpass);
   ClockOffsetEstimator estimator(options);
-  const RecordingPaths paths{a.recording, a.topics};
+  const RecordingPaths paths{a.recording, a.topics, a.reorder_window_us};
   // The source chosen (and its file checked) as train and run choose it; encoder positions
   // differentiated without lag, though, since a lag would read as clock offset.
   RecordingVelocities log = recording_velocities(paths, parse_velocity_source(a.velocity), AdaptiveWindowParameters{});
@@ -133,6 +135,7 @@ void add_align_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   add_bag_topic_options(*sub, args->topics);
+  add_reorder_window_option(*sub, args->reorder_window_us);
   sub->add_option("--search", args->search, "offsets tried: within ± this (default 500ms)");
   sub->add_option("--bin", args->bin, "the curves' time step (default 2ms)");
   sub->add_option("--highpass", args->highpass, "a moving average this long taken from the rate and the log's speed first (default 0: none; e.g. 100ms for a "

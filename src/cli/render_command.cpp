@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
+#include "cli/reorder_window_option.hpp"
 #include "eval/frame_canvas.hpp"
 #include "events/stream_slicer.hpp"
 #include "io/atomic_output.hpp"
@@ -28,6 +29,7 @@ namespace {
 
 struct RenderArgs {
   std::string recording, out, labelled, event_labels, objects, window = "10ms", events_topic;
+  std::int64_t reorder_window_us = kDefaultReorderWindowUs;
   double arrow_seconds = 0.2;
   unsigned every = 1;
   unsigned max_frames = 0;
@@ -66,7 +68,7 @@ class LabelledWindows {
 };
 
 void run_render(const RenderArgs& a) {
-  const RecordingPaths rec{a.recording, {a.events_topic, {}, {}}};
+  const RecordingPaths rec{a.recording, {a.events_topic, {}, {}}, a.reorder_window_us};
   auto stream = open_recording_events(rec);
   std::unique_ptr<EventArrayReader<EventLabel>> labels;
   if (std::filesystem::is_directory(a.recording) && std::filesystem::exists(rec.labels()))
@@ -174,6 +176,7 @@ void add_render_command(CLI::App& app) {
                                                "object events green (ON) and orange (OFF); with --labelled, the pipeline's labels");
   sub->add_option("REC", args->recording, "recording folder (or an event file, or a ROS bag)")->required()->check(CLI::ExistingPath);
   add_events_topic_option(*sub, args->events_topic);
+  add_reorder_window_option(*sub, args->reorder_window_us);
   sub->add_option("--out", args->out, "folder for frame_NNNNN.png and frames.json")->required();
   sub->add_option("--labelled", args->labelled, "labelled flow events of this recording (from imd run) drawn over the events")
       ->check(CLI::ExistingFile);

@@ -14,6 +14,7 @@
 #include "cli/harris_options.hpp"
 #include "cli/object_options.hpp"
 #include "cli/progress.hpp"
+#include "cli/reorder_window_option.hpp"
 #include "cli/threads_option.hpp"
 #include "cli/time_offset_option.hpp"
 #include "cli/tracker_options.hpp"
@@ -46,6 +47,7 @@ struct RunArgs {
   ObjectArgs objects;
   AdaptiveWindowParameters estimator;
   BagTopics topics;
+  std::int64_t reorder_window_us = kDefaultReorderWindowUs;
   std::string overlap = "on";
   bool json = false, quiet = false;
 };
@@ -141,9 +143,11 @@ void run_pipeline(const RunArgs& a) {
   const std::string model_kind = model->kind();
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
   const bool use_oracle = a.oracle == "flow";
-  const RecordingPaths paths{a.recording, a.topics};
+  const RecordingPaths paths{a.recording, a.topics, a.reorder_window_us};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator, parse_time_offset_us(a.time_offset));
-  std::unique_ptr<EventStream> events = open_recording_events(paths);
+  std::unique_ptr<ReorderingStream> opened = open_recording_events(paths);
+  const ReorderCounts& reordered = opened->counts();  // final once the stream has ended
+  std::unique_ptr<EventStream> events = std::move(opened);
   const SensorGeometry g = events->info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(vk::parse_corner_backend(a.backend), g, a.harris.resolved(), a.batch, a.threads);
   if (!backend.fallback_reason.empty())
@@ -233,6 +237,11 @@ void run_pipeline(const RunArgs& a) {
   progress.finish();
   const PipelineStatistics& s = pipeline.statistics();
   nlohmann::json j = {{"recording", a.recording},
+                      {"input",
+                       {{"events_file", paths.events()},
+                        {"reorder_window_us", a.reorder_window_us},
+                        {"reordered_events", reordered.events},
+                        {"max_reorder_us", reordered.max_step_us}}},
                       {"model", a.model},
                       {"labelled", a.out + "/labelled.imdlab"},
                       {"preset", a.harris.preset},
@@ -300,6 +309,7 @@ void add_run_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("run", "the whole pipeline: label a recording's events ego-motion or independent motion");
   sub->add_option("REC", args->recording, "a recording: a folder of events plus joints.txt or imu.txt, or a ROS bag with events and sensor_msgs/JointState or Imu")->required()->check(CLI::ExistingPath);
   add_bag_topic_options(*sub, args->topics);
+  add_reorder_window_option(*sub, args->reorder_window_us);
   sub->add_option("--model", args->model, "a model folder from imd train")->required();
   sub->add_option("--out", args->out, "folder for labelled.imdlab (the labelled flow events) and run.json")->required();
   sub->add_option("--backend", args->backend,

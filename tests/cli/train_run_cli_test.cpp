@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -73,6 +75,41 @@ TEST(TrainRunCli, TrainsOnAStaticSceneAndLabelsATestRecording) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(nlohmann::json::parse(r.output)["deferred"].get<bool>());
     EXPECT_EQ(test::read_bytes(o + "/labelled.imdlab"), test::read_bytes(dir.file("run8/labelled.imdlab")));
+  }
+  // The same events as a camera delivers them, neighbours a few µs apart swapped (every 500th
+  // pair, lines rewritten here): put back in order, the same labels, the moves counted in run.json.
+  {
+    const std::string shuffled = dir.file("test-out-of-order");
+    std::filesystem::create_directories(shuffled);
+    std::filesystem::copy_file(test_rec + "/joints.txt", shuffled + "/joints.txt");
+    ASSERT_EQ(test::run_command(test::imd_binary() + " convert " + test_rec + "/events.imdev " + shuffled + "/sorted.txt").exit_code, 0);
+    std::ifstream in(shuffled + "/sorted.txt");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::uint64_t swapped = 0;
+    for (std::size_t i = 1; i + 1 < lines.size(); i += 500)
+      if (lines[i][0] != '#' && std::stoll(lines[i]) < std::stoll(lines[i + 1]) && std::stoll(lines[i + 1]) - std::stoll(lines[i]) <= 50) {
+        std::swap(lines[i], lines[i + 1]);
+        ++swapped;
+      }
+    ASSERT_GT(swapped, 100u);
+    std::ofstream out(shuffled + "/events.txt");
+    for (const std::string& line : lines) out << line << '\n';
+    out.close();
+    std::filesystem::remove(shuffled + "/sorted.txt");
+    const std::string o = dir.file("run-out-of-order");
+    const auto r = test::run_command(test::imd_binary() + " run --json --backend cpu --threads 2 --threshold 8 " + shuffled + " --model " + model + " --out " + o);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json input = nlohmann::json::parse(r.output)["input"];
+    EXPECT_EQ(input["reordered_events"].get<std::uint64_t>(), swapped);
+    EXPECT_GT(input["max_reorder_us"].get<std::int64_t>(), 0);
+    EXPECT_LE(input["max_reorder_us"].get<std::int64_t>(), 50);
+    EXPECT_EQ(input["reorder_window_us"].get<std::int64_t>(), 500);
+    EXPECT_EQ(test::read_bytes(o + "/labelled.imdlab"), test::read_bytes(dir.file("run8/labelled.imdlab")));
+    const auto strict = test::run_command(test::imd_binary() + " run --reorder-window 0 --backend cpu " + shuffled + " --model " + model + " --out " + dir.file("run-strict"));
+    EXPECT_EQ(strict.exit_code, 1);
+    EXPECT_NE(strict.output.find(shuffled + "/events.txt: line "), std::string::npos) << strict.output;
+    EXPECT_NE(strict.output.find("(expected non-decreasing timestamps)"), std::string::npos) << strict.output;
   }
   EXPECT_EQ(d8["flow_events"], j["flow_events"]);
   EXPECT_LE(d8["independent_events"].get<std::uint64_t>(), independent);
