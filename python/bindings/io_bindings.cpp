@@ -25,7 +25,8 @@ namespace imd::python {
 namespace {
 
 // format, geometry and the command line's reader options: text_time ("auto", "us", "s"),
-// yarp_layout ("2017", "24bit"), yarp_channel, yarp_tick_ns, yarp_timestamp_bits, and a bag's events_topic.
+// yarp_layout ("2017", "24bit"), yarp_channel, yarp_tick_ns, yarp_timestamp_bits, a bag's events_topic and
+// reorder_window (µs, an int; 0 strict order).
 ReadOptions read_options(const std::optional<std::string>& format, const std::optional<std::pair<std::uint32_t, std::uint32_t>>& geometry,
                          const py::kwargs& kwargs) {
   ReadOptions o;
@@ -43,6 +44,7 @@ ReadOptions read_options(const std::optional<std::string>& format, const std::op
   k.take("yarp_tick_ns", o.yarp.tick_ns);
   k.take("yarp_timestamp_bits", bits);
   k.take("events_topic", o.events_topic);
+  k.take("reorder_window", o.reorder_window_us);
   k.finish("read");
   o.text_time = parse_text_time_unit(text_time);
   o.yarp.layout = parse_yarp_layout(layout);
@@ -64,6 +66,7 @@ class EventReader {
  public:
   EventReader(const std::string& path, const ReadOptions& options) : stream_(open_event_reader(path, options)), slicer_(*stream_) {}
   const StreamInfo& info() const { return stream_->info(); }
+  const ReorderCounts& reordered() const { return stream_->counts(); }  // as of the events read so far
   double fraction_done() const { return stream_->fraction_done(); }
   // None at the end.
   std::optional<py::array> next_by_count(std::size_t count) {
@@ -95,7 +98,7 @@ class EventReader {
     if (!more) return std::nullopt;
     return owning_array(std::move(slice), event_dtype());
   }
-  std::unique_ptr<EventStream> stream_;
+  std::unique_ptr<ReorderingStream> stream_;
   StreamSlicer slicer_;
 };
 
@@ -150,7 +153,10 @@ void bind_io(py::module_& m) {
           const ReadOptions o = read_options(format, geometry, options);
           EventReader reader = with_files([&] { return EventReader(path, o); });
           py::array events = reader.read_all();
-          return py::make_tuple(events, info_dict(reader.info()));
+          py::dict info = info_dict(reader.info());
+          info["reordered_events"] = reader.reordered().events;
+          info["max_reorder_us"] = reader.reordered().max_step_us;
+          return py::make_tuple(events, info);
         }, py::arg("path"), py::arg("format") = py::none(), py::arg("geometry") = py::none());
 
   py::class_<EventReader>(m, "_EventReader")
@@ -161,6 +167,9 @@ void bind_io(py::module_& m) {
            }), py::arg("path"), py::arg("format") = py::none(), py::arg("geometry") = py::none())
       .def_property_readonly("info", [](const EventReader& r) { return info_dict(r.info()); })
       .def_property_readonly("fraction_done", &EventReader::fraction_done)
+      .def_property_readonly("reordered", [](const EventReader& r) {
+        return py::make_tuple(r.reordered().events, r.reordered().max_step_us);
+      })
       .def_property_readonly("last_window_start", &EventReader::last_window_start)
       .def("next_by_count", &EventReader::next_by_count, py::arg("count"))
       .def("next_by_time", &EventReader::next_by_time, py::arg("duration_us"))

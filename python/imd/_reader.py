@@ -35,10 +35,14 @@ def read(path, format=None, geometry=None, **options):
     name to skip the detection ("native", "text", "evt2", "evt3", "dat", "aedat4", "hdf5",
     "yarp", "bag"). geometry: (width, height) for files that lack or misstate it. options: the
     command line's reader options, text_time ("auto", "us", "s"), yarp_layout ("2017", "24bit"),
-    yarp_channel, yarp_tick_ns, yarp_timestamp_bits, and events_topic (a bag's topic of events;
-    default its only one).
+    yarp_channel, yarp_tick_ns, yarp_timestamp_bits, events_topic (a bag's topic of events;
+    default its only one), and reorder_window (int µs, default 500: events up to that far behind
+    the latest time so far are put back in time order and counted, further back is refused;
+    0: strict order).
 
-    Returns (events, info): an array of EVENT_DTYPE, and a dict with path, format, width, height.
+    Returns (events, info): an array of EVENT_DTYPE, and a dict with path, format, width, height,
+    reordered_events and max_reorder_us (how many events were put back in order, the largest
+    step back in µs).
     Raises OSError naming the file and the byte or line for a missing, truncated or corrupt file.
     """
     return _imd._read(str(path), format, _geometry(geometry), **options)
@@ -54,6 +58,11 @@ class Reader:
     def info(self):
         """dict: path, format, width, height."""
         return self._reader.info
+
+    @property
+    def reordered(self):
+        """(events, max_us): events put back in time order so far, and the largest step back in µs."""
+        return self._reader.reordered
 
     @property
     def width(self):

@@ -7,12 +7,6 @@
 
 namespace imd::cli {
 
-namespace {
-
-constexpr std::int64_t kMaxWindowUs = 1000000;
-
-}  // namespace
-
 std::int64_t parse_reorder_window_us(const std::string& text) {
   if (text.empty()) throw std::invalid_argument("reorder window is empty (expected a duration such as 500us, or 0 for strict order)");
   std::int64_t us = 0;
@@ -21,7 +15,7 @@ std::int64_t parse_reorder_window_us(const std::string& text) {
   } catch (const std::invalid_argument&) {
     throw std::invalid_argument("reorder window \"" + text + "\" is not a non-negative number with an optional unit (us, ms, s), e.g. 500us");
   }
-  if (us < 0 || us > kMaxWindowUs) throw std::invalid_argument("reorder window \"" + text + "\" exceeds 1s");
+  if (us < 0 || us > kMaxReorderWindowUs) throw std::invalid_argument("reorder window \"" + text + "\" exceeds 1s");
   return us;
 }
 

@@ -15,7 +15,7 @@ namespace imd::cli {
 void add_reorder_window_option(CLI::App& sub, std::int64_t& window_us);
 
 // "500us" → 500, "2ms" → 2000, "0" → 0; throws std::invalid_argument naming the text when it is
-// empty, not a duration, or beyond 1 s (a window holds its events in memory).
+// empty, not a duration, or beyond 1 s (io/reordering_stream.hpp's kMaxReorderWindowUs).
 std::int64_t parse_reorder_window_us(const std::string& text);
 
 }  // namespace imd::cli

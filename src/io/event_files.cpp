@@ -119,7 +119,9 @@ std::unique_ptr<EventStream> open_format_reader(const std::string& path, const R
 }  // namespace
 
 std::unique_ptr<ReorderingStream> open_event_reader(const std::string& path, const ReadOptions& o) {
-  if (o.reorder_window_us < 0) throw std::invalid_argument("negative reorder window " + std::to_string(o.reorder_window_us) + " us");
+  if (o.reorder_window_us < 0 || o.reorder_window_us > kMaxReorderWindowUs)  // before the file is opened
+    throw std::invalid_argument("reorder window " + std::to_string(o.reorder_window_us) + " us is outside 0 to " +
+                                std::to_string(kMaxReorderWindowUs) + " us");
   return std::make_unique<ReorderingStream>(open_format_reader(path, o), o.reorder_window_us);
 }
 

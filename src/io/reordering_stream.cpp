@@ -19,7 +19,8 @@ bool earlier_time(std::int64_t t, const Event& e) { return t < e.t; }
 
 ReorderingStream::ReorderingStream(std::unique_ptr<EventStream> inner, std::int64_t window_us)
     : inner_(std::move(inner)), window_(window_us) {
-  if (window_us < 0) throw std::invalid_argument("negative reorder window " + std::to_string(window_us) + " us");
+  if (window_us < 0 || window_us > kMaxReorderWindowUs)
+    throw std::invalid_argument("reorder window " + std::to_string(window_us) + " us is outside 0 to " + std::to_string(kMaxReorderWindowUs) + " us");
 }
 
 std::size_t ReorderingStream::releasable() const {

@@ -16,6 +16,8 @@ namespace imd {
 
 // How far back in time an event may be and still be put in order, unless the caller says.
 inline constexpr std::int64_t kDefaultReorderWindowUs = 500;
+// The widest window: its events are held in memory (at 10 M ev/s, 1 s is 160 MB).
+inline constexpr std::int64_t kMaxReorderWindowUs = 1000000;
 
 // What a ReorderingStream has put back in order so far.
 struct ReorderCounts {
@@ -25,8 +27,8 @@ struct ReorderCounts {
 
 class ReorderingStream : public EventStream {
  public:
-  // `window_us` >= 0; 0 passes `inner` through unchanged (its reader keeps strict order).
-  // Throws std::invalid_argument on a negative window.
+  // `window_us` in [0, kMaxReorderWindowUs]; 0 passes `inner` through unchanged (its reader
+  // keeps strict order). Throws std::invalid_argument outside that range.
   ReorderingStream(std::unique_ptr<EventStream> inner, std::int64_t window_us);
 
   const StreamInfo& info() const override { return inner_->info(); }

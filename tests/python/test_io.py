@@ -127,6 +127,34 @@ def test_chunks_by_count_and_by_time_cover_the_file(test_recording):
             assert np.all((w["t"] >= start + i * 10_000) & (w["t"] < start + (i + 1) * 10_000))
 
 
+def test_events_slightly_out_of_order_come_back_sorted_and_counted(data_dir, tmp_path):
+    # A real recording with neighbours a few µs apart swapped, every 97th line, rewritten here.
+    lines = (data_dir / "uzh_event_camera_dataset/shapes_rotation/events.txt").read_text().splitlines()
+    swapped = 0
+    for i in range(1, len(lines) - 1, 97):
+        a, b = float(lines[i].split()[0]), float(lines[i + 1].split()[0])
+        if lines[i][0] != "#" and a < b <= a + 100e-6:
+            lines[i], lines[i + 1] = lines[i + 1], lines[i]
+            swapped += 1
+    assert swapped > 100
+    damaged = tmp_path / "events.txt"
+    damaged.write_text("\n".join(lines) + "\n")
+    text = np.loadtxt(damaged, comments="#", ndmin=2)
+    order = np.argsort(np.round(text[:, 0] * 1e6), kind="stable")
+    events, info = imd.read(damaged, geometry=(240, 180))
+    assert np.array_equal(events["t"], np.round(text[order, 0] * 1e6).astype(np.int64))
+    assert np.array_equal(events["x"], text[order, 1].astype(np.uint16))
+    assert info["reordered_events"] == swapped
+    assert 0 < info["max_reorder_us"] <= 100
+    reader = imd.open(damaged, geometry=(240, 180), reorder_window=info["max_reorder_us"])
+    assert same_events(imd.concatenate(list(reader.chunks(count=1000))), events)
+    assert reader.reordered == (swapped, info["max_reorder_us"])
+    with pytest.raises(OSError, match=r"events.txt: line \d+: time goes back .* beyond the reorder window of %d us" % (info["max_reorder_us"] - 1)):
+        imd.read(damaged, geometry=(240, 180), reorder_window=info["max_reorder_us"] - 1)
+    with pytest.raises(ValueError, match=r"reorder[_ ]window"):
+        imd.read(damaged, reorder_window=-1)
+
+
 def test_missing_and_corrupt_files_raise_oserror_naming_them(tmp_path, test_recording):
     with pytest.raises(OSError, match="nothing.imdev"):
         imd.read(tmp_path / "nothing.imdev")
