@@ -11,7 +11,8 @@ add_library(imd_python_bindings OBJECT
   bindings/pipeline_bindings.cpp
   bindings/stage_bindings.cpp
   bindings/tools_bindings.cpp)
-target_link_libraries(imd_python_bindings PUBLIC pybind11::module imd_pipeline imd_eval imd_sim imd_vulkan)
+# imd_live: the command line's option helpers, whose checks the keywords run.
+target_link_libraries(imd_python_bindings PUBLIC pybind11::module imd_pipeline imd_eval imd_sim imd_vulkan imd_live CLI11::CLI11)
 target_include_directories(imd_python_bindings PRIVATE ${CMAKE_BINARY_DIR}/generated)
 # pybind11 hides its types; what holds them must be hidden too.
 set_target_properties(imd_python_bindings PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

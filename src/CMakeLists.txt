@@ -136,6 +136,7 @@ add_executable(imd
   cli/harris_options.cpp
   cli/info_command.cpp
   cli/object_options.cpp
+  cli/option_values.cpp
   cli/interruption.cpp
   cli/progress.cpp
   cli/bag_topic_options.cpp
@@ -147,6 +148,7 @@ add_executable(imd
   cli/track_command.cpp
   cli/train_command.cpp
   cli/tracker_options.cpp
+  cli/training_options.cpp
   cli/time_offset_option.cpp
   cli/velocity_options.cpp)
 set_target_properties(imd PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
@@ -161,10 +163,12 @@ add_library(imd_live STATIC
   cli/classifier_options.cpp
   cli/harris_options.cpp
   cli/object_options.cpp
+  cli/option_values.cpp
   cli/read_options.cpp
   cli/reorder_window_option.cpp
   cli/time_offset_option.cpp
   cli/tracker_options.cpp
+  cli/training_options.cpp
   cli/velocity_options.cpp)
 set_target_properties(imd_live PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 target_link_libraries(imd_live PUBLIC imd_pipeline imd_vulkan PRIVATE CLI11::CLI11)

@@ -1,10 +1,77 @@
 #include "keywords.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
+#include <CLI/CLI.hpp>
+
+#include "cli/classifier_options.hpp"
+#include "cli/harris_options.hpp"
+#include "cli/object_options.hpp"
+#include "cli/option_values.hpp"
+#include "cli/read_options.hpp"
+#include "cli/threads_option.hpp"
+#include "cli/tracker_options.hpp"
+#include "cli/training_options.hpp"
+#include "cli/velocity_options.hpp"
 #include "parallel/worker_pool.hpp"
 
 namespace imd::python {
+
+namespace {
+
+// The options the keywords share with the command line, defined by the same helpers; only
+// their checks are used.
+CLI::App& command_line_options() {
+  struct Targets {
+    cli::HarrisArgs harris;
+    cli::TrackerArgs tracker;
+    cli::ClassifierArgs classifier;
+    cli::ObjectArgs objects;
+    cli::ReadArgs read;
+    std::string velocity;
+    AdaptiveWindowParameters estimator;
+    TrainingOptions training;
+    TrainingRunOptions run;
+    unsigned threads = 1;
+  };
+  static Targets targets;
+  static CLI::App app;
+  static const bool defined = [] {
+    cli::add_harris_options(app, targets.harris);
+    cli::add_tracker_options(app, targets.tracker);
+    cli::add_classifier_options(app, targets.classifier);
+    cli::add_object_options(app, targets.objects);
+    cli::add_read_options(app, targets.read);
+    cli::add_velocity_options(app, targets.velocity, targets.estimator);
+    cli::add_training_options(app, targets.training, targets.run);
+    cli::add_threads_option(app, targets.threads);
+    cli::check_option_values(app);
+    return true;
+  }();
+  static_cast<void>(defined);
+  return app;
+}
+
+}  // namespace
+
+void check_keyword(const char* name, const py::handle& value) {
+  std::string flag = std::string("--") + name;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  CLI::Option* option = command_line_options().get_option_no_throw(flag);
+  if (!option || option->get_items_expected_max() == 0) return;  // no such option, or a flag
+  std::vector<py::handle> items;
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    for (const py::handle item : value) items.push_back(item);
+  } else {
+    items.push_back(value);
+  }
+  for (const py::handle item : items) {
+    const std::string text = py::str(item).cast<std::string>();
+    if (const std::string refusal = cli::option_value_refusal(*option, text); !refusal.empty())
+      throw py::value_error(std::string(name) + "=" + py::repr(value).cast<std::string>() + ": " + refusal);
+  }
+}
 
 void Keywords::finish(const std::string& where) const {
   for (const auto& item : left_)

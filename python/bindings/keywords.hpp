@@ -17,6 +17,11 @@ namespace imd::python {
 
 namespace py = pybind11;
 
+// Runs the checks of the command line's option of that name (src/cli/option_values.hpp) on the
+// value, or on each item of a list; throws ValueError naming the keyword ("distance=1e-300:
+// must be a number within [0.5, 1000] px, got 1e-300"). A keyword no option has passes.
+void check_keyword(const char* name, const py::handle& value);
+
 class Keywords {
  public:
   explicit Keywords(const py::kwargs& kwargs) : left_(kwargs) {}
@@ -27,8 +32,10 @@ class Keywords {
     try {
       target = left_[name].cast<T>();
     } catch (const py::cast_error&) {
+      check_keyword(name, left_[name]);  // a whole number too large for its type: out of range
       throw py::type_error(std::string(name) + "=" + py::repr(left_[name]).cast<std::string>() + ": wrong type");
     }
+    check_keyword(name, left_[name]);
     PyDict_DelItemString(left_.ptr(), name);
     return true;
   }

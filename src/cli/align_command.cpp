@@ -12,6 +12,7 @@
 
 #include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 #include "cli/reorder_window_option.hpp"
@@ -136,10 +137,13 @@ void add_align_command(CLI::App& app) {
       ->check(CLI::ExistingPath);
   add_bag_topic_options(*sub, args->topics);
   add_reorder_window_option(*sub, args->reorder_window_us);
-  sub->add_option("--search", args->search, "offsets tried: within ± this (default 500ms)");
-  sub->add_option("--bin", args->bin, "the curves' time step (default 2ms)");
-  sub->add_option("--highpass", args->highpass, "a moving average this long taken from the rate and the log's speed first (default 0: none; e.g. 100ms for a "
-                  "recording whose speed drifts the whole way)");
+  add_duration_option(*sub, "--search", args->search, "offsets tried: within ± this (default 500ms)", 1000, 3600LL * 1000000);
+  // At least 100 us: the curves span the whole recording, a bin each.
+  add_duration_option(*sub, "--bin", args->bin, "the curves' time step (default 2ms)", 100, 100000);
+  add_duration_option(*sub, "--highpass", args->highpass,
+                      "a moving average this long taken from the rate and the log's speed first (default 0: none; e.g. 100ms for a "
+                      "recording whose speed drifts the whole way)",
+                      0, 3600LL * 1000000);
   sub->add_option("--velocity", args->velocity, "the log: auto (joints.txt if present), encoders or gyro")
       ->check(CLI::IsMember({"auto", "encoders", "gyro"}));
   sub->add_option("--out", args->out, "folder for align.json, correlation.csv and correlation.png (the correlation against the offset)");

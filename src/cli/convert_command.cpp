@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 
@@ -72,8 +73,9 @@ void add_convert_command(CLI::App& app) {
   sub->add_option("OUT", args->out, "output file; written under a temporary name and renamed when complete")->required();
   add_read_options(*sub, args->read);
   sub->add_option("--to", args->to, "output format: native, text or evt2 (default from OUT's extension: .txt text, .raw evt2, else native)");
-  sub->add_option("--start", args->start, "keep events from this time (1.5s, 250ms, 1000us; bare numbers are us), relative to the first event");
-  sub->add_option("--end", args->end, "keep events before this time, relative to the first event");
+  constexpr std::int64_t kLatest = 9200000000000000000;  // int64 us
+  add_duration_option(*sub, "--start", args->start, "keep events from this time (1.5s, 250ms, 1000us; bare numbers are us), relative to the first event", 0, kLatest);
+  add_duration_option(*sub, "--end", args->end, "keep events before this time, relative to the first event", 0, kLatest);
   sub->add_flag("--absolute", args->absolute, "--start and --end are absolute timestamps, not relative to the first event");
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");

@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/threads_option.hpp"
 #include "corners/cpu_detector.hpp"
@@ -98,9 +98,9 @@ void add_corner_quality_command(CLI::App& app) {
   sub->add_option("REC", args->recording, "a recording folder made by imd simulate")->required()->check(CLI::ExistingDirectory);
   add_harris_options(*sub, args->harris);
   add_threads_option(*sub, args->threads);
-  sub->add_option("--near", args->radius_px, "how near a true corner counts, px")->check(positive_number());
-  sub->add_option("--frame-ms", args->frame_ms, "time step of the true corners")->check(CLI::Range(0.1, 10.0));
-  sub->add_option("--min-visible-ms", args->min_visible_ms, "shortest visible life of a counted track")->check(CLI::NonNegativeNumber);
+  sub->add_option("--near", args->radius_px, "how near a true corner counts, px")->check(number_within(0.1, 100, "px"));
+  sub->add_option("--frame-ms", args->frame_ms, "time step of the true corners")->check(number_within(0.1, 10, "ms"));
+  sub->add_option("--min-visible-ms", args->min_visible_ms, "shortest visible life of a counted track")->check(number_within(0, 1e6, "ms"));
   sub->add_flag("--json", args->json, "print the result as JSON");
   sub->add_flag("--quiet", args->quiet, "no progress display");
   sub->callback([args] { run_corner_quality(*args); });

@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 #include "cli/threads_option.hpp"
@@ -14,6 +15,7 @@
 #include "corners/cpu_reference_detector.hpp"
 #include "corner_backend.hpp"
 #include "io/event_array_format.hpp"
+#include "io/pixel_budget.hpp"
 #include "vulkan_corner_detector.hpp"
 
 namespace imd::cli {
@@ -35,6 +37,7 @@ void run_corners(const CornersArgs& a) {
   const HarrisParameters harris = a.harris_args.resolved();
   auto stream = open_event_reader(a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;
+  require_stage_pixels(a.in, g);
   std::unique_ptr<vk::VulkanContext> context;
   std::unique_ptr<CornerDetector> detector;
   std::string device = "cpu", backend = a.backend, reason = "asked for";
@@ -123,11 +126,11 @@ void add_corners_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "cpu", "reference", "vulkan"}));
   add_threads_option(*sub, args->threads);
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
+      ->check(integer_within(1, 65535 * 64));
   sub->add_option("--step", args->step,
                   "events per surface update on the Vulkan device (results do not depend on it); default: 2048 on a CPU "
                   "device such as lavapipe, the whole batch on a GPU")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
+      ->check(integer_within(1, 65535 * 64));
   add_harris_options(*sub, args->harris_args);
   add_read_options(*sub, args->read);
   sub->add_flag("--json", args->json, "print a JSON summary");

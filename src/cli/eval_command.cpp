@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/option_values.hpp"
 #include "cli/read_options.hpp"
 #include "eval/dense_label_evaluation.hpp"
 #include "eval/gnuplot_figure.hpp"
@@ -234,8 +235,9 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out, "folder for eval.json and the figures with their data")->required();
   sub->add_option("--name", args->name, "the recording's name in the figures (default: its folder name)");
-  sub->add_option("--window", args->window, "window of the IoU and detection rate (10ms)");
-  sub->add_option("--bin", args->bin, "bin of the distance over time (50ms)");
+  // At least 1 ms each: a window or bin per microsecond of an hour's recording would be billions.
+  add_duration_option(*sub, "--window", args->window, "window of the IoU and detection rate (10ms)", 1000, 3600LL * 1000000);
+  add_duration_option(*sub, "--bin", args->bin, "bin of the distance over time (50ms)", 1000, 3600LL * 1000000);
   sub->add_option("--event-labels", args->event_labels,
                   "labels of every event (event_labels.imdarr: 0/1 per input event), scored over all events; without LABELLED, the only labels")
       ->check(CLI::ExistingFile);

@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/interruption.hpp"
+#include "cli/option_values.hpp"
 
 int main(int argc, char** argv) {
   imd::cli::handle_interruptions();
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   // CLI11 would only say that a subcommand is required.
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
+  imd::cli::check_option_values(app);
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) {
       names += (names.empty() ? "" : ", ") + sub->get_name();

@@ -26,7 +26,8 @@ struct ReadArgs {
 
 void add_read_options(CLI::App& app, ReadArgs& args);
 
-// "1.5s", "250ms", "1000us", "1000" (µs) → microseconds; throws std::invalid_argument.
+// "1.5s", "250ms", "1000us", "1000" (µs) → microseconds; throws std::invalid_argument for anything
+// else: empty, negative, an exponent, beyond int64 microseconds.
 std::int64_t parse_duration_us(const std::string& text);
 
 }  // namespace imd::cli

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/positive_number.hpp"
 #include "cli/bag_topic_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/read_options.hpp"
 #include "cli/reorder_window_option.hpp"
@@ -185,11 +185,12 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--objects", args->objects, "objects.csv from imd run: each confirmed object's box and id drawn in purple")
       ->check(CLI::ExistingFile);
-  sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time")->check(positive_number());
-  sub->add_option("--window", args->window, "time per frame (10ms, 350ms, 2000us)");
-  sub->add_option("--every", args->every, "write every Nth frame only")->check(positive_number());
-  sub->add_option("--max-frames", args->max_frames, "stop after this many frames (0: all)");
-  sub->add_option("--scale", args->scale, "pixels per sensor pixel")->check(CLI::Range(1, 8));
+  sub->add_option("--arrow-seconds", args->arrow_seconds, "velocity arrows show the motion over this time, s")
+      ->check(number_within(0.001, 10, "s"));
+  add_duration_option(*sub, "--window", args->window, "time per frame (10ms, 350ms, 2000us)", 100, 3600LL * 1000000);
+  sub->add_option("--every", args->every, "write every Nth frame only")->check(integer_within(1, 1e6));
+  sub->add_option("--max-frames", args->max_frames, "stop after this many frames (0: all)")->check(integer_within(0, 1e9));
+  sub->add_option("--scale", args->scale, "pixels per sensor pixel")->check(integer_within(1, 8));
   sub->add_flag("--quiet", args->quiet, "no progress display");
   sub->callback([args] { run_render(*args); });
 }

@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/harris_options.hpp"
 #include "cli/object_options.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/reorder_window_option.hpp"
 #include "cli/threads_option.hpp"
@@ -323,7 +324,7 @@ void add_run_command(CLI::App& app) {
                   "too unless the recording's truth is scored; off: one stage after the other. The same labels either way")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_option("--batch", args->batch, "events per Vulkan batch (a transport unit: results do not depend on it)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
+      ->check(integer_within(1, 65535 * 64));
   sub->add_option("--oracle", args->oracle,
                   "for attribution on a simulated recording: flow (its true velocities in place of the tracked ones); none (default)")
       ->check(CLI::IsMember({"none", "flow"}));

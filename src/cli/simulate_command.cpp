@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/positive_number.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/time_offset_option.hpp"
 #include "io/event_files.hpp"
@@ -84,9 +84,10 @@ void add_simulate_command(CLI::App& app) {
                                                  "while objects move; writes a recording folder with per-event ground truth");
   sub->add_option("--preset", args->preset, "a built-in recording (docs/simulator.md): " + presets);
   sub->add_option("--config", args->config, "JSON file of parameters (see meta.json of any recording for every key)");
-  sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes");
+  sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes")
+      ->check(integer_within(0, 18446744073709551615.0));
   sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");
-  sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(positive_number());
+  sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(number_within(0.001, 86400, "s"));
   sub->add_option("--log-offset", args->log_offset,
                   "write joints.txt or imu.txt on a clock this far behind the events' (log time + this = event time: what imd align "
                   "finds and --time-offset undoes), e.g. --log-offset=-37ms; a bare number is us (default 0)")

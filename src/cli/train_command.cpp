@@ -13,6 +13,7 @@
 #include "cli/threads_option.hpp"
 #include "cli/time_offset_option.hpp"
 #include "cli/tracker_options.hpp"
+#include "cli/training_options.hpp"
 #include "cli/velocity_options.hpp"
 #include "pipeline/model_training.hpp"
 
@@ -89,20 +90,12 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::ExistingPath);
   add_bag_topic_options(*sub, args->topics);
   sub->add_option("--out", args->out, "the model folder to write")->required();
-  sub->add_option("--cv", args->training.folds, "cross-validation folds");
-  // One argument each, comma-separated, so that they never swallow the recordings after them.
-  sub->add_option("--c-grid", args->training.c_grid, "values of C to try, e.g. 0.1,1,10,100")->delimiter(',')->allow_extra_args(false);
-  sub->add_option("--gamma-grid", args->training.gamma_grid, "values of gamma to try (inputs scaled to [-1, 1])")->delimiter(',')->allow_extra_args(false);
-  sub->add_option("--nu-grid", args->training.nu_grid, "values of nu to try")->delimiter(',')->allow_extra_args(false);
-  sub->add_option("--max-samples", args->training.max_samples, "training samples kept (evenly thinned beyond)");
-  sub->add_option("--min-clusters", args->run.min_clusters, "n: informative clusters a sample needs");
+  add_training_options(*sub, args->training, args->run);
   sub->add_option("--model", args->model,
                   "flow-field (default): the mean flow as a quadratic field in the position, linear in the velocity (robust "
                   "least squares); svr: the paper's five nu-SVR regressors (--preset paper); svr-position: those with the "
                   "image position as two more inputs")
       ->check(CLI::IsMember({"svr", "svr-position", "flow-field"}));
-  sub->add_option("--recent", args->run.recent_s,
-                  "a sample takes the clusters updated within this many seconds (0: every active cluster, paper)");
   sub->add_flag("--time-aligned,!--no-time-aligned", args->run.time_aligned,
                 "pair each cluster with the velocity averaged over its fit's span (default; paper: the sample's velocity)");
   add_velocity_options(*sub, args->velocity, args->estimator);

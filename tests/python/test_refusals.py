@@ -81,7 +81,7 @@ def test_a_velocity_of_the_wrong_width_is_refused(cli_model):
 
 
 def test_impossible_parameters_and_unknown_keywords():
-    with pytest.raises(ValueError, match="Sobel size must be 3 or 5"):
+    with pytest.raises(ValueError, match="sobel=4: must be one of 3, 5, got 4"):
         imd.CornerDetector(64, 48, sobel=4)
     with pytest.raises(ValueError, match='preset "papr"'):
         imd.CornerDetector(64, 48, preset="papr")
@@ -91,6 +91,31 @@ def test_impossible_parameters_and_unknown_keywords():
         imd.Tracker(0, 48)
     with pytest.raises(OSError, match="/nonexistent/model: not a model folder"):
         imd.Model.load("/nonexistent/model")
+
+
+@pytest.mark.parametrize("make,message", [
+    (lambda: imd.CornerDetector(64, 48, sigma=float("nan")), r"sigma=nan: must be a number within \[0.05, 100\] px, got nan"),
+    (lambda: imd.CornerDetector(64, 48, corner_threshold=1e300), r"corner_threshold=1e\+300: must be a number within"),
+    (lambda: imd.Tracker(64, 48, distance=1e-300), r"distance=1e-300: must be a number within \[0.5, 1000\] px"),
+    (lambda: imd.Tracker(64, 48, fifo=99999999999), r"fifo=99999999999: must be a whole number within \[2, 100000\]"),
+    (lambda: imd.Tracker(64, 48, fit_span=float("inf")), r"fit_span=inf: must be a number within \[0, 3600\] s"),
+])
+def test_keywords_take_the_command_lines_ranges(make, message):
+    """The same checks as the option of the same name on the command line (src/cli/option_values.hpp)."""
+    with pytest.raises(ValueError, match=message):
+        make()
+
+
+def test_training_and_pipeline_keywords_are_checked_like_their_options(cli_model, train_recording):
+    model = imd.Model.load(cli_model)
+    with pytest.raises(ValueError, match=r"prediction_step=1e-300: must be a number within \[1e-06, 1\] s"):
+        imd.Pipeline(model, 304, 240, backend="cpu", prediction_step=1e-300)
+    with pytest.raises(ValueError, match=r"min_clusters=-1: must be a whole number within"):
+        imd.Model.train([train_recording], min_clusters=-1)
+    with pytest.raises(ValueError, match=r"c_grid=\[1.0, nan\]: must be a number within"):
+        imd.Model.train([train_recording], kind="svr", c_grid=[1.0, float("nan")])
+    with pytest.raises(ValueError, match=r"noise_bound=nan: must be a number within"):
+        imd.Model.train([train_recording], noise_bound=float("nan"))
 
 
 def test_help_reads_well():
@@ -127,3 +152,22 @@ def test_the_gil_is_released_while_cpp_works(test_recording):
         spins += 1
     worker.join()
     assert spins > 1000
+
+
+def test_velocities_that_are_not_finite_or_go_back_in_time_are_refused(cli_model):
+    pipeline = imd.Pipeline(imd.Model.load(cli_model), 304, 240)
+    with pytest.raises(ValueError, match="push_velocity: row 0, value 2 is nan, not a finite number"):
+        pipeline.push_velocity(0, [0, 0, float("nan"), 0, 0, 0])
+    with pytest.raises(ValueError, match="push_velocity: row 0, value 0 is inf"):
+        pipeline.push_velocity(0, [float("inf"), 0, 0, 0, 0, 0])
+    pipeline.push_velocity(1000, np.zeros(6))
+    with pytest.raises(ValueError, match="push_velocity: row 0: time goes back from 1000 to 999 us"):
+        pipeline.push_velocity(999, np.zeros(6))
+    with pytest.raises(ValueError, match="push_velocities: row 2: time goes back from 3000 to 2500 us"):
+        pipeline.push_velocities([2000, 3000, 2500], np.zeros((3, 6)))
+    v = np.zeros((2, 6))
+    v[1, 4] = np.nan
+    with pytest.raises(ValueError, match="push_velocities: row 1, value 4 is nan"):
+        pipeline.push_velocities([2000, 3000], v)
+    # A refused call pushed nothing: 2000 still follows the 1000 pushed before.
+    pipeline.push_velocities([2000, 2000, 3000], np.zeros((3, 6)))
