@@ -14,6 +14,7 @@ set(IMD_INSTALLED_LIBRARIES imd_pipeline imd_eval imd_sim imd_vulkan imd_classif
 set(IMD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/imd)
 
 install(TARGETS imd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS imd_core RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/imd COMPONENT runtime)
 install(TARGETS ${IMD_INSTALLED_LIBRARIES} EXPORT imdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
 
 # Each library's headers keep their folder under include/imd, so that "pipeline/..." includes as

@@ -26,6 +26,8 @@ add_library(imd_io STATIC
   io/evt2_format.cpp
   io/evt3_format.cpp
   io/line_reader.cpp
+  io/output_folder.cpp
+  io/quoted_input.cpp
   io/native_format.cpp
   io/object_tracks_file.cpp
   io/prophesee_header.cpp
@@ -124,7 +126,7 @@ add_library(imd_eval STATIC
   eval/window_detection.cpp)
 target_link_libraries(imd_eval PUBLIC imd_io nlohmann_json::nlohmann_json)
 
-add_executable(imd
+add_executable(imd_core
   cli/main.cpp
   cli/align_command.cpp
   cli/classifier_options.cpp
@@ -151,8 +153,19 @@ add_executable(imd
   cli/training_options.cpp
   cli/time_offset_option.cpp
   cli/velocity_options.cpp)
-set_target_properties(imd PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
-target_link_libraries(imd PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(imd_core PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6 OUTPUT_NAME imd-core
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBEXECDIR}/imd)
+target_link_libraries(imd_core PRIVATE imd_io imd_sim imd_corners imd_tracking imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The program users start (cli/launcher.cpp: static, it blocks SIGINT and SIGTERM before
+# imd-core's libraries load), running imd-core from libexec, in the build folder as installed.
+file(RELATIVE_PATH IMD_CORE_FROM_BINDIR ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBEXECDIR}/imd/imd-core)
+add_executable(imd cli/launcher.cpp)
+target_compile_definitions(imd PRIVATE IMD_CORE_FROM_BINDIR="${IMD_CORE_FROM_BINDIR}")
+# Static, so no sanitizer runtime (a sanitizer build checks imd-core).
+target_compile_options(imd PRIVATE -fno-sanitize=all)
+target_link_options(imd PRIVATE -fno-sanitize=all -static)
+set_target_properties(imd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+add_dependencies(imd imd_core)
 
 # imd run for a robot, as a class without middleware (the ROS node in ros/ wraps it), with imd
 # run's own option helpers compiled in, so that its parameters mean what the command line's do.

@@ -21,6 +21,7 @@
 #include "io/atomic_output.hpp"
 #include "io/bag/bag_motion_logs.hpp"
 #include "io/event_files.hpp"
+#include "io/output_folder.hpp"
 #include "io/proprioception_logs.hpp"
 #include "pipeline/recording_velocities.hpp"
 
@@ -48,8 +49,9 @@ std::vector<JointSample> joint_positions(const RecordingPaths& paths) {
   return read_joint_log(paths.joints());
 }
 
-void write_outputs(const ClockOffset& r, const nlohmann::json& j, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+void write_outputs(const ClockOffset& r, const nlohmann::json& j, const std::string& out) {
+  OutputFolder folder(out, "align.json");
+  const std::string& dir = folder.path();
   write_file_atomically(dir + "/align.json", j.dump(2) + "\n");
   std::string csv = "offset_ms,correlation\n";
   for (std::size_t i = 0; i < r.lags_us.size(); ++i) {
@@ -69,6 +71,7 @@ void write_outputs(const ClockOffset& r, const nlohmann::json& j, const std::str
                          "set ylabel 'correlation'\nset key off\n" +
                          (r.refusal.empty() ? marker : "") + "plot '" + dir + "/correlation.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#3060c0'\n",
                      dir + "/correlation.png");
+  folder.commit();
 }
 
 void run_align(const AlignArgs& a) {

@@ -20,6 +20,7 @@
 #include "eval/label_evaluation.hpp"
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
+#include "io/output_folder.hpp"
 
 namespace imd::cli {
 
@@ -167,6 +168,7 @@ nlohmann::json write_flow_label_files(const LabelEvaluation& result, const std::
 }
 
 void run_eval(const EvalArgs& a) {
+  OutputFolder folder(a.out, "eval.json");
   if (a.labelled.empty() && a.event_labels.empty())
     throw CLI::ValidationError("eval", "give LABELLED (labelled.imdlab), --event-labels FILE, or both");
   LabelEvaluationOptions options;
@@ -185,9 +187,8 @@ void run_eval(const EvalArgs& a) {
     scored = evaluator.finish();
   }
   const DenseEvaluation dense = evaluate_dense_labels(eval_dense_inputs(a));
-  std::filesystem::create_directories(a.out);
   const std::string name = a.name.empty() ? std::filesystem::path(a.truth).filename().string() : a.name;
-  const std::string dir = a.out + "/";
+  const std::string dir = folder.path() + "/";
   write_dense_score_files(dense, dir);
   nlohmann::json summary;
   if (scored) {
@@ -200,6 +201,7 @@ void run_eval(const EvalArgs& a) {
   summary["name"] = name;
   summary.update(dense.summary());
   write_file_atomically(dir + "eval.json", summary.dump(2) + "\n");
+  folder.commit();
   if (a.json) {
     std::printf("%s\n", summary.dump(2).c_str());
     return;

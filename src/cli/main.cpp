@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/interruption.hpp"
+#include "io/output_folder.hpp"
 #include "cli/option_values.hpp"
 
 int main(int argc, char** argv) {
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
     const int status = app.exit(e);
     return status == 0 ? 0 : 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "imd: error: %s\n", e.what());
+    std::fprintf(stderr, "imd: error: %s\n", imd::with_final_names(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -20,6 +20,7 @@
 #include "io/atomic_output.hpp"
 #include "io/event_array_format.hpp"
 #include "io/object_tracks_file.hpp"
+#include "io/output_folder.hpp"
 #include "io/png_file.hpp"
 #include "io/recording.hpp"
 
@@ -68,6 +69,7 @@ class LabelledWindows {
 };
 
 void run_render(const RenderArgs& a) {
+  OutputFolder folder(a.out, "frames.json");
   const RecordingPaths rec{a.recording, {a.events_topic, {}, {}}, a.reorder_window_us};
   auto stream = open_recording_events(rec);
   std::unique_ptr<EventArrayReader<EventLabel>> labels;
@@ -75,7 +77,6 @@ void run_render(const RenderArgs& a) {
     labels = std::make_unique<EventArrayReader<EventLabel>>(rec.labels());
   const std::int64_t window = parse_duration_us(a.window);
   if (window <= 0) throw std::invalid_argument("--window must be positive");
-  std::filesystem::create_directories(a.out);
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<LabelledWindows> labelled;
   if (!a.labelled.empty()) labelled = std::make_unique<LabelledWindows>(a.labelled);
@@ -149,7 +150,7 @@ void run_render(const RenderArgs& a) {
     if (!a.objects.empty()) frame["objects"] = drawn;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05u.png", k);
-    write_png_rgb(a.out + "/" + name, canvas.width(), canvas.height(), canvas.rgb());
+    write_png_rgb(folder.file(name), canvas.width(), canvas.height(), canvas.rgb());
     frame["file"] = name;
     frames.push_back(frame);
     if (a.max_frames > 0 && frames.size() >= a.max_frames) break;
@@ -164,7 +165,8 @@ void run_render(const RenderArgs& a) {
                                                                       {"object_on", "green"}, {"object_off", "orange"}}},
                                 {"arrow_seconds", a.arrow_seconds},
                                 {"frames", frames}};
-  write_file_atomically(a.out + "/frames.json", index.dump(2) + "\n");
+  write_file_atomically(folder.file("frames.json"), index.dump(2) + "\n");
+  folder.commit();
   if (!a.quiet) std::fprintf(stderr, "imd render: %zu frames in %s\n", frames.size(), a.out.c_str());
 }
 

@@ -28,6 +28,7 @@
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
 #include "io/object_tracks_file.hpp"
+#include "io/output_folder.hpp"
 #include "io/read_ahead_stream.hpp"
 #include "pipeline/flow_oracle.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
@@ -140,6 +141,7 @@ nlohmann::json stage(double seconds, std::uint64_t items) {
 }
 
 void run_pipeline(const RunArgs& a) {
+  OutputFolder folder(a.out, "run.json");
   std::unique_ptr<FlowPredictor> model = load_flow_predictor(a.model);
   const std::string model_kind = model->kind();
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
@@ -179,16 +181,15 @@ void run_pipeline(const RunArgs& a) {
   // it needs the truth).
   const bool deferred = overlap && !truth;
   pipeline.set_deferred(deferred);
-  std::filesystem::create_directories(a.out);
-  EventArrayWriter<LabelledEvent> writer(a.out + "/labelled.imdlab");
+  EventArrayWriter<LabelledEvent> writer(folder.file("labelled.imdlab"));
   // The object stage's files, written beside it where it runs.
   std::optional<EventArrayWriter<EventLabel>> event_labels;
   std::optional<EventArrayWriter<ObjectId>> event_objects;
   std::optional<ObjectTracksWriter> tracks;
   if (objects) {
-    event_labels.emplace(a.out + "/event_labels.imdarr");
-    event_objects.emplace(a.out + "/event_objects.imdarr");
-    tracks.emplace(a.out + "/objects.csv");
+    event_labels.emplace(folder.file("event_labels.imdarr"));
+    event_objects.emplace(folder.file("event_objects.imdarr"));
+    tracks.emplace(folder.file("objects.csv"));
   }
   std::vector<EventLabel> label_block;
   std::vector<ObjectId> object_block;
@@ -286,7 +287,8 @@ void run_pipeline(const RunArgs& a) {
     j["truth"] = truth->summary();
     if (objects) j["truth"]["events"] = truth->event_summary();
   }
-  write_file_atomically(a.out + "/run.json", j.dump(2) + "\n");
+  write_file_atomically(folder.file("run.json"), j.dump(2) + "\n");
+  folder.commit();
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!a.quiet) {

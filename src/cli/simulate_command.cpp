@@ -11,6 +11,7 @@
 #include "cli/progress.hpp"
 #include "cli/time_offset_option.hpp"
 #include "io/event_files.hpp"
+#include "io/output_folder.hpp"
 #include "sim/simulator.hpp"
 
 namespace imd::cli {
@@ -26,6 +27,7 @@ struct SimulateArgs {
 };
 
 void run_simulate(const SimulateArgs& a) {
+  OutputFolder folder(a.out, "meta.json");
   sim::SimulationConfig config = a.preset.empty() ? sim::SimulationConfig{} : sim::preset_config(a.preset);
   if (!a.config.empty()) {
     std::ifstream in(a.config);
@@ -52,9 +54,10 @@ void run_simulate(const SimulateArgs& a) {
   if (a.duration_s > 0) config.duration_s = a.duration_s;
   if (!a.log_offset.empty()) config.log_offset_us = parse_time_offset_us(a.log_offset);
   Progress progress("simulate", a.quiet || a.json);
-  const auto summary = sim::simulate(config, a.out, [&](double t, std::uint64_t events) {
+  const auto summary = sim::simulate(config, folder.path(), [&](double t, std::uint64_t events) {
     progress.update(events, t / config.duration_s);
   });
+  folder.commit();
   progress.finish();
   const nlohmann::json j = {{"out", a.out},
                             {"preset", config.preset},

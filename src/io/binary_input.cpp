@@ -1,19 +1,48 @@
 #include "io/binary_input.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
-#include <sys/stat.h>
 
 #include "io/format_error.hpp"
 
 namespace imd {
 
-BinaryInput::BinaryInput(std::string path)
-    : path_(std::move(path)), file_(std::fopen(path_.c_str(), "rb"), &std::fclose) {
-  if (!file_) throw FormatError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
+std::string file_kind(unsigned mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a plain file";
+}
+
+void require_regular_file(const std::string& path) {
   struct stat st {};
-  if (fstat(fileno(file_.get()), &st) != 0 || !S_ISREG(st.st_mode))
-    throw FormatError::in_file(path_, "not a regular file");
+  if (::stat(path.c_str(), &st) != 0) throw FormatError::in_file(path, std::string("cannot open: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw FormatError::in_file(path, "not a regular file (" + file_kind(st.st_mode) + ")");
+}
+
+BinaryInput::BinaryInput(std::string path) : path_(std::move(path)), file_(nullptr, &std::fclose) {
+  // Non-blocking, so that opening a FIFO returns at once (a blocking open waits for a writer):
+  // the kind is checked on the open file itself, then reading blocks as usual.
+  const int fd = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw FormatError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const std::string kind = file_kind(st.st_mode);
+    ::close(fd);
+    throw FormatError::in_file(path_, "not a regular file (" + kind + ")");
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  file_.reset(::fdopen(fd, "rb"));
+  if (!file_) {
+    ::close(fd);
+    throw FormatError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
+  }
   size_ = static_cast<std::uint64_t>(st.st_size);
   std::setvbuf(file_.get(), nullptr, _IOFBF, 1 << 20);
 }

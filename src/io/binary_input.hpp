@@ -14,8 +14,16 @@
 
 namespace imd {
 
+// "a FIFO", "a folder", "a character device", ... for a stat() mode that is not a regular file's.
+std::string file_kind(unsigned mode);
+
+// Throws FormatError "PATH: not a regular file (a FIFO)" unless `path` is a regular file (or a
+// link to one), without opening it: opening a FIFO would wait for a writer.
+void require_regular_file(const std::string& path);
+
 class BinaryInput {
  public:
+  // Opens a regular file; anything else (a FIFO, a folder, a device) is refused at once, naming its kind.
   explicit BinaryInput(std::string path);
   BinaryInput(const BinaryInput&) = delete;
   BinaryInput& operator=(const BinaryInput&) = delete;

@@ -95,6 +95,7 @@ std::unique_ptr<EventStream> open_format_reader(const std::string& path, const R
   if (std::error_code ec; std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec)
     throw FormatError::in_file(path, "empty file (0 bytes): not an event file in any format");
   const EventFormat f = o.format ? *o.format : detect_format(path);
+  if (f != EventFormat::bag) require_regular_file(path);  // a forced --format skips detection's check
   const std::int64_t w = o.reorder_window_us;
   switch (f) {
     case EventFormat::native: {

@@ -8,6 +8,7 @@
 
 #include "io/format_error.hpp"
 #include "io/line_reader.hpp"
+#include "io/quoted_input.hpp"
 
 namespace imd {
 
@@ -120,20 +121,20 @@ std::vector<ObjectTrack> read_object_tracks(const std::string& path) {
     const auto integer = [&](std::size_t i, std::int64_t lo, std::int64_t hi) {
       std::int64_t v = 0;
       if (!parse_int(f[i], v) || v < lo || v > hi)
-        throw fail(std::string(kFieldNames[i]) + " \"" + std::string(f[i]) + "\" is not an integer from " + std::to_string(lo) + " to " +
+        throw fail(std::string(kFieldNames[i]) + " " + quote_input(f[i]) + " is not an integer from " + std::to_string(lo) + " to " +
                    std::to_string(hi));
       return v;
     };
     const auto real = [&](std::size_t i) {
       float v = 0;
-      if (!parse_float(f[i], v)) throw fail(std::string(kFieldNames[i]) + " \"" + std::string(f[i]) + "\" is not a finite number");
+      if (!parse_float(f[i], v)) throw fail(std::string(kFieldNames[i]) + " " + quote_input(f[i]) + " is not a finite number");
       return v;
     };
     ObjectTrack o;
     o.t = integer(0, INT64_MIN, INT64_MAX);
     o.id = static_cast<std::uint32_t>(integer(1, 1, 0xffffffffLL));
     if (!parse_track_state(f[2], o.state))
-      throw fail("state \"" + std::string(f[2]) + "\" is not tentative, confirmed or lost");
+      throw fail("state " + quote_input(f[2]) + " is not tentative, confirmed or lost");
     o.x_min = static_cast<int>(integer(3, INT32_MIN, INT32_MAX));
     o.y_min = static_cast<int>(integer(4, INT32_MIN, INT32_MAX));
     o.x_max = static_cast<int>(integer(5, INT32_MIN, INT32_MAX));

@@ -4,6 +4,7 @@
 #include <regex>
 
 #include "io/format_error.hpp"
+#include "io/quoted_input.hpp"
 
 namespace imd {
 
@@ -67,7 +68,7 @@ PropheseeHeader read_prophesee_header(BinaryInput& input) {
       try {
         v = static_cast<std::uint32_t>(std::stoul(value));
       } catch (const std::exception&) {
-        throw FormatError::at_byte(input.path(), at, "header " + key + " is not a number: \"" + value + "\"");
+        throw FormatError::at_byte(input.path(), at, "header " + key + " is not a number: " + quote_input(value));
       }
       (k == "width" ? width : height) = v;
     }

@@ -6,6 +6,7 @@
 #include "io/atomic_output.hpp"
 #include "io/format_error.hpp"
 #include "io/line_reader.hpp"
+#include "io/quoted_input.hpp"
 
 namespace imd {
 
@@ -20,13 +21,13 @@ std::size_t parse_row(LineReader& lines, std::string_view line, std::int64_t& t,
   if (n < 2 || n > kMaxColumns)
     throw FormatError::at_line(lines.path(), lines.line_number(), "expected `t_us value...` with 1 to 63 values");
   if (!parse_int(f[0], t))
-    throw FormatError::at_line(lines.path(), lines.line_number(), "time \"" + std::string(f[0]) + "\" is not integer microseconds");
+    throw FormatError::at_line(lines.path(), lines.line_number(), "time " + quote_input(f[0]) + " is not integer microseconds");
   for (std::size_t i = 1; i < n; ++i) {
     if (!parse_double(f[i], values[i - 1]))
-      throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " \"" + std::string(f[i]) + "\" is not a number");
+      throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " " + quote_input(f[i]) + " is not a number");
     // A NaN or an infinity would pass through the velocity estimate into every prediction.
     if (!std::isfinite(values[i - 1]))
-      throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " \"" + std::string(f[i]) + "\" is not a finite number");
+      throw FormatError::at_line(lines.path(), lines.line_number(), "field " + std::to_string(i + 1) + " " + quote_input(f[i]) + " is not a finite number");
   }
   return n - 1;
 }

@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "io/format_error.hpp"
+#include "io/quoted_input.hpp"
 
 namespace imd {
 
@@ -55,7 +56,7 @@ TextReader::TextReader(const std::string& path, std::optional<SensorGeometry> ge
     while (scan.next(line)) {
       if (is_comment_or_blank(line)) continue;
       Event e;
-      if (!parse_event(line, e)) throw FormatError::at_line(path, scan.line_number(), "expected `t x y p`, got \"" + std::string(line.substr(0, 80)) + "\"");
+      if (!parse_event(line, e)) throw FormatError::at_line(path, scan.line_number(), "expected `t x y p`, got " + quote_input(line));
       g.width = std::max<std::uint32_t>(g.width, e.x + 1u);
       g.height = std::max<std::uint32_t>(g.height, e.y + 1u);
     }
@@ -86,7 +87,7 @@ bool TextReader::decode_more(EventBuffer& out) {
       throw FormatError::at_line(lines_->path(), lines_->line_number(),
                                  "expected `t x y p` (t in " +
                                      std::string(unit_ == TextTimeUnit::seconds ? "seconds" : "integer microseconds") +
-                                     "), got \"" + std::string(line.substr(0, 80)) + "\"");
+                                     "), got " + quote_input(line));
     validator_.check_at_line(e, lines_->line_number());
     out.push_back(e);
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "io/format_error.hpp"
+#include "io/quoted_input.hpp"
 
 namespace imd {
 
@@ -40,7 +41,7 @@ bool YarpLogReader::decode_more(EventBuffer& out) {
     if (i == body.size()) break;
     std::size_t j = body.find(' ', i);
     if (j == std::string_view::npos) j = body.size();
-    if (!parse_int(body.substr(i, j - i), words[have])) throw fail("expected an integer, got \"" + std::string(body.substr(i, j - i)) + "\"");
+    if (!parse_int(body.substr(i, j - i), words[have])) throw fail("expected an integer, got " + quote_input(body.substr(i, j - i)));
     i = j;
     if (++have < 2) continue;
     have = 0;
