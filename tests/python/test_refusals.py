@@ -171,3 +171,27 @@ def test_velocities_that_are_not_finite_or_go_back_in_time_are_refused(cli_model
         pipeline.push_velocities([2000, 3000], v)
     # A refused call pushed nothing: 2000 still follows the 1000 pushed before.
     pipeline.push_velocities([2000, 2000, 3000], np.zeros((3, 6)))
+
+
+def test_a_fifo_is_refused_at_once(tmp_path):
+    # In a child with a timeout: a reader that opened the FIFO would wait for a writer forever.
+    import os
+    import subprocess
+    import sys
+    fifo = tmp_path / "events.fifo"
+    os.mkfifo(fifo)
+    script = ("import imd, sys\ntry:\n    imd.read(sys.argv[1])\nexcept OSError as e:\n    print(e)\n")
+    r = subprocess.run([sys.executable, "-c", script, str(fifo)], capture_output=True, text=True, timeout=20)
+    assert r.stdout.strip() == f"{fifo}: not a regular file (a FIFO)", r.stdout + r.stderr
+    with pytest.raises(OSError, match="not a regular file \\(a folder\\)"):
+        imd.read(str(tmp_path))
+
+
+def test_a_bad_lines_control_bytes_are_escaped(tmp_path):
+    path = tmp_path / "events.txt"
+    path.write_bytes(b"# t x y p\n1 2 3 1\n5 6\r\x1b[2J 7 \xff1\n")
+    with pytest.raises(OSError) as e:
+        imd.read(str(path))
+    message = str(e.value)
+    assert message == f'{path}: line 3: expected `t x y p`, got "5 6\\r\\x1b[2J 7 \\xff1"', message
+    assert not any(ord(c) < 0x20 for c in message)
