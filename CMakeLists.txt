@@ -54,6 +54,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # ROS bags: ROS 2's .db3 files (the sqlite3 C API) and ROS 1's bz2 chunks.
 find_package(SQLite3 REQUIRED)
 find_package(BZip2 REQUIRED)
+# Model folders' checksums (SHA-256, as sha256sum prints it).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_program(FLATC flatc REQUIRED)
 # The Python package is built with Debian's python3 and pybind11 (not whatever python3 comes
 # first on PATH), so that it imports in the interpreter `make install-python` installs it for.

@@ -57,11 +57,16 @@ printf '# t_us gx gy gz\n0 1.5 2.5 3.5\n1000 1.0 2.0 3.0\n' > "$out/motion_log/i
 head -c 4000 "$work/rec/labels.imdarr" > "$out/event_array/labels.imdarr"
 head -c 4000 "$work/rec/velocity.imdarr" > "$out/event_array/velocity.imdarr"
 cp "$work/rec/meta.json" "$out/simulation_config/meta.json"
-# Model folders as the target reads them: model.json NUL inputs.range NUL one libsvm model.
+# Model folders as the target reads them: a byte saying whether to reseal model.json ('s') or
+# not ('r'), then model.json NUL inputs.range NUL the five libsvm models; a real trained model.
 "$imd" train --quiet "$work/train" --out "$work/field" --min-clusters 3
-cp "$work/field/model.json" "$out/model_folder/flow-field"
+{ printf 'r'; cat "$work/field/model.json"; } > "$out/model_folder/flow-field"
 "$imd" train --quiet "$work/train" --out "$work/svr" --model svr --cv 2 --c-grid 1 --gamma-grid 1 --nu-grid 0.5 --max-samples 40 --min-clusters 3
-{ cat "$work/svr/model.json"; printf '\0'; cat "$work/svr/inputs.range"; printf '\0'; head -c 3000 "$work/svr/mu_vx.svm"; } > "$out/model_folder/svr"
+for mode in s r; do
+  { printf "$mode"; cat "$work/svr/model.json"
+    for f in inputs.range mu_vx.svm mu_vy.svm chol_a.svm chol_b.svm chol_c.svm; do printf '\0'; cat "$work/svr/$f"; done
+  } > "$out/model_folder/svr-$mode"
+done
 "$imd" run --quiet "$work/rec" --model "$work/field" --out "$work/run"
 head -c 4000 "$work/run/labelled.imdlab" > "$out/event_array/labelled.imdlab"
 head -c 4000 "$work/run/event_objects.imdarr" > "$out/event_array/event_objects.imdarr"

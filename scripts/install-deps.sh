@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools
-  libeigen3-dev libsvm-dev libsvm-tools
+  libeigen3-dev libsvm-dev libsvm-tools libssl-dev
   liblz4-dev libzstd-dev libflatbuffers-dev flatbuffers-compiler libhdf5-dev hdf5-filter-plugin-blosc-serial
   libcli11-dev nlohmann-json3-dev libpng-dev gnuplot-nox jq
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py

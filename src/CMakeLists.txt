@@ -92,7 +92,7 @@ add_library(imd_egomotion STATIC
   egomotion/velocity_history.cpp
   egomotion/velocity_source.cpp)
 target_include_directories(imd_egomotion PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE imd_io svm Threads::Threads)
+target_link_libraries(imd_egomotion PUBLIC imd_tracking nlohmann_json::nlohmann_json PRIVATE imd_io svm OpenSSL::Crypto Threads::Threads)
 
 add_library(imd_classify STATIC classify/mahalanobis_classifier.cpp)
 target_link_libraries(imd_classify PUBLIC imd_egomotion)

@@ -11,6 +11,7 @@ add_executable(imd_tests
   egomotion/clock_offset_estimator_test.cpp
   egomotion/egomotion_model_test.cpp
   egomotion/flow_field_model_test.cpp
+  egomotion/model_folder_test.cpp
   egomotion/velocity_history_test.cpp
   eval/corner_quality_test.cpp
   eval/dense_label_evaluation_test.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -227,6 +228,50 @@ FlowPrediction EgoMotionModel::predict(const std::vector<double>& velocity) cons
   return {t[0], t[1], s[0], s[1], s[2]};
 }
 
+namespace {
+
+// The model's files besides model.json: the five regressors and svm-scale's range file.
+std::vector<std::string> model_files() {
+  std::vector<std::string> names;
+  for (const char* target : EgoMotionModel::kTargets) names.push_back(std::string(target) + ".svm");
+  names.push_back("inputs.range");
+  return names;
+}
+
+// svm-scale's range file of `dims` inputs, all of it: "x", "-1 1", then "d min max" per input,
+// each line ending in a newline, finite bounds with min <= max. Throws FormatError naming the line.
+void read_range_file(const std::string& path, std::size_t dims, std::vector<double>& min, std::vector<double>& max) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError::in_file(path, "missing");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream lines(text);
+  std::string line;
+  std::uint64_t n = 0;
+  const auto next = [&] {
+    if (!std::getline(lines, line)) return false;
+    ++n;
+    if (lines.eof()) throw FormatError::at_line(path, n, "cut short (no end of line)");
+    return true;
+  };
+  if (!next() || line != "x") throw FormatError::at_line(path, 1, "expected svm-scale's \"x\"");
+  if (!next() || line != "-1 1") throw FormatError::at_line(path, 2, "expected svm-scale's range \"-1 1\"");
+  min.assign(dims, 0);
+  max.assign(dims, 0);
+  for (std::size_t d = 0; d < dims; ++d) {
+    const std::string expected = "expected \"" + std::to_string(d + 1) + " min max\" (model.json: " + std::to_string(dims) + " inputs)";
+    if (!next()) throw FormatError::at_line(path, n + 1, expected + ", found the end of the file");
+    std::istringstream fields(line);
+    std::size_t index = 0;
+    std::string rest;
+    if (!(fields >> index >> min[d] >> max[d]) || index != d + 1 || (fields >> rest)) throw FormatError::at_line(path, n, expected);
+    if (!std::isfinite(min[d]) || !std::isfinite(max[d]) || min[d] > max[d])
+      throw FormatError::at_line(path, n, "bounds must be finite with min <= max");
+  }
+  if (next()) throw FormatError::at_line(path, n, "more lines than model.json's " + std::to_string(dims) + " inputs");
+}
+
+}  // namespace
+
 void EgoMotionModel::save(const std::string& folder) const {
   write_model_folder(folder, [&](const std::string& temporary) {
     for (int k = 0; k < 5; ++k)
@@ -235,68 +280,49 @@ void EgoMotionModel::save(const std::string& folder) const {
     range.precision(17);
     range << "x\n-1 1\n";
     for (std::size_t d = 0; d < input_min_.size(); ++d) range << d + 1 << ' ' << input_min_[d] << ' ' << input_max_[d] << '\n';
-    std::ofstream json(temporary + "/model.json");
-    json << report_.dump(2) << '\n';
     range.close();
+    if (!range) throw std::runtime_error(folder + ": cannot write the model's files");
+    nlohmann::json with_files = report_;
+    with_files["files"] = model_file_records(temporary, model_files());
+    std::ofstream json(temporary + "/model.json");
+    json << with_files.dump(2) << '\n';
     json.close();
-    if (!range || !json) throw std::runtime_error(folder + ": cannot write the model's files");
+    if (!json) throw std::runtime_error(folder + ": cannot write the model's files");
   });
 }
 
 EgoMotionModel EgoMotionModel::load(const std::string& folder) {
   EgoMotionModel m;
-  const std::string json_path = folder + "/model.json";
   m.report_ = read_model_json(folder);
-  const auto& r = m.report_;
-  const std::string kind = r.value("kind", "svr");
-  if (kind != "svr" && kind != "svr-position") throw std::runtime_error(json_path + ": a model of kind " + kind + ", not svr");
-  if (r.value("version", 0) != 1) throw std::runtime_error(json_path + ": unsupported model version (expected 1)");
-  std::size_t dims = 0;
-  try {
-    dims = r.at("input_dimensions").get<std::size_t>();
-    const auto& targets = r.at("targets");
-    if (!targets.is_array() || targets.size() != 5) throw std::runtime_error("five targets expected");
-    for (int k = 0; k < 5; ++k) {
-      const auto& t = targets[static_cast<std::size_t>(k)];
-      if (t.at("name").get<std::string>() != kTargets[static_cast<std::size_t>(k)])
-        throw std::runtime_error(std::string("target ") + std::to_string(k + 1) + " should be " + kTargets[static_cast<std::size_t>(k)]);
-      m.target_mean_[static_cast<std::size_t>(k)] = t.at("mean").get<double>();
-      m.target_scale_[static_cast<std::size_t>(k)] = t.at("scale").get<double>();
-      if (!(m.target_scale_[static_cast<std::size_t>(k)] > 0)) throw std::runtime_error(std::string(kTargets[static_cast<std::size_t>(k)]) + ": scale must be positive");
-    }
-  } catch (const std::exception& e) {
-    throw std::runtime_error(json_path + ": " + e.what());
+  const JsonFields r(m.report_, folder + "/model.json");
+  const std::string kind = r.string("kind");
+  if (kind != "svr" && kind != "svr-position") throw r.error("kind", "a model of kind " + kind + ", not svr or svr-position");
+  verify_model_files(folder, m.report_, model_files(), true);
+  // Inputs: up to 63 velocity values (a motion log's most) and two position inputs.
+  const std::size_t dims = r.count("input_dimensions", 65);
+  if (dims == 0) throw r.error("input_dimensions", "0: a model takes at least one input");
+  const std::vector<JsonFields> targets = r.objects("targets");
+  if (targets.size() != 5) throw r.error("targets", std::to_string(targets.size()) + " targets, expected five");
+  std::array<int, 5> support_vectors{};
+  std::array<double, 5> gamma{};
+  for (std::size_t k = 0; k < 5; ++k) {
+    const JsonFields& t = targets[k];
+    if (t.string("name") != kTargets[k]) throw t.error("name", std::string("should be ") + kTargets[k]);
+    m.target_mean_[k] = t.number("mean");
+    m.target_scale_[k] = t.number("scale");
+    if (!(m.target_scale_[k] > 0)) throw t.error("scale", "must be positive");
+    gamma[k] = t.number("gamma");
+    if (!(gamma[k] > 0)) throw t.error("gamma", "must be positive");
+    support_vectors[k] = static_cast<int>(t.count("support_vectors", 100'000'000));
   }
-  const std::string range_path = folder + "/inputs.range";
-  std::ifstream range(range_path);
-  if (!range) throw std::runtime_error(range_path + ": missing");
-  std::string line;
-  double lower = 0, upper = 0;
-  if (!std::getline(range, line) || line != "x" || !(range >> lower >> upper) || lower != -1 || upper != 1)
-    throw std::runtime_error(range_path + ": line 1–2: expected svm-scale's \"x\" and \"-1 1\"");
-  m.input_min_.assign(dims, 0);
-  m.input_max_.assign(dims, 0);
-  for (std::size_t d = 0; d < dims; ++d) {
-    std::size_t index = 0;
-    if (!(range >> index >> m.input_min_[d] >> m.input_max_[d]) || index != d + 1)
-      throw std::runtime_error(range_path + ": line " + std::to_string(d + 3) + ": expected \"" + std::to_string(d + 1) + " min max\"");
-  }
-  for (int k = 0; k < 5; ++k) {
-    m.regressors_.push_back(SvrRegressor::load(folder + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm"));
-    if (m.regressors_.back().input_dimensions() > static_cast<int>(dims))
-      throw std::runtime_error(folder + "/" + kTargets[static_cast<std::size_t>(k)] + ".svm: support vectors have " +
-                               std::to_string(m.regressors_.back().input_dimensions()) + " inputs, model.json says " +
-                               std::to_string(dims));
-  }
+  read_range_file(folder + "/inputs.range", dims, m.input_min_, m.input_max_);
+  for (std::size_t k = 0; k < 5; ++k)
+    m.regressors_.push_back(SvrRegressor::load(folder + "/" + kTargets[k] + ".svm", static_cast<int>(dims), support_vectors[k], gamma[k]));
   if (kind == "svr-position") {
-    try {
-      const auto& p = r.at("position_inputs");
-      m.position_sensor_ = {p.at("width").get<std::uint32_t>(), p.at("height").get<std::uint32_t>()};
-    } catch (const std::exception& e) {
-      throw std::runtime_error(json_path + ": position_inputs: " + e.what());
-    }
+    const JsonFields p = r.object("position_inputs");
+    m.position_sensor_ = {static_cast<std::uint32_t>(p.count("width", UINT32_MAX)), static_cast<std::uint32_t>(p.count("height", UINT32_MAX))};
     if (!m.position_sensor_.valid() || dims < 3)
-      throw std::runtime_error(json_path + ": position_inputs needs a sensor size and the velocity before two position inputs");
+      throw r.error("position_inputs", "needs a sensor size and the velocity before two position inputs");
   }
   return m;
 }

@@ -9,7 +9,7 @@
 // A model is a folder: mu_vx.svm, mu_vy.svm, chol_a.svm, chol_b.svm, chol_c.svm (libsvm model
 // files), inputs.range (svm-scale's format) and model.json (targets' scaling, the chosen
 // hyper-parameters, cross-validation errors, a summary of the training data, the program
-// version).
+// version, and each other file's size and SHA-256 under "files").
 
 #include <array>
 #include <cstdint>
@@ -70,7 +70,8 @@ class EgoMotionModel final : public FlowPredictor {
   // sample's scene covariance. Positions are normalised to [−1, 1] by the sensor size.
   static EgoMotionModel train_with_position(const std::vector<TrainingSample>& samples, SensorGeometry geometry,
                                             const TrainingOptions& options);
-  // Throws std::runtime_error naming the folder's file that is missing or wrong.
+  // Checks every file against model.json's sizes and checksums, then parses each completely;
+  // throws FormatError naming the folder's file that is missing, extra or wrong.
   static EgoMotionModel load(const std::string& folder);
   void save(const std::string& folder) const override;
 

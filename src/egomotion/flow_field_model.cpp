@@ -143,42 +143,44 @@ void FlowFieldModel::build_report(std::size_t rows, std::size_t samples, double 
 
 void FlowFieldModel::save(const std::string& folder) const {
   write_model_folder(folder, [&](const std::string& temporary) {
+    nlohmann::json with_files = report_;
+    with_files["files"] = model_file_records(temporary, {});  // model.json is its only file
     std::ofstream json(temporary + "/model.json");
-    json << report_.dump(2) << '\n';
+    json << with_files.dump(2) << '\n';
     json.close();
     if (!json) throw std::runtime_error(folder + ": cannot write model.json");
   });
 }
 
 FlowFieldModel FlowFieldModel::load(const std::string& folder) {
-  const std::string path = folder + "/model.json";
   FlowFieldModel m;
   m.report_ = read_model_json(folder);
-  try {
-    const auto& r = m.report_;
-    if (r.value("kind", "") != "flow-field") throw std::runtime_error("not a flow-field model");
-    if (r.value("version", 0) != 1) throw std::runtime_error("unsupported model version (expected 1)");
-    const auto dims = r.at("input_dimensions").get<std::size_t>();
-    m.geometry_ = {r.at("sensor").at("width").get<std::uint32_t>(), r.at("sensor").at("height").get<std::uint32_t>()};
-    if (!m.geometry_.valid()) throw std::runtime_error("impossible sensor size " + m.geometry_.to_string());
-    m.input_scale_ = r.at("input_scale").get<std::vector<double>>();
-    m.coef_x_ = r.at("mean_x").get<std::vector<double>>();
-    m.coef_y_ = r.at("mean_y").get<std::vector<double>>();
-    m.constant_ = r.at("covariance_constant").get<std::array<double, 3>>();
-    m.per_speed2_ = r.at("covariance_per_speed2").get<std::array<double, 3>>();
-    if (m.input_scale_.size() != dims) throw std::runtime_error("input_scale should have input_dimensions values");
-    for (const double s : m.input_scale_)
-      if (!(s > 0) || !std::isfinite(s)) throw std::runtime_error("input scales must be positive");
-    if (m.coef_x_.size() != kBasis * (dims + 1) || m.coef_y_.size() != kBasis * (dims + 1))
-      throw std::runtime_error("mean_x and mean_y should have 6 x (input_dimensions + 1) values");
-    const auto finite = [](const auto& v) { return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }); };
-    if (!finite(m.coef_x_) || !finite(m.coef_y_) || !finite(m.constant_) || !finite(m.per_speed2_))
-      throw std::runtime_error("coefficients must be finite numbers");
-    if (positive(m.constant_, 1e-12) != m.constant_ || positive(m.per_speed2_, 0.0) != m.per_speed2_)
-      throw std::runtime_error("the covariance parts must be positive definite");
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  const JsonFields r(m.report_, folder + "/model.json");
+  if (r.string("kind") != "flow-field") throw r.error("kind", "not a flow-field model");
+  // Its one file is model.json, every field of which is checked here: a hand-written one
+  // without "files" is accepted.
+  verify_model_files(folder, m.report_, {}, false);
+  const std::size_t dims = r.count("input_dimensions", 63);
+  const JsonFields sensor = r.object("sensor");
+  m.geometry_ = {static_cast<std::uint32_t>(sensor.count("width", UINT32_MAX)), static_cast<std::uint32_t>(sensor.count("height", UINT32_MAX))};
+  if (!m.geometry_.valid()) throw r.error("sensor", "impossible sensor size " + m.geometry_.to_string());
+  m.input_scale_ = r.numbers("input_scale");
+  m.coef_x_ = r.numbers("mean_x");
+  m.coef_y_ = r.numbers("mean_y");
+  const auto three = [&](const char* name) {
+    const std::vector<double> v = r.numbers(name);
+    if (v.size() != 3) throw r.error(name, std::to_string(v.size()) + " numbers, expected 3 (xx, xy, yy)");
+    return std::array<double, 3>{v[0], v[1], v[2]};
+  };
+  m.constant_ = three("covariance_constant");
+  m.per_speed2_ = three("covariance_per_speed2");
+  if (m.input_scale_.size() != dims) throw r.error("input_scale", "should have input_dimensions (" + std::to_string(dims) + ") values");
+  for (const double s : m.input_scale_)
+    if (!(s > 0)) throw r.error("input_scale", "input scales must be positive");
+  if (m.coef_x_.size() != kBasis * (dims + 1)) throw r.error("mean_x", "should have 6 x (input_dimensions + 1) values");
+  if (m.coef_y_.size() != kBasis * (dims + 1)) throw r.error("mean_y", "should have 6 x (input_dimensions + 1) values");
+  if (positive(m.constant_, 1e-12) != m.constant_) throw r.error("covariance_constant", "must be positive definite");
+  if (positive(m.per_speed2_, 0.0) != m.per_speed2_) throw r.error("covariance_per_speed2", "must be positive semi-definite");
   return m;
 }
 

@@ -33,7 +33,7 @@ class FlowFieldModel final : public FlowPredictor {
  public:
   // From the samples' cluster observations; throws std::invalid_argument if there are too few.
   static FlowFieldModel train(const std::vector<TrainingSample>& samples, SensorGeometry geometry, const FlowFieldOptions& options);
-  // Throws std::runtime_error naming model.json when it is missing or wrong.
+  // Throws FormatError naming model.json and the field when it is missing or wrong.
   static FlowFieldModel load(const std::string& folder);
   void save(const std::string& folder) const override;
 

@@ -10,10 +10,10 @@ namespace imd {
 
 std::unique_ptr<FlowPredictor> load_flow_predictor(const std::string& folder) {
   const nlohmann::json j = read_model_json(folder);
-  const std::string kind = j.value("kind", "svr");  // folders written before kinds existed
+  const std::string kind = j["kind"].get<std::string>();  // read_model_json checked it is a string
   if (kind == "svr" || kind == "svr-position") return std::make_unique<EgoMotionModel>(EgoMotionModel::load(folder));
   if (kind == "flow-field") return std::make_unique<FlowFieldModel>(FlowFieldModel::load(folder));
-  throw std::runtime_error(folder + "/model.json: unknown model kind \"" + kind + "\" (expected svr, svr-position or flow-field)");
+  throw JsonFields(j, folder + "/model.json").error("kind", "unknown model kind \"" + kind + "\" (expected svr, svr-position or flow-field)");
 }
 
 }  // namespace imd

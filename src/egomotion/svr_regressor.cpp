@@ -3,15 +3,112 @@
 #include <libsvm/svm.h>
 #include <unistd.h>
 
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
+#include <string_view>
+
+#include "io/format_error.hpp"
 
 namespace imd {
 
 namespace {
 
 void quiet(const char*) {}
+
+// A number of a libsvm model file, parsed as libsvm writes it; finite.
+bool parse_finite(std::string_view text, double& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && end == text.data() + text.size() && std::isfinite(value);
+}
+
+// Splits at single spaces, as libsvm writes its lines; an empty field (two spaces) is kept, so
+// that it is refused.
+std::vector<std::string_view> fields_of(std::string_view line) {
+  std::vector<std::string_view> out;
+  while (!line.empty()) {
+    const std::size_t space = line.find(' ');
+    out.push_back(line.substr(0, space));
+    if (space == std::string_view::npos) break;
+    line.remove_prefix(space + 1);
+  }
+  return out;
+}
+
+// The whole of a libsvm nu-SVR model file as svm_save_model writes it: header lines svm_type,
+// kernel_type, gamma, nr_class, total_sv, rho, then "SV" and one line per support vector
+// ("coef index:value ... "). Throws FormatError naming the line.
+void check_model_file(const std::string& path, int inputs, int support_vectors, double gamma) {
+  constexpr std::uintmax_t kMaxBytes = std::uintmax_t{1} << 30;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw FormatError::in_file(path, "missing");
+  if (size == 0) throw FormatError::in_file(path, "empty file (0 bytes): expected a libsvm model");
+  if (size > kMaxBytes) throw FormatError::in_file(path, std::to_string(size) + " bytes: more than a model file of 1 GiB");
+  std::ifstream in(path, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size))) throw FormatError::in_file(path, "cannot be read");
+  std::string_view rest(text);
+  std::uint64_t line_number = 0;
+  std::string_view line;
+  const auto next = [&] {
+    if (rest.empty()) return false;
+    const std::size_t end = rest.find('\n');
+    ++line_number;
+    if (end == std::string_view::npos) throw FormatError::at_line(path, line_number, "cut short (no end of line)");
+    line = rest.substr(0, end);
+    rest.remove_prefix(end + 1);
+    return true;
+  };
+  const auto fail = [&](const std::string& what) { return FormatError::at_line(path, line_number, what); };
+  const auto ends = [&](const std::string& what) { return FormatError::at_line(path, line_number + 1, "the file ends " + what); };
+  // The header: each key once, in libsvm's order.
+  const std::array<std::string_view, 6> keys = {"svm_type", "kernel_type", "gamma", "nr_class", "total_sv", "rho"};
+  for (const std::string_view key : keys) {
+    if (!next()) throw ends("before its header's \"" + std::string(key) + "\" line");
+    const std::size_t space = line.find(' ');
+    const std::string_view name = line.substr(0, space), value = space == std::string_view::npos ? "" : line.substr(space + 1);
+    if (name != key) throw fail("expected \"" + std::string(key) + " ...\" of a libsvm nu-SVR model, found \"" + std::string(line.substr(0, 40)) + "\"");
+    double number = 0;
+    if (key == "svm_type" && value != "nu_svr") throw fail("svm_type " + std::string(value) + ", expected nu_svr");
+    if (key == "kernel_type" && value != "rbf") throw fail("kernel_type " + std::string(value) + ", expected rbf");
+    if (key == "gamma" && (!parse_finite(value, number) || std::abs(number - gamma) > 1e-12 * std::abs(gamma)))
+      throw fail("gamma " + std::string(value) + ", model.json says " + std::to_string(gamma));
+    if (key == "nr_class" && value != "2") throw fail("nr_class " + std::string(value) + ", expected 2 (a regression model)");
+    if (key == "total_sv" && value != std::to_string(support_vectors))
+      throw fail("total_sv " + std::string(value) + ", model.json says " + std::to_string(support_vectors) + " support vectors");
+    if (key == "rho" && !parse_finite(value, number)) throw fail("rho \"" + std::string(value) + "\" is not a finite number");
+  }
+  if (!next()) throw ends("before \"SV\"");
+  if (line != "SV") throw fail("expected \"SV\" after the header");
+  for (int i = 0; i < support_vectors; ++i) {
+    if (!next()) throw ends("after " + std::to_string(i) + " of its " + std::to_string(support_vectors) + " support vectors");
+    std::vector<std::string_view> f = fields_of(line);
+    if (!f.empty() && f.back().empty()) f.pop_back();  // libsvm ends each line with a space
+    double value = 0;
+    if (f.empty() || !parse_finite(f[0], value))
+      throw fail("coefficient \"" + std::string(f.empty() ? "" : f[0]) + "\" is not a finite number");
+    int last = 0;
+    for (std::size_t k = 1; k < f.size(); ++k) {
+      const std::size_t colon = f[k].find(':');
+      int index = 0;
+      const std::string_view index_text = f[k].substr(0, colon);
+      const auto [end, error] = std::from_chars(index_text.data(), index_text.data() + index_text.size(), index);
+      if (colon == std::string_view::npos || error != std::errc() || end != index_text.data() + index_text.size())
+        throw fail("\"" + std::string(f[k]) + "\" is not index:value");
+      if (index <= last || index > inputs)
+        throw fail("feature index " + std::to_string(index) + " after " + std::to_string(last) + ": expected increasing indices within 1.." +
+                   std::to_string(inputs) + " (the model's inputs)");
+      if (!parse_finite(f[k].substr(colon + 1), value)) throw fail("feature value \"" + std::string(f[k].substr(colon + 1)) + "\" is not a finite number");
+      last = index;
+    }
+  }
+  if (next()) throw fail("more than the " + std::to_string(support_vectors) + " support vectors of total_sv");
+}
 
 // A row as libsvm nodes: index 1..d, then the −1 terminator.
 std::vector<svm_node> nodes(const std::vector<double>& x) {
@@ -59,16 +156,17 @@ SvrRegressor SvrRegressor::train(const std::vector<std::vector<double>>& inputs,
   return r;
 }
 
-SvrRegressor SvrRegressor::load(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": missing");
+SvrRegressor SvrRegressor::load(const std::string& path, int inputs, int support_vectors, double gamma) {
+  check_model_file(path, inputs, support_vectors, gamma);
+  svm_set_print_string_function(quiet);
   svm_model* m = svm_load_model(path.c_str());
-  if (!m) throw std::runtime_error(path + ": not a libsvm model file");
-  SvrRegressor r(m, 0);
-  if (svm_get_svm_type(m) != NU_SVR || m->param.kernel_type != RBF)
-    throw std::runtime_error(path + ": a libsvm model, but not a nu-SVR with an RBF kernel");
-  // The input dimension: the largest feature index of any support vector.
-  for (int i = 0; i < m->l; ++i)
-    for (const svm_node* n = m->SV[i]; n->index != -1; ++n) r.dimensions_ = std::max(r.dimensions_, n->index);
+  if (!m) throw FormatError::in_file(path, "libsvm cannot read it");
+  SvrRegressor r(m, inputs);
+  // What libsvm made of it, against what the file was checked to hold.
+  bool finite = std::isfinite(m->rho[0]);
+  for (int i = 0; i < m->l; ++i) finite = finite && std::isfinite(m->sv_coef[0][i]);
+  if (svm_get_svm_type(m) != NU_SVR || m->param.kernel_type != RBF || m->l != support_vectors || m->nr_class != 2 || !finite)
+    throw FormatError::in_file(path, "libsvm read it as another model than the file holds");
   return r;
 }
 

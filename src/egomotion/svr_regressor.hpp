@@ -23,9 +23,12 @@ class SvrRegressor {
   // Trains on rows of `inputs` (all of one length) and their `targets`.
   static SvrRegressor train(const std::vector<std::vector<double>>& inputs, const std::vector<double>& targets,
                             const SvrHyperParameters& h);
-  // Throws std::runtime_error naming the file when libsvm cannot read it or it is not a nu-SVR
-  // with an RBF kernel.
-  static SvrRegressor load(const std::string& path);
+  // Reads libsvm's model file after checking all of it with imd's own parser, so that libsvm
+  // (whose loader prints its own errors and accepts NaNs) only ever sees a well-formed file: a
+  // nu-SVR with an RBF kernel of this `gamma` (to 1e-12 relative), `support_vectors` vectors,
+  // every number finite, feature indices increasing within 1..`inputs`, each line whole.
+  // Throws FormatError naming the file and the line.
+  static SvrRegressor load(const std::string& path, int inputs, int support_vectors, double gamma);
 
   // The same model as libsvm's model file holds it (support vectors rounded as libsvm writes
   // them), so that predictions from memory and from the saved file agree exactly. libsvm's

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "egomotion/egomotion_model.hpp"
+#include "io/format_error.hpp"
 #include "test_support.hpp"
 
 namespace imd {
@@ -122,8 +123,8 @@ TEST(EgoMotionModel, PositionInputsLearnARotationFieldAndRoundTrip) {
   EXPECT_DOUBLE_EQ(loaded->field(v).at(30, 200).s_vy, m.field(v).at(30, 200).s_vy);
 }
 
-TEST(FlowPredictor, AnSvrFolderWithoutAKindLoadsAndPredictsAsBefore) {
-  // Folders written before model kinds existed are the same files with no "kind" in model.json.
+TEST(FlowPredictor, AnSvrFolderFromBeforeChecksumsIsRefusedWithAdviceToRetrain) {
+  // Folders written before model.json recorded its files' checksums (nor, earlier, a kind).
   std::vector<TrainingSample> samples;
   for (int i = 0; i < 40; ++i) {
     const double a = i % 7, b = i % 5;
@@ -141,21 +142,27 @@ TEST(FlowPredictor, AnSvrFolderWithoutAKindLoadsAndPredictsAsBefore) {
   nlohmann::json j;
   std::ifstream(folder + "/model.json") >> j;
   ASSERT_EQ(j.at("kind"), "svr");
+  ASSERT_TRUE(j.contains("files"));
+  j.erase("files");
+  std::ofstream(folder + "/model.json") << j.dump(2);
+  try {
+    load_flow_predictor(folder);
+    FAIL() << "a model without checksums loaded";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(std::string(e.what()), folder + "/model.json: no \"files\" with the sizes and checksums of the model's files (written by an imd "
+                                              "before models recorded them): retrain it with imd train");
+  }
   j.erase("kind");
   std::ofstream(folder + "/model.json") << j.dump(2);
-  const std::unique_ptr<FlowPredictor> loaded = load_flow_predictor(folder);
-  EXPECT_EQ(loaded->kind(), "svr");
-  for (const auto& s : samples) {
-    const FlowPrediction before = trained.predict(s.velocity), after = loaded->field(s.velocity).at(100, 50);
-    EXPECT_EQ(before.mu_vx, after.mu_vx);
-    EXPECT_EQ(before.mu_vy, after.mu_vy);
-    EXPECT_EQ(before.s_vx, after.s_vx);
-    EXPECT_EQ(before.s_vxvy, after.s_vxvy);
-    EXPECT_EQ(before.s_vy, after.s_vy);
+  try {
+    load_flow_predictor(folder);
+    FAIL() << "a model without a kind loaded";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(std::string(e.what()), folder + "/model.json: field kind: missing");
   }
   j["kind"] = "quantum";
   std::ofstream(folder + "/model.json") << j.dump(2);
-  EXPECT_THROW(load_flow_predictor(folder), std::runtime_error);
+  EXPECT_THROW(load_flow_predictor(folder), FormatError);
 }
 
 }  // namespace
