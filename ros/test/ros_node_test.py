@@ -30,26 +30,9 @@ import time
 
 import numpy as np
 
-DVS_EVENT_ARRAY = """# A DVS event array
-Header header
-uint32 height
-uint32 width
-dvs_msgs/Event[] events
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "support"))
+import dvs_msgs  # noqa: E402 (the tests' shared dvs_msgs definition)
 
-================================================================================
-MSG: std_msgs/Header
-uint32 seq
-time stamp
-string frame_id
-
-================================================================================
-MSG: dvs_msgs/Event
-uint16 x
-uint16 y
-time ts
-bool polarity
-"""
-DVS_EVENT_ARRAY_MD5 = "5e8beee5a6c107e504c2e78903c224b8"  # dvs_msgs' own
 JOINT_NAMES = ["neck_pitch", "neck_roll", "neck_yaw", "eyes_tilt", "eyes_version", "eyes_vergence"]
 PACKET_US = 1000
 JOINT_LAG_US = 5000
@@ -72,14 +55,6 @@ def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def read_events(path):
-    """events.imdev: a 32-byte header, then int64 t, uint16 x, uint16 y, uint8 p, 3 zero bytes."""
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89IMDEVT\n":
-        fail(path + ": not a native event file")
-    return np.frombuffer(data, dtype=np.dtype([("t", "<i8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1"), ("pad", "V3")]), offset=32)
 
 
 def read_array(path, dtype):
@@ -133,15 +108,11 @@ def read_objects_csv(path):
 
 
 def write_bag(bag_path, events, joints, geometry):
-    import genpy.dynamic
     import rosbag
     import rospy
     from sensor_msgs.msg import JointState
 
-    types = genpy.dynamic.generate_dynamic("dvs_msgs/EventArray", DVS_EVENT_ARRAY)
-    EventArray, Event = types["dvs_msgs/EventArray"], types["dvs_msgs/Event"]
-    if EventArray._md5sum != DVS_EVENT_ARRAY_MD5:
-        fail("genpy's dvs_msgs/EventArray md5 %s, dvs_msgs' is %s" % (EventArray._md5sum, DVS_EVENT_ARRAY_MD5))
+    EventArray, Event = dvs_msgs.event_array_types()
 
     def stamp(t_us):
         return rospy.Time(int(t_us // 1000000), int(t_us % 1000000) * 1000)
@@ -208,8 +179,7 @@ def main():
         run([imd, "simulate", "--quiet", "--preset", "train", "--duration", "1", "--out", tmp + "/train"])
         run([imd, "simulate", "--quiet", "--preset", "test-hand-130", "--duration", "1", "--out", tmp + "/test"])
         run([imd, "train", "--quiet", tmp + "/train", "--out", tmp + "/model"])
-        events = read_events(tmp + "/test/events.imdev")
-        geometry = struct.unpack_from("<II", open(tmp + "/test/events.imdev", "rb").read(), 16)
+        events, geometry = dvs_msgs.read_native_events(tmp + "/test/events.imdev")
         joints = []
         for line in open(tmp + "/test/joints.txt"):
             if line.strip() and not line.startswith("#"):

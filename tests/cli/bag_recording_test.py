@@ -23,23 +23,10 @@ import sys
 
 import numpy as np
 
-DVS_EVENT_ARRAY = """Header header
-uint32 height
-uint32 width
-Event[] events
-================================================================================
-MSG: std_msgs/Header
-uint32 seq
-time stamp
-string frame_id
-================================================================================
-MSG: dvs_msgs/Event
-uint16 x
-uint16 y
-time ts
-bool polarity
-"""
-DVS_EVENT_ARRAY_MD5 = "5e8beee5a6c107e504c2e78903c224b8"  # dvs_msgs' own, as DESIGN §3 gives it
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import dvs_msgs  # noqa: E402 (the tests' shared dvs_msgs definition, beside this folder)
+from dvs_msgs import read_native_events  # noqa: E402
+
 PACKET_US = 1000
 RECORD_TIME_OFFSET_S = 1000  # the bag's record times after the stamps: rosbag has no use for time 0
 
@@ -56,31 +43,17 @@ def run(imd, *args):
     return result.stdout
 
 
-def read_native_events(path):
-    """events.imdev: a 32-byte header, then int64 t, uint16 x, uint16 y, uint8 p, 3 zero bytes."""
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89IMDEVT\n":
-        fail(path + ": not a native event file")
-    width, height = np.frombuffer(data[16:24], dtype="<u4")
-    events = np.frombuffer(data, dtype=np.dtype([("t", "<i8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1"), ("pad", "V3")]), offset=32)
-    return events, (int(width), int(height))
-
-
 def read_imu_text(path):
     rows = [line.split() for line in open(path) if line.strip() and not line.startswith("#")]
     return [(int(r[0]), [float(v) for v in r[1:4]]) for r in rows]
 
 
 def write_bag(recording, bag_path, compression):
-    import genpy.dynamic
     import rosbag
     import rospy
     from sensor_msgs.msg import Imu
 
-    types = genpy.dynamic.generate_dynamic("dvs_msgs/EventArray", DVS_EVENT_ARRAY)
-    EventArray, Event = types["dvs_msgs/EventArray"], types["dvs_msgs/Event"]
-    if EventArray._md5sum != DVS_EVENT_ARRAY_MD5:
-        fail("genpy's dvs_msgs/EventArray md5 %s, dvs_msgs' is %s" % (EventArray._md5sum, DVS_EVENT_ARRAY_MD5))
+    EventArray, Event = dvs_msgs.event_array_types()
 
     def stamp(t_us):
         return rospy.Time(int(t_us // 1000000), int(t_us % 1000000) * 1000)

@@ -16,38 +16,23 @@ python3-sensor-msgs), not by imd, with plain-text references of what they hold:
 """
 
 import math
+import os
 import random
 import sys
 
 import genpy
-import genpy.dynamic
 import rosbag
 from sensor_msgs.msg import Imu, JointState
 
-DVS_DEFINITION = """Header header
-uint32 height
-uint32 width
-Event[] events
-================================================================================
-MSG: std_msgs/Header
-uint32 seq
-time stamp
-string frame_id
-================================================================================
-MSG: dvs_msgs/Event
-uint16 x
-uint16 y
-time ts
-bool polarity
-"""
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import dvs_msgs  # noqa: E402 (the tests' shared dvs_msgs definition)
 
 DEG = 180.0 / math.pi
 G = 9.80665
 
 
 def main(out):
-    types = genpy.dynamic.generate_dynamic("dvs_msgs/EventArray", DVS_DEFINITION)
-    EventArray, Event = types["dvs_msgs/EventArray"], types["dvs_msgs/Event"]
+    EventArray, Event = dvs_msgs.event_array_types()
     rng = random.Random(7)
     t0 = 1675956550 * 10**9 + 318678998  # ns
 
