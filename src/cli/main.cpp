@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -52,6 +53,12 @@ int main(int argc, char** argv) {
     // --help is a "parse error" that exits 0; every other one is a usage error: status 2.
     const int status = app.exit(e);
     return status == 0 ? 0 : 2;
+  } catch (const std::bad_alloc&) {
+    // The last resort: every reader bounds what a header asks for, but a stage may still ask
+    // for more memory than the machine has.
+    std::fprintf(stderr, "imd: error: out of memory: the input needs more than this machine can allocate (a sensor size "
+                         "or count in a file's header too large?)\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "imd: error: %s\n", imd::with_final_names(e.what()).c_str());
     return 1;

@@ -19,6 +19,7 @@
 #include "io/bag/bag_reader.hpp"
 #include "io/event_array_format.hpp"
 #include "io/event_files.hpp"
+#include "io/pixel_budget.hpp"
 #include "io/recording.hpp"
 #include "pipeline/source_events.hpp"
 #include "tracking/corner_tracker.hpp"
@@ -41,6 +42,7 @@ void run_track(const TrackArgs& a) {
   const RecordingPaths paths{a.in};
   auto stream = open_event_reader(recording ? paths.events() : a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;
+  require_stage_pixels(recording ? paths.events() : a.in, g);
   CpuDetector corners;
   if (recording) corners = make_cpu_detector(g, a.harris.resolved(), a.threads);
   // Truth, where the recording has it.

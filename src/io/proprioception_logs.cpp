@@ -32,10 +32,14 @@ std::size_t parse_row(LineReader& lines, std::string_view line, std::int64_t& t,
   return n - 1;
 }
 
+// Strictly increasing: the velocity estimator differentiates positions over time, and a
+// repeated time has no velocity.
 void check_time(LineReader& lines, std::int64_t t, std::int64_t& last) {
   if (t < last)
     throw FormatError::at_line(lines.path(), lines.line_number(),
                                "time goes back from " + std::to_string(last) + " to " + std::to_string(t) + " us");
+  if (t == last)
+    throw FormatError::at_line(lines.path(), lines.line_number(), "time " + std::to_string(t) + " us repeats the previous sample's");
   last = t;
 }
 

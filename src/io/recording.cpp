@@ -6,6 +6,7 @@
 #include "io/bag/bag_reader.hpp"
 #include "io/event_files.hpp"
 #include "io/format_error.hpp"
+#include "io/pixel_budget.hpp"
 #include "io/line_reader.hpp"
 
 namespace imd {
@@ -33,7 +34,9 @@ std::unique_ptr<ReorderingStream> open_recording_events(const RecordingPaths& pa
   ReadOptions options;
   options.events_topic = paths.topics.events;
   options.reorder_window_us = paths.reorder_window_us;
-  return open_event_reader(paths.events(), options);
+  auto events = open_event_reader(paths.events(), options);
+  require_stage_pixels(paths.events(), events->info().geometry);  // a recording's events go through per-pixel stages
+  return events;
 }
 
 namespace {

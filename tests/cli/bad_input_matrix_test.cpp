@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -56,12 +57,30 @@ const BadInput kCases[] = {
     {"train: a NaN joint", "train {D}/nan --out {D}/m", 1, "{D}/nan/joints.txt: line 10: field 2 \"nan\" is not a finite number", "m"},
     {"train: an infinite joint", "train {D}/inf --out {D}/m", 1, "{D}/inf/joints.txt: line 10: field 2 \"inf\" is not a finite number", "m"},
     {"train: time going back", "train {D}/back --out {D}/m", 1, "{D}/back/joints.txt: line 10: time goes back", "m"},
+    {"train: a repeated time", "train {D}/repeat --out {D}/m", 1, "{D}/repeat/joints.txt: line 10: time ", "m"},
     {"train: no velocity log", "train {D}/folder --out {D}/m", 1, "{D}/folder: no joints.txt, imu.txt or gyro.txt", "m"},
     {"train: an unknown model kind", "train {D}/rec --out {D}/m --model deep", 2, "--model: deep not in", "m"},
     {"train: one fold", "train {D}/rec --out {D}/m --cv 1", 2, "--cv: must be a whole number within [2, 50], got 1", "m"},
     {"run: model.json missing", "run {D}/rec --model {D}/model_missing --out {D}/r", 1, "{D}/model_missing/model.json: missing", "r/run.json"},
     {"run: model.json damaged", "run {D}/rec --model {D}/model_damaged --out {D}/r", 1, "{D}/model_damaged/model.json: not JSON", "r/run.json"},
     {"run: a folder that is no model", "run {D}/rec --model {D}/folder --out {D}/r", 1, "{D}/folder/model.json: missing", "r/run.json"},
+    {"run: an .svm file cut in half", "run {D}/rec --model {D}/svr_cut --out {D}/r", 1, "{D}/svr_cut/mu_vx.svm: ", "r/run.json"},
+    {"run: an .svm coefficient nan", "run {D}/rec --model {D}/svr_nan --out {D}/r", 1, "{D}/svr_nan/mu_vy.svm: ", "r/run.json"},
+    {"run: an .svm coefficient 1e999", "run {D}/rec --model {D}/svr_huge --out {D}/r", 1, "{D}/svr_huge/mu_vy.svm: ", "r/run.json"},
+    {"run: two .svm files swapped", "run {D}/rec --model {D}/svr_swapped --out {D}/r", 1, "{D}/svr_swapped/chol_a.svm: ", "r/run.json"},
+    {"run: inputs.range a byte short", "run {D}/rec --model {D}/svr_range --out {D}/r", 1,
+     "{D}/svr_range/inputs.range: ", "r/run.json"},
+    {"run: an emptied .svm file", "run {D}/rec --model {D}/svr_empty --out {D}/r", 1,
+     "{D}/svr_empty/chol_c.svm: 0 bytes, model.json says ", "r/run.json"},
+    {"run: an .svm file missing", "run {D}/rec --model {D}/svr_missing --out {D}/r", 1,
+     "{D}/svr_missing/chol_b.svm: missing (model.json lists it)", "r/run.json"},
+    {"run: an extra file in the model", "run {D}/rec --model {D}/svr_extra --out {D}/r", 1,
+     "{D}/svr_extra/extra.svm: not a file of this model", "r/run.json"},
+    {"run: model.json's kind null", "run {D}/rec --model {D}/model_kind_null --out {D}/r", 1,
+     "{D}/model_kind_null/model.json: field kind: expected a string, found null", "r/run.json"},
+    {"corners: a 65535x65535 header", "corners {D}/huge.imdev --out {D}/c.imdev", 1, "{D}/huge.imdev: its 65535x65535 sensor", "c.imdev"},
+    {"run: a 65535x65535 recording", "run {D}/huge --model {D}/model --out {D}/r", 1, "{D}/huge/events.imdev: its 65535x65535 sensor",
+     "r/run.json"},
     {"run: --threshold -1", "run {D}/rec --model {D}/model --out {D}/r --threshold -1", 2, "--threshold: must be a number within [0, 1000000], got -1", "r/run.json"},
     {"run: a NaN joint", "run {D}/nan --model {D}/model --out {D}/r", 1, "{D}/nan/joints.txt: line 10", "r/run.json"},
     {"run: --batch 0", "run {D}/rec --model {D}/model --out {D}/r --batch 0", 2, "--batch", "r/run.json"},
@@ -108,21 +127,58 @@ class BadInputs {
     fs::remove(d + "/model_missing/model.json");
     fs::copy(d + "/model", d + "/model_damaged");
     test::write_bytes(d + "/model_damaged/model.json", "{\"format\": \"imd ego-motion model\", \"kind\": \"flow-field\"");
-    // Joint logs with line 10 broken three ways.
+    fs::copy(d + "/model", d + "/model_kind_null");
+    const std::string field_json = test::read_bytes(d + "/model/model.json");
+    test::write_bytes(d + "/model_kind_null/model.json", std::regex_replace(field_json, std::regex("\"kind\": \"flow-field\""), "\"kind\": null"));
+    // An SVR model damaged as files get damaged: cut, a number replaced, swapped, emptied, gone.
+    prepare(imd + " train --quiet " + d + "/rec --out " + d + "/svr --model svr --cv 2 --c-grid 1 --gamma-grid 1 --nu-grid 0.5 --max-samples 40");
+    const auto damaged = [&](const std::string& name, const std::string& file, const std::function<std::string(std::string)>& change) {
+      fs::copy(d + "/svr", d + "/" + name);
+      test::write_bytes(d + "/" + name + "/" + file, change(test::read_bytes(d + "/svr/" + file)));
+    };
+    const auto first_coefficient = [](const std::string& to) {
+      return [to](std::string svm) {
+        const std::size_t at = svm.find("\nSV\n") + 4;
+        return svm.replace(at, svm.find(' ', at) - at, to);
+      };
+    };
+    damaged("svr_cut", "mu_vx.svm", [](std::string svm) { return svm.substr(0, svm.size() / 2); });
+    damaged("svr_nan", "mu_vy.svm", first_coefficient("nan"));
+    damaged("svr_huge", "mu_vy.svm", first_coefficient("1e999"));
+    damaged("svr_swapped", "chol_a.svm", [&](std::string) { return test::read_bytes(d + "/svr/chol_b.svm"); });
+    test::write_bytes(d + "/svr_swapped/chol_b.svm", test::read_bytes(d + "/svr/chol_a.svm"));
+    damaged("svr_range", "inputs.range", [](std::string range) { return range.substr(0, range.size() - 1); });
+    damaged("svr_empty", "chol_c.svm", [](std::string) { return std::string(); });
+    damaged("svr_missing", "chol_b.svm", [](std::string s) { return s; });
+    fs::remove(d + "/svr_missing/chol_b.svm");
+    damaged("svr_extra", "mu_vx.svm", [](std::string s) { return s; });
+    fs::copy(d + "/svr/mu_vx.svm", d + "/svr_extra/extra.svm");
+    // A native file whose header declares a 65535x65535 sensor, bytes as native_format.hpp
+    // documents them: legal events, but more pixels than the per-pixel stages allocate for.
+    std::string huge = std::string("\x89IMDEVT\n", 8);
+    const auto le = [&huge](std::uint64_t v, int bytes) {
+      for (int i = 0; i < bytes; ++i) huge += static_cast<char>((v >> (8 * i)) & 0xff);
+    };
+    le(1, 4), le(16, 4), le(65535, 4), le(65535, 4), le(100, 8);
+    for (std::uint64_t i = 0; i < 100; ++i) le(i * 1000, 8), le(i % 50, 2), le(i % 40, 2), le(i % 2, 1), le(0, 3);
+    test::write_bytes(d + "/huge.imdev", huge);
+    fs::create_directories(d + "/huge");
+    test::write_bytes(d + "/huge/events.imdev", huge);
+    fs::copy(d + "/rec/joints.txt", d + "/huge/joints.txt");
+    // Joint logs with line 10 broken four ways.
     const std::string joints = test::read_bytes(d + "/rec/joints.txt");
-    for (const std::string bad : {"nan", "inf", "back"}) {
+    for (const std::string bad : {"nan", "inf", "back", "repeat"}) {
       fs::create_directories(d + "/" + bad);
       fs::copy(d + "/rec/events.imdev", d + "/" + bad + "/events.imdev");
       std::istringstream in(joints);
-      std::string line, out;
+      std::string line, out, previous_t;
       for (int n = 1; std::getline(in, line); ++n) {
-        if (n == 10) {
-          std::istringstream fields(line);
-          std::string t, q0, rest;
-          fields >> t >> q0;
-          std::getline(fields, rest);
-          line = bad == "back" ? "5 " + q0 + rest : t + " " + bad + rest;
-        }
+        std::istringstream fields(line);
+        std::string t, q0, rest;
+        fields >> t >> q0;
+        std::getline(fields, rest);
+        if (n == 10) line = bad == "back" ? "5 " + q0 + rest : bad == "repeat" ? previous_t + " " + q0 + rest : t + " " + bad + rest;
+        previous_t = t;
         out += line + "\n";
       }
       test::write_bytes(d + "/" + bad + "/joints.txt", out);

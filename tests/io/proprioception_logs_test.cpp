@@ -26,6 +26,7 @@ TEST(ProprioceptionLogs, JointLogErrorsNameTheLine) {
       {"0 1 2 3\n10 1 2\n", ": line 2: has 2 joints, earlier lines 3"},
       {"0 1 2\n10 1 x\n", ": line 2: field 3 \"x\" is not a number"},
       {"10 1 2\n5 1 2\n", ": line 2: time goes back from 10 to 5 us"},
+      {"0 1 2\n10 1 2\n10 1 3\n", ": line 3: time 10 us repeats the previous sample's"},
       {"1.5 1 2\n", ": line 1: time \"1.5\" is not integer microseconds"},
       {"# nothing\n", ": no joint samples"},
   };
