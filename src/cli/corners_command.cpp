@@ -16,7 +16,6 @@
 #include "corner_backend.hpp"
 #include "io/event_array_format.hpp"
 #include "io/pixel_budget.hpp"
-#include "io/pixel_budget.hpp"
 #include "vulkan_corner_detector.hpp"
 
 namespace imd::cli {
@@ -38,7 +37,6 @@ void run_corners(const CornersArgs& a) {
   const HarrisParameters harris = a.harris_args.resolved();
   auto stream = open_event_reader(a.in, a.read.to_options());
   const SensorGeometry g = stream->info().geometry;
-  require_stage_pixels(a.in, g);
   require_stage_pixels(a.in, g);
   std::unique_ptr<vk::VulkanContext> context;
   std::unique_ptr<CornerDetector> detector;
