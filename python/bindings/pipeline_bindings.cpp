@@ -1,6 +1,7 @@
 // The whole method as one streaming object, as a robot runs it: velocities pushed as they
 // arrive, event packets processed into labelled flow events.
 
+#include <cmath>
 #include <mutex>
 
 #include <pybind11/stl.h>
@@ -40,8 +41,11 @@ class PyPipeline {
 
   void push_velocity(std::int64_t t, const std::vector<double>& v) {
     check_width(v.size(), "push_velocity");
+    check_finite(v.data(), v.size(), "push_velocity", 0);
     const std::lock_guard lock(mutex_);
+    check_time(t, last_velocity_t_, "push_velocity", 0);
     pipeline_->push_velocity({t, v});
+    last_velocity_t_ = t;
   }
 
   void push_velocities(const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& t,
@@ -52,6 +56,14 @@ class PyPipeline {
     const auto tv = t.unchecked<1>();
     const auto vv = v.unchecked<2>();
     const std::lock_guard lock(mutex_);
+    // All checked before any is pushed, so that a refused call leaves the pipeline as it was.
+    std::int64_t last = last_velocity_t_;
+    for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+      check_finite(vv.data(i, 0), static_cast<std::size_t>(v.shape(1)), "push_velocities", i);
+      check_time(tv(i), last, "push_velocities", i);
+      last = tv(i);
+    }
+    last_velocity_t_ = last;
     for (py::ssize_t i = 0; i < t.shape(0); ++i) {
       VelocitySample s{tv(i), std::vector<double>(static_cast<std::size_t>(v.shape(1)))};
       for (py::ssize_t j = 0; j < v.shape(1); ++j) s.v[static_cast<std::size_t>(j)] = vv(i, j);
@@ -144,11 +156,25 @@ class PyPipeline {
       throw std::invalid_argument(std::string(what) + ": " + std::to_string(width) + " velocity values, the model takes " +
                                   std::to_string(pipeline_->input_dimensions()));
   }
+  // A NaN or an infinity would pass into every prediction; ValueError naming the row.
+  static void check_finite(const double* v, std::size_t n, const char* what, py::ssize_t row) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (!std::isfinite(v[j]))
+        throw std::invalid_argument(std::string(what) + ": row " + std::to_string(row) + ", value " + std::to_string(j) + " is " +
+                                    std::to_string(v[j]) + ", not a finite number");
+  }
+  // Velocities in time order (a repeated time is allowed, as the velocity history takes it).
+  static void check_time(std::int64_t t, std::int64_t last, const char* what, py::ssize_t row) {
+    if (t < last)
+      throw std::invalid_argument(std::string(what) + ": row " + std::to_string(row) + ": time goes back from " + std::to_string(last) +
+                                  " to " + std::to_string(t) + " us");
+  }
   SensorGeometry geometry_;
   vk::CornerBackend backend_;  // its detector moved into the pipeline
   std::unique_ptr<IndependentMotionPipeline> pipeline_;
   std::mutex mutex_;
   std::int64_t last_t_ = INT64_MIN;
+  std::int64_t last_velocity_t_ = INT64_MIN;  // the newest velocity pushed
   std::size_t last_labelled_ = 0;
   bool objects_ = false;  // the object stage runs
 };
