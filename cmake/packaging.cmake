@@ -23,5 +23,5 @@ math(EXPR IMD_NEXT_PYTHON_MINOR "${Python_VERSION_MINOR} + 1")
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${IMD_NEXT_PYTHON_MINOR}), python3-numpy")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "mesa-vulkan-drivers, gnuplot-nox, libeigen3-dev, nlohmann-json3-dev, libvulkan-dev, libhdf5-dev, libpng-dev, liblz4-dev, libzstd-dev, libsqlite3-dev, libbz2-dev, libsvm-dev, pkg-config")
+    "mesa-vulkan-drivers, gnuplot-nox, libeigen3-dev, nlohmann-json3-dev, libvulkan-dev, libhdf5-dev, libpng-dev, liblz4-dev, libzstd-dev, libsqlite3-dev, libbz2-dev, libsvm-dev, libssl-dev, pkg-config")
 include(CPack)
