@@ -9,8 +9,8 @@
 
 #include "cli/commands.hpp"
 #include "cli/interruption.hpp"
-#include "io/output_folder.hpp"
 #include "cli/option_values.hpp"
+#include "io/output_folder.hpp"
 
 int main(int argc, char** argv) {
   imd::cli::handle_interruptions();
@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
   imd::cli::add_run_command(app);
   imd::cli::add_eval_command(app);
   imd::cli::add_align_command(app);
+  imd::cli::check_option_values(app);
   // CLI11 would only say that a subcommand is required.
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
-  imd::cli::check_option_values(app);
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) {
       names += (names.empty() ? "" : ", ") + sub->get_name();

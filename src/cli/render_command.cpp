@@ -76,7 +76,6 @@ void run_render(const RenderArgs& a) {
   if (std::filesystem::is_directory(a.recording) && std::filesystem::exists(rec.labels()))
     labels = std::make_unique<EventArrayReader<EventLabel>>(rec.labels());
   const std::int64_t window = parse_duration_us(a.window);
-  if (window <= 0) throw std::invalid_argument("--window must be positive");
   const SensorGeometry g = stream->info().geometry;
   std::unique_ptr<LabelledWindows> labelled;
   if (!a.labelled.empty()) labelled = std::make_unique<LabelledWindows>(a.labelled);
