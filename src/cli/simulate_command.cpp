@@ -10,6 +10,7 @@
 #include "cli/option_values.hpp"
 #include "cli/progress.hpp"
 #include "cli/time_offset_option.hpp"
+#include "io/binary_input.hpp"
 #include "io/event_files.hpp"
 #include "io/output_folder.hpp"
 #include "sim/simulator.hpp"
@@ -30,6 +31,7 @@ void run_simulate(const SimulateArgs& a) {
   OutputFolder folder(a.out, "meta.json");
   sim::SimulationConfig config = a.preset.empty() ? sim::SimulationConfig{} : sim::preset_config(a.preset);
   if (!a.config.empty()) {
+    require_regular_file(a.config);  // a FIFO would block the open
     std::ifstream in(a.config);
     if (!in) throw std::runtime_error(a.config + ": cannot open");
     nlohmann::json j;

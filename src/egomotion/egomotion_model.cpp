@@ -2,6 +2,7 @@
 
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "egomotion/model_folder.hpp"
+#include "io/binary_input.hpp"
 #include "version.hpp"
 
 namespace imd {
@@ -241,6 +243,7 @@ std::vector<std::string> model_files() {
 // svm-scale's range file of `dims` inputs, all of it: "x", "-1 1", then "d min max" per input,
 // each line ending in a newline, finite bounds with min <= max. Throws FormatError naming the line.
 void read_range_file(const std::string& path, std::size_t dims, std::vector<double>& min, std::vector<double>& max) {
+  if (std::filesystem::exists(path)) require_regular_file(path);  // a FIFO would block the open
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError::in_file(path, "missing");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

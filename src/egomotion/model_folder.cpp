@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "io/binary_input.hpp"
 #include "io/temporary_files.hpp"
 
 namespace imd {
@@ -43,6 +44,7 @@ void write_model_folder(const std::string& folder, const std::function<void(cons
 nlohmann::json read_model_json(const std::string& folder) {
   if (!fs::is_directory(folder)) throw FormatError::in_file(folder, "not a model folder (imd train writes one)");
   const std::string json_path = folder + "/model.json";
+  if (fs::exists(json_path)) require_regular_file(json_path);  // a FIFO would block the open
   std::ifstream in(json_path);
   if (!in) throw FormatError::in_file(json_path, "missing");
   nlohmann::json j;
@@ -106,6 +108,7 @@ void verify_model_files(const std::string& folder, const nlohmann::json& model_j
 }
 
 std::string file_sha256(const std::string& path) {
+  require_regular_file(path);  // a FIFO would block the open
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError::in_file(path, "cannot be read");
   const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> context(EVP_MD_CTX_new(), EVP_MD_CTX_free);

@@ -1,9 +1,12 @@
 #include "sim/simulation_config.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <stdexcept>
+
+#include "io/binary_input.hpp"
 
 namespace imd::sim {
 
@@ -321,6 +324,7 @@ SimulationConfig preset_config(const std::string& name) {
 }
 
 SimulationConfig recording_config(const std::string& path) {
+  if (std::filesystem::exists(path)) require_regular_file(path);  // a FIFO would block the open
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open (a simulated recording has a meta.json)");
   nlohmann::json meta;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -63,6 +65,8 @@ const BadInput kCases[] = {
     {"train: one fold", "train {D}/rec --out {D}/m --cv 1", 2, "--cv: must be a whole number within [2, 50], got 1", "m"},
     {"run: model.json missing", "run {D}/rec --model {D}/model_missing --out {D}/r", 1, "{D}/model_missing/model.json: missing", "r/run.json"},
     {"run: model.json damaged", "run {D}/rec --model {D}/model_damaged --out {D}/r", 1, "{D}/model_damaged/model.json: not JSON", "r/run.json"},
+    {"run: model.json a FIFO", "run {D}/rec --model {D}/model_fifo --out {D}/r", 1, "{D}/model_fifo/model.json: not a regular file (a FIFO)", "r/run.json"},
+    {"simulate: a FIFO for --config", "simulate --config {D}/config.fifo --out {D}/s", 1, "{D}/config.fifo: not a regular file (a FIFO)", "s"},
     {"run: a folder that is no model", "run {D}/rec --model {D}/folder --out {D}/r", 1, "{D}/folder/model.json: missing", "r/run.json"},
     {"run: an .svm file cut in half", "run {D}/rec --model {D}/svr_cut --out {D}/r", 1, "{D}/svr_cut/mu_vx.svm: ", "r/run.json"},
     {"run: an .svm coefficient nan", "run {D}/rec --model {D}/svr_nan --out {D}/r", 1, "{D}/svr_nan/mu_vy.svm: ", "r/run.json"},
@@ -125,6 +129,11 @@ class BadInputs {
     test::write_bytes(d + "/outside.txt", "# geometry 10x10\n5 1 1 1\n6 11 1 1\n");
     fs::copy(d + "/model", d + "/model_missing");
     fs::remove(d + "/model_missing/model.json");
+    fs::copy(d + "/model", d + "/model_fifo");
+    fs::remove(d + "/model_fifo/model.json");
+    // FIFOs where files are read: opening one would wait for a writer for ever.
+    if (::mkfifo((d + "/model_fifo/model.json").c_str(), 0600) != 0 || ::mkfifo((d + "/config.fifo").c_str(), 0600) != 0)
+      throw std::runtime_error("mkfifo failed in " + d);
     fs::copy(d + "/model", d + "/model_damaged");
     test::write_bytes(d + "/model_damaged/model.json", "{\"format\": \"imd ego-motion model\", \"kind\": \"flow-field\"");
     fs::copy(d + "/model", d + "/model_kind_null");
