@@ -35,6 +35,7 @@ class SharedPredictor final : public FlowPredictor {
   std::string kind() const override { return model_->predictor().kind(); }
   const nlohmann::json& report() const override { return model_->predictor().report(); }
   void save(const std::string& folder) const override { model_->predictor().save(folder); }
+  SensorGeometry sensor() const override { return model_->predictor().sensor(); }
 
  private:
   std::shared_ptr<const Model> model_;

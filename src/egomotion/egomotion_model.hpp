@@ -83,6 +83,7 @@ class EgoMotionModel final : public FlowPredictor {
   FlowField field(const std::vector<double>& velocity) const override;
   int input_dimensions() const override { return static_cast<int>(input_min_.size()) - (position_inputs() ? 2 : 0); }
   std::string kind() const override { return position_inputs() ? "svr-position" : "svr"; }
+  SensorGeometry sensor() const override { return position_sensor_; }  // 0x0 for the paper's svr
   bool position_inputs() const { return position_sensor_.valid(); }  // kind svr-position
   // Chosen hyper-parameters, cross-validation errors and the training summary.
   const nlohmann::json& report() const override { return report_; }

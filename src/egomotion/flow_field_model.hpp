@@ -40,6 +40,7 @@ class FlowFieldModel final : public FlowPredictor {
   FlowField field(const std::vector<double>& velocity) const override;
   int input_dimensions() const override { return static_cast<int>(input_scale_.size()); }
   std::string kind() const override { return "flow-field"; }
+  SensorGeometry sensor() const override { return geometry_; }  // positions are normalised by it
   const nlohmann::json& report() const override { return report_; }
 
  private:

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "events/sensor_geometry.hpp"
 #include "egomotion/flow_field.hpp"
 
 namespace imd {
@@ -32,6 +33,9 @@ class FlowPredictor {
   virtual const nlohmann::json& report() const = 0;
   // Writes the folder (under a temporary name, then renamed over any old one).
   virtual void save(const std::string& folder) const = 0;
+  // The sensor the model's positions are normalised by, so the only one it predicts for; 0x0
+  // for a model without positions (the paper's svr), which fits any sensor.
+  virtual SensorGeometry sensor() const { return {}; }
 };
 
 // Loads a model folder of either kind; throws std::runtime_error naming the file that is wrong.

@@ -26,6 +26,11 @@ IndependentMotionPipeline::IndependentMotionPipeline(std::unique_ptr<CornerDetec
     : geometry_(geometry), corners_(std::move(corners)), tracker_(geometry, tracker), model_(std::move(model)),
       classifier_(model_ ? *model_ : throw std::invalid_argument("pipeline: no ego-motion model"), classifier) {
   if (!corners_) throw std::invalid_argument("pipeline: no corner detector");
+  // A model's flow field is a function of the pixel on the sensor it was trained on; on another
+  // sensor it predicts nonsense without a sign of it.
+  if (const SensorGeometry trained = model_->sensor(); trained.valid() && !(trained == geometry))
+    throw std::invalid_argument("the model was trained on a " + trained.to_string() + " sensor, these events are from a " +
+                                geometry.to_string() + " one: train a model on this camera (imd train)");
 }
 
 void IndependentMotionPipeline::push_velocity(VelocitySample s) {

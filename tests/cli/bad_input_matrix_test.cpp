@@ -65,6 +65,8 @@ const BadInput kCases[] = {
     {"train: one fold", "train {D}/rec --out {D}/m --cv 1", 2, "--cv: must be a whole number within [2, 50], got 1", "m"},
     {"run: model.json missing", "run {D}/rec --model {D}/model_missing --out {D}/r", 1, "{D}/model_missing/model.json: missing", "r/run.json"},
     {"run: model.json damaged", "run {D}/rec --model {D}/model_damaged --out {D}/r", 1, "{D}/model_damaged/model.json: not JSON", "r/run.json"},
+    {"run: a model for another sensor size", "run {D}/bigger --model {D}/model --out {D}/r", 1,
+     "the model was trained on a 304x240 sensor, these events are from a 400x300 one", "r/run.json"},
     {"run: model.json a FIFO", "run {D}/rec --model {D}/model_fifo --out {D}/r", 1, "{D}/model_fifo/model.json: not a regular file (a FIFO)", "r/run.json"},
     {"simulate: a FIFO for --config", "simulate --config {D}/config.fifo --out {D}/s", 1, "{D}/config.fifo: not a regular file (a FIFO)", "s"},
     {"run: a folder that is no model", "run {D}/rec --model {D}/folder --out {D}/r", 1, "{D}/folder/model.json: missing", "r/run.json"},
@@ -129,6 +131,9 @@ class BadInputs {
     test::write_bytes(d + "/outside.txt", "# geometry 10x10\n5 1 1 1\n6 11 1 1\n");
     fs::copy(d + "/model", d + "/model_missing");
     fs::remove(d + "/model_missing/model.json");
+    fs::create_directories(d + "/bigger");
+    test::write_bytes(d + "/bigger/events.txt", "# geometry 400x300\n5 1 1 1\n6 2 1 0\n");
+    fs::copy(d + "/rec/joints.txt", d + "/bigger/joints.txt");
     fs::copy(d + "/model", d + "/model_fifo");
     fs::remove(d + "/model_fifo/model.json");
     // FIFOs where files are read: opening one would wait for a writer for ever.

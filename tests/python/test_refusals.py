@@ -65,8 +65,14 @@ def test_coordinates_outside_the_sensor_are_refused(cli_model):
     events["x"][3] = 64
     with pytest.raises(ValueError, match=r"event 3 at \(64, 3\) lies outside the 64x48 sensor"):
         imd.CornerDetector(64, 48).process(events)
-    with pytest.raises(ValueError, match="outside the 64x48 sensor"):
-        imd.Pipeline(imd.Model.load(cli_model), 64, 48).process(events)
+    events["x"][3] = 304
+    with pytest.raises(ValueError, match="outside the 304x240 sensor"):
+        imd.Pipeline(imd.Model.load(cli_model), 304, 240).process(events)
+
+
+def test_a_model_for_another_sensor_is_refused(cli_model):
+    with pytest.raises(ValueError, match="the model was trained on a 304x240 sensor, these events are from a 64x48 one"):
+        imd.Pipeline(imd.Model.load(cli_model), 64, 48)
 
 
 def test_a_velocity_of_the_wrong_width_is_refused(cli_model):
