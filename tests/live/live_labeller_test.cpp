@@ -18,36 +18,15 @@
 #include "io/event_files.hpp"
 #include "io/object_tracks_file.hpp"
 #include "io/proprioception_logs.hpp"
+#include "live/live_test_recordings.hpp"
 #include "test_support.hpp"
 
 namespace imd {
 namespace {
 
-// A training recording, a 1 s test recording and a model, made once by the command line.
-class LiveLabellerTest : public ::testing::Test {
+// The live recordings, and imd run on them for reference.
+class LiveLabellerTest : public test::LiveTestRecordings {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    const std::string imd = test::imd_binary();
-    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 1 --out " + dir_->file("train"),
-                                 imd + " train --quiet " + dir_->file("train") + " --out " + dir_->file("model")}) {
-      const auto r = test::run_command(c);
-      ASSERT_EQ(r.exit_code, 0) << c << "\n" << r.output;
-    }
-  }
-  // The 1 s test recording, simulated at its first use (not every test needs it).
-  static std::string recording() {
-    const std::string rec = dir_->file("test");
-    if (!std::filesystem::exists(rec + "/joints.txt")) {
-      const auto r = test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + rec);
-      EXPECT_EQ(r.exit_code, 0) << r.output;
-    }
-    return rec;
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
   static std::string file(const std::string& name) { return dir_->file(name); }
   // imd run on the test recording with these options; its output folder.
   static std::string imd_run(const std::string& options, const std::string& out) {
@@ -56,9 +35,7 @@ class LiveLabellerTest : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << c << "\n" << r.output;
     return file(out);
   }
-  static test::TempDir* dir_;
 };
-test::TempDir* LiveLabellerTest::dir_ = nullptr;
 
 template <typename T>
 std::vector<T> read_array(const std::string& path) {

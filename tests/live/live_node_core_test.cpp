@@ -21,6 +21,7 @@
 #include "io/event_files.hpp"
 #include "io/proprioception_logs.hpp"
 #include "live/live_labeller.hpp"
+#include "live/live_test_recordings.hpp"
 #include "test_support.hpp"
 
 namespace imd {
@@ -130,33 +131,7 @@ struct Published {
   }
 };
 
-class LiveNodeCoreTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    const std::string imd = test::imd_binary();
-    for (const std::string& c : {imd + " simulate --quiet --preset train --duration 1 --out " + dir_->file("train"),
-                                 imd + " train --quiet " + dir_->file("train") + " --out " + dir_->file("model")}) {
-      const auto r = test::run_command(c);
-      ASSERT_EQ(r.exit_code, 0) << c << "\n" << r.output;
-    }
-  }
-  // The 1 s test recording, simulated at its first use (not every test needs it).
-  static std::string recording() {
-    const std::string rec = dir_->file("test");
-    if (!std::filesystem::exists(rec + "/joints.txt")) {
-      const auto r = test::run_command(test::imd_binary() + " simulate --quiet --preset test-hand-130 --duration 1 --out " + rec);
-      EXPECT_EQ(r.exit_code, 0) << r.output;
-    }
-    return rec;
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static test::TempDir* dir_;
-};
-test::TempDir* LiveNodeCoreTest::dir_ = nullptr;
+class LiveNodeCoreTest : public test::LiveTestRecordings {};
 
 ParameterLookup parameters(const std::map<std::string, std::string>& values) {
   return [values](const std::string& name) -> std::optional<std::string> {
