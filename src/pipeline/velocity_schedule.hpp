@@ -2,11 +2,13 @@
 // Interleaves time-ordered events with velocity samples: a stage fed events up to each
 // sample's time, then told of the sample, sees both in the order they happened. Samples are
 // given all at once (a recording) or pushed as they arrive (a live robot); one pushed after
-// later events were already run takes effect at once.
+// later events were already run takes effect at once, stamped with the newest of them, since
+// the stages cannot go back in time.
 
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -32,6 +34,8 @@ class VelocitySchedule {
  private:
   void hand_out(const std::function<void(const VelocitySample&)>& on_sample);
   std::deque<VelocitySample> pending_;  // in time order, not yet handed out
+  std::int64_t fed_until_ = std::numeric_limits<std::int64_t>::min();     // the newest event fed
+  std::int64_t handed_until_ = std::numeric_limits<std::int64_t>::min();  // the newest sample handed out
 };
 
 }  // namespace imd

@@ -245,5 +245,36 @@ TEST(IndependentMotionPipeline, LabelsLiveAsFromAFileAndAgreeWithTheSimulator) {
   EXPECT_GT(curve.average_precision, 4 * prevalence);
 }
 
+// A robot's log can lag its events: a sample older than events already run applies from the
+// newest of them on (the stages cannot go back), and the flow events are those of a file's run.
+TEST(IndependentMotionPipeline, ALateVelocitySampleAppliesFromNowOn) {
+  test::TempDir dir;
+  const std::string train = simulated(dir, "train", 2, 3), rec = simulated(dir, "test-hand-130", 1, 3);
+  const std::string model_dir = dir.file("model");
+  trained_on(train).save(model_dir);
+  NativeReader reader(RecordingPaths{rec}.events());
+  const SensorGeometry g = reader.info().geometry;
+  const EventBuffer events = test::read_all(reader);
+  const std::vector<VelocitySample> velocities = velocities_of(rec);
+  IndependentMotionPipeline batch(make_cpu_detector(g, {}).detector, g, {}, load_flow_predictor(model_dir), {});
+  for (const VelocitySample& v : velocities) batch.push_velocity(v);
+  std::vector<LabelledEvent> from_file, late_labels;
+  batch.process(events, from_file);
+  batch.finish(from_file);
+
+  IndependentMotionPipeline late(make_cpu_detector(g, {}).detector, g, {}, load_flow_predictor(model_dir), {});
+  late.push_velocity(velocities.front());
+  std::size_t next_sample = 1;
+  for (std::size_t i = 0; i < events.size(); i += 20000) {
+    const EventSpan packet = EventSpan(events).subspan(i, std::min<std::size_t>(20000, events.size() - i));
+    ASSERT_NO_THROW(late.process(packet, late_labels)) << "packet at event " << i;
+    // The packet's samples arrive after it has run: each of them late.
+    while (next_sample < velocities.size() && velocities[next_sample].t <= packet.back().t) late.push_velocity(velocities[next_sample++]);
+  }
+  late.finish(late_labels);
+  ASSERT_EQ(late_labels.size(), from_file.size());
+  for (std::size_t i = 0; i < from_file.size(); ++i) ASSERT_EQ(late_labels[i].flow.event, from_file[i].flow.event) << i;
+}
+
 }  // namespace
 }  // namespace imd

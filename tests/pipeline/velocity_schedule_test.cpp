@@ -38,10 +38,13 @@ TEST(VelocitySchedule, PushedSamplesAreScheduledAsGivenAndLateOnesAtOnce) {
   schedule.push({10, {1}});
   schedule.run(std::vector<CornerEvent>{at(5), at(15)}, feed, on_sample);
   EXPECT_EQ(order, "e5 v10 e15 ");
-  schedule.push({12, {2}});  // arrives after an event at 15: applies before the next events
+  schedule.push({12, {2}});  // arrives after an event at 15: applies from 15, before the next events
   schedule.push({30, {3}});
   schedule.run(std::vector<CornerEvent>{at(20), at(40)}, feed, on_sample);
-  EXPECT_EQ(order, "e5 v10 e15 v12 e20 v30 e40 ");
+  EXPECT_EQ(order, "e5 v10 e15 v15 e20 v30 e40 ");
+  schedule.push({25, {4}});  // older than the events already run (40) and the last sample (30): applies from 40
+  schedule.finish(on_sample);
+  EXPECT_EQ(order, "e5 v10 e15 v15 e20 v30 e40 v40 ");
 }
 
 }  // namespace
