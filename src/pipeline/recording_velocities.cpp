@@ -24,10 +24,9 @@ void shift(std::vector<Sample>& log, std::int64_t offset_us) {
   for (Sample& s : log) s.t += offset_us;
 }
 
-// Whether the bag has a topic of `type` (or the named one, when a name is given).
-bool bag_has_topic(const std::string& bag, const char* type, const std::string& name) {
-  const std::unique_ptr<BagReader> reader = open_bag(bag);
-  for (const BagTopic& t : reader->topics())
+// Whether `topics` has one of `type` (or the named one, when a name is given).
+bool has_topic(const std::vector<BagTopic>& topics, const char* type, const std::string& name) {
+  for (const BagTopic& t : topics)
     if (name.empty() ? t.type == type : t.name == name) return true;
   return false;
 }
@@ -35,8 +34,10 @@ bool bag_has_topic(const std::string& bag, const char* type, const std::string& 
 RecordingVelocities bag_velocities(const RecordingPaths& paths, const std::string& bag, VelocitySourceKind kind,
                                    const AdaptiveWindowParameters& estimator, std::int64_t time_offset_us) {
   if (kind == VelocitySourceKind::automatic) {
-    if (bag_has_topic(bag, kJointState, paths.topics.joints)) kind = VelocitySourceKind::encoders;
-    else if (bag_has_topic(bag, kImu, paths.topics.imu)) kind = VelocitySourceKind::gyro;
+    // One opening for both questions: an unindexed bag is read through to list its topics.
+    const std::unique_ptr<BagReader> reader = open_bag(bag);
+    if (has_topic(reader->topics(), kJointState, paths.topics.joints)) kind = VelocitySourceKind::encoders;
+    else if (has_topic(reader->topics(), kImu, paths.topics.imu)) kind = VelocitySourceKind::gyro;
     else throw std::runtime_error(bag + ": no sensor_msgs/JointState or sensor_msgs/Imu topic: the robot's velocity is needed");
   }
   if (kind == VelocitySourceKind::encoders) {
