@@ -112,26 +112,8 @@ def write_bag(bag_path, events, joints, geometry):
     import rospy
     from sensor_msgs.msg import JointState
 
-    EventArray, Event = dvs_msgs.event_array_types()
-
-    def stamp(t_us):
-        return rospy.Time(int(t_us // 1000000), int(t_us % 1000000) * 1000)
-
-    messages = []  # (bag time in µs, topic, message)
-    t, x, y, p = events["t"], events["x"], events["y"], events["p"]
-    bounds = np.searchsorted(t, np.arange(0, int(t[-1]) + PACKET_US + 1, PACKET_US), side="right")
-    first = 0
-    for seq, end in enumerate(bounds):
-        if end == first:
-            continue
-        m = EventArray()
-        m.header.seq = seq
-        m.header.stamp = stamp(int(t[end - 1]))
-        m.header.frame_id = "dvs"
-        m.height, m.width = geometry[1], geometry[0]
-        m.events = [Event(int(x[i]), int(y[i]), stamp(int(t[i])), bool(p[i])) for i in range(first, end)]
-        messages.append((int(t[end - 1]), "/dvs/events", m))
-        first = end
+    stamp = dvs_msgs.stamp
+    messages = [(t_us, "/dvs/events", m) for t_us, m in dvs_msgs.event_array_messages(events, geometry[0], geometry[1], PACKET_US)]
     for seq, (t_us, radians) in enumerate(joints):
         m = JointState()
         m.header.seq = seq

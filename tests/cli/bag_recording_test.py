@@ -53,27 +53,9 @@ def write_bag(recording, bag_path, compression):
     import rospy
     from sensor_msgs.msg import Imu
 
-    EventArray, Event = dvs_msgs.event_array_types()
-
-    def stamp(t_us):
-        return rospy.Time(int(t_us // 1000000), int(t_us % 1000000) * 1000)
-
+    stamp = dvs_msgs.stamp
     events, (width, height) = read_native_events(recording + "/events.imdev")
-    messages = []  # (record time µs, topic, message)
-    t = events["t"]
-    bounds = np.searchsorted(t, np.arange(t[0] + PACKET_US, t[-1] + PACKET_US + 1, PACKET_US), side="left")
-    first = 0
-    for seq, end in enumerate(list(bounds) + [len(t)]):
-        if end == first:
-            continue
-        m = EventArray()
-        m.header.seq = seq
-        m.header.stamp = stamp(int(t[end - 1]))
-        m.header.frame_id = "dvs"
-        m.height, m.width = height, width
-        m.events = [Event(int(e["x"]), int(e["y"]), stamp(int(e["t"])), bool(e["p"])) for e in events[first:end]]
-        messages.append((int(t[end - 1]), "/dvs/events", m))
-        first = end
+    messages = [(t_us, "/dvs/events", m) for t_us, m in dvs_msgs.event_array_messages(events, width, height, PACKET_US)]
     imu = read_imu_text(recording + "/imu.txt")
     for seq, (t_us, gyro_deg) in enumerate(imu):
         m = Imu()

@@ -45,3 +45,32 @@ def read_native_events(path):
     width, height = np.frombuffer(data[16:24], dtype="<u4")
     events = np.frombuffer(data, dtype=np.dtype([("t", "<i8"), ("x", "<u2"), ("y", "<u2"), ("p", "u1"), ("pad", "V3")]), offset=32)
     return events, (int(width), int(height))
+
+
+def stamp(t_us):
+    """µs as a ROS time."""
+    import genpy
+
+    return genpy.Time(int(t_us // 1000000), int(t_us % 1000000) * 1000)
+
+
+def event_array_messages(events, width, height, packet_us=1000):
+    """`events` (fields t, x, y, p) as dvs_msgs/EventArray messages of `packet_us` each, counted from
+    the first event: a list of (its last event's time in µs, message), each event at its own ts and
+    the header stamped with the packet's last event."""
+    EventArray, Event = event_array_types()
+    t, x, y, p = events["t"], events["x"], events["y"], events["p"]
+    ends = list(np.searchsorted(t, np.arange(t[0] + packet_us, t[-1] + packet_us + 1, packet_us), side="left")) + [len(t)]
+    messages, first = [], 0
+    for seq, end in enumerate(ends):
+        if end == first:
+            continue
+        m = EventArray()
+        m.header.seq = seq
+        m.header.stamp = stamp(int(t[end - 1]))
+        m.header.frame_id = "dvs"
+        m.height, m.width = height, width
+        m.events = [Event(int(x[i]), int(y[i]), stamp(int(t[i])), bool(p[i])) for i in range(first, end)]
+        messages.append((int(t[end - 1]), m))
+        first = end
+    return messages
