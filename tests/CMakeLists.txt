@@ -29,6 +29,7 @@ add_executable(imd_tests
   io/bag_messages_test.cpp
   io/dsec_hdf5_test.cpp
   io/event_files_test.cpp
+  io/evt3_writer_test.cpp
   io/native_format_test.cpp
   io/object_tracks_file_test.cpp
   io/prophesee_test.cpp

@@ -72,7 +72,8 @@ void add_convert_command(CLI::App& app) {
   sub->add_option("IN", args->in, "input event file or ROS bag")->required()->check(CLI::ExistingPath);
   sub->add_option("OUT", args->out, "output file; written under a temporary name and renamed when complete")->required();
   add_read_options(*sub, args->read);
-  sub->add_option("--to", args->to, "output format: native, text or evt2 (default from OUT's extension: .txt text, .raw evt2, else native)");
+  sub->add_option("--to", args->to, "output format: native, text, evt2 or evt3 (default from OUT's extension: .txt text, .raw evt2, else native; "
+                  "evt3 is written as .raw too, its header naming the encoding)");
   constexpr std::int64_t kLatest = 9200000000000000000;  // int64 us
   add_duration_option(*sub, "--start", args->start, "keep events from this time (1.5s, 250ms, 1000us; bare numbers are us), relative to the first event", 0, kLatest);
   add_duration_option(*sub, "--end", args->end, "keep events before this time, relative to the first event", 0, kLatest);

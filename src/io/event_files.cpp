@@ -136,8 +136,9 @@ std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGe
     case EventFormat::native: return std::make_unique<NativeWriter>(path, geometry);
     case EventFormat::text: return std::make_unique<TextWriter>(path, geometry);
     case EventFormat::evt2: return std::make_unique<Evt2Writer>(path, geometry);
+    case EventFormat::evt3: return std::make_unique<Evt3Writer>(path, geometry);
     default:
-      throw std::invalid_argument("cannot write " + format_name(*format) + " (writable formats: native, text, evt2)");
+      throw std::invalid_argument("cannot write " + format_name(*format) + " (writable formats: native, text, evt2, evt3)");
   }
 }
 

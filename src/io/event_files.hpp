@@ -14,7 +14,7 @@
 
 namespace imd {
 
-// The formats imd reads (docs/formats.md); native, text and evt2 it also writes.
+// The formats imd reads (docs/formats.md); native, text, evt2 and evt3 it also writes.
 enum class EventFormat { native, text, evt2, evt3, dat, aedat4, hdf5, yarp, bag };
 
 std::string format_name(EventFormat f);  // "native", "text", "evt2" ..., as --from and --to take them
@@ -43,8 +43,8 @@ struct ReadOptions {
 // (io/reordering_stream.hpp); throws FormatError naming the file when it cannot be read.
 std::unique_ptr<ReorderingStream> open_event_reader(const std::string& path, const ReadOptions& options = {});
 
-// Writable formats: native, text, evt2. Without a name: `.txt`/`.csv` text, `.raw` EVT 2.0,
-// anything else native.
+// Writable formats: native, text, evt2, evt3. Without a name: `.txt`/`.csv` text, `.raw` EVT 2.0
+// (a `.raw`'s header names its encoding, so EVT 3.0 is asked for by name), anything else native.
 std::unique_ptr<EventWriter> open_event_writer(const std::string& path, SensorGeometry geometry,
                                                std::optional<EventFormat> format = std::nullopt);
 
