@@ -8,6 +8,9 @@ target_link_libraries(bench_simulator PRIVATE imd_sim CLI11::CLI11 nlohmann_json
 add_executable(bench_corners bench_corners.cpp)
 target_link_libraries(bench_corners PRIVATE imd_sim imd_corners imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+add_executable(bench_device_prepare bench_device_prepare.cpp)
+target_link_libraries(bench_device_prepare PRIVATE imd_sim imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 add_executable(bench_tracking bench_tracking.cpp)
 target_link_libraries(bench_tracking PRIVATE imd_sim imd_corners imd_tracking CLI11::CLI11 nlohmann_json::nlohmann_json)
 

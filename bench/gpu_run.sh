@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # On a machine with a real GPU, from the bundle bench/gpu_bundle.sh made (.gpu/, carried there):
-# the Vulkan devices, then bench_corners and bench_latency, their JSON written to $OUT.
+# the Vulkan devices, then bench_corners, bench_latency and bench_device_prepare, their JSON
+# written to $OUT.
 #
 #   bash bench/gpu_run.sh            # the device tool: carry [".gpu"], command "bash bench/gpu_run.sh"
 set -uo pipefail
@@ -29,3 +30,4 @@ nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv 
 run imd devices 2>&1 | tee -a "$out/gpu.txt"
 run bench_corners --data .gpu/data --rounds 5 --json "$out/bench-corners.json"
 run bench_latency --json "$out/bench-latency.json"
+run bench_device_prepare --data .gpu/data --rounds 5 --json "$out/bench-device-prepare.json"

@@ -4,7 +4,7 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 
 # GLSL → SPIR-V at build time: a header embedding the words, and the .spv for spirv-val.
 set(IMD_SHADER_DIR ${CMAKE_BINARY_DIR}/generated/shaders)
-set(IMD_SHADERS harris_corners prepare_events corner_flags)
+set(IMD_SHADERS harris_corners prepare_events prepare_events_parallel sort_keys corner_flags)
 set(IMD_SHADER_HEADERS)
 foreach(shader ${IMD_SHADERS})
   set(source ${CMAKE_SOURCE_DIR}/shaders/${shader}.comp)
@@ -20,7 +20,7 @@ foreach(shader ${IMD_SHADERS})
 endforeach()
 add_custom_target(imd_shaders DEPENDS ${IMD_SHADER_HEADERS})
 
-add_library(imd_vulkan STATIC corner_backend.cpp vulkan_context.cpp vulkan_buffer.cpp vulkan_corner_detector.cpp)
+add_library(imd_vulkan STATIC corner_backend.cpp vulkan_context.cpp vulkan_buffer.cpp vulkan_corner_detector.cpp prepare_pass.cpp)
 add_dependencies(imd_vulkan imd_shaders)
 target_include_directories(imd_vulkan PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/imd/host>
                            PRIVATE ${IMD_SHADER_DIR})

@@ -1,6 +1,7 @@
 #include "vulkan_corner_detector.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstring>
 #include <stdexcept>
@@ -8,7 +9,9 @@
 
 #include "corner_flags_spv.h"
 #include "harris_corners_spv.h"
+#include "prepare_events_parallel_spv.h"
 #include "prepare_events_spv.h"
+#include "sort_keys_spv.h"
 
 namespace imd::vk {
 
@@ -31,6 +34,14 @@ struct PushConstants {
 // barriers per step (~30 µs each on lavapipe) stay a small share (bench_corners measures it).
 constexpr std::size_t kCpuDeviceStep = 2048;
 constexpr std::size_t kMaxSteps = 4096;  // per batch: each is recorded into the command buffers
+
+// The serial prepare pass's events per dispatch: lavapipe ends an invocation's loops after 65535
+// iterations in all (prepare_events.comp).
+constexpr std::uint32_t kSerialChunk = 32768;
+// The parallel prepare pass's workgroup and the sort's block in shared memory
+// (prepare_events_parallel.comp, sort_keys.comp).
+constexpr std::uint32_t kPrepareWorkgroup = 256;
+constexpr std::uint32_t kSortBlock = 512;
 
 struct BatchParameters {  // std430: uint64 then uint, padded to 16 bytes
   std::uint64_t base_sequence;
@@ -84,6 +95,17 @@ VkPipeline make_pipeline(VkDevice device, VkShaderModule module, VkPipelineLayou
   return pipeline;
 }
 
+// A pipeline of each pass of a shader whose PASS specialisation constant (id 0) selects it.
+std::vector<VkPipeline> make_pass_pipelines(VkDevice device, VkShaderModule module, VkPipelineLayout layout, int passes) {
+  std::vector<VkPipeline> pipelines;
+  for (int pass = 0; pass < passes; ++pass) {
+    const VkSpecializationMapEntry entry{0, 0, sizeof pass};
+    const VkSpecializationInfo specialization{1, &entry, sizeof pass, &pass};
+    pipelines.push_back(make_pipeline(device, module, layout, &specialization));
+  }
+  return pipelines;
+}
+
 VkDescriptorSet make_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout, const std::vector<VkBuffer>& buffers) {
   VkDescriptorSetAllocateInfo alloc{};
   alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
@@ -105,6 +127,11 @@ VkDescriptorSet make_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSet
 struct PreparePushConstants {
   std::uint32_t width, height, split_polarity, step_size;
   std::uint64_t first_step;
+  std::uint32_t chunk_first, chunk_end;  // the serial pass's, set per dispatch
+};
+
+struct SortPushConstants {
+  std::uint32_t stage, distance;
 };
 
 struct FlagsPushConstants {
@@ -143,7 +170,12 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     : context_(context), geometry_(geometry), parameters_(parameters), tables_(HarrisTables::from(parameters)),
       batch_size_(options.batch_size),
       step_size_(options.step_size == 0 ? default_step_size(context, batch_size_) : std::min(options.step_size, batch_size_)),
-      steps_((batch_size_ + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)) {
+      steps_((batch_size_ + step_size_ - 1) / std::max<std::size_t>(step_size_, 1)),
+      prepare_pass_(options.prepare != PreparePass::automatic ? options.prepare
+                    : context.description().type == "cpu" ? PreparePass::serial
+                                                           : PreparePass::parallel),
+      pixels_(static_cast<std::size_t>(geometry.width) * geometry.height * (parameters.split_polarity ? 2 : 1)),
+      history_(0) {
   if (!geometry.valid() || geometry.width > 65535 || geometry.height > 65535)
     throw std::invalid_argument("impossible sensor size " + geometry.to_string());
   if (batch_size_ == 0 || batch_size_ > std::size_t{65535} * kWorkgroup)
@@ -153,12 +185,9 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
     throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size_) +
                                 " would take more than " + std::to_string(kMaxSteps) + " steps");
   const VkDevice device = context.device();
-  const std::size_t planes = parameters.split_polarity ? 2 : 1;
-  const std::size_t pixels = static_cast<std::size_t>(geometry.width) * geometry.height * planes;
-  last_sequence_.assign(pixels, 0);
-  last_step_.assign(pixels, ~std::uint64_t{0});
+  history_ = PixelHistory(pixels_);
 
-  surface_ = std::make_unique<Buffer>(context, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+  surface_ = std::make_unique<Buffer>(context, pixels_ * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                       Buffer::Where::device_local);
   std::vector<std::int32_t> tables = tables_.kernel_x;
   tables.insert(tables.end(), tables_.kernel_y.begin(), tables_.kernel_y.end());
@@ -278,24 +307,30 @@ struct VulkanCornerDetector::DeviceSide {
   VkDevice device;
   CallerBuffers caller;
   std::unique_ptr<Buffer> packed, previous, batch, last_sequence, last_step, status;
-  VkShaderModule prepare_shader = VK_NULL_HANDLE, flags_shader = VK_NULL_HANDLE;
-  VkDescriptorSetLayout prepare_set_layout = VK_NULL_HANDLE, flags_set_layout = VK_NULL_HANDLE;
-  VkPipelineLayout prepare_layout = VK_NULL_HANDLE, flags_layout = VK_NULL_HANDLE;
-  VkPipeline prepare = VK_NULL_HANDLE, flags = VK_NULL_HANDLE;
+  std::unique_ptr<Buffer> keys;  // the parallel pass's sorted (pixel, index) keys
+  std::vector<VkShaderModule> shaders;
+  VkDescriptorSetLayout prepare_set_layout = VK_NULL_HANDLE, sort_set_layout = VK_NULL_HANDLE, flags_set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout prepare_layout = VK_NULL_HANDLE, sort_layout = VK_NULL_HANDLE, flags_layout = VK_NULL_HANDLE;
+  // The serial pass's two pipelines (links, marks) or the parallel pass's three (keys, links,
+  // carried state).
+  std::vector<VkPipeline> prepare;
+  std::vector<VkPipeline> sort;  // sort_keys.comp's three passes (the parallel pass only)
+  VkPipeline flags = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
-  VkDescriptorSet prepare_set = VK_NULL_HANDLE, score_set = VK_NULL_HANDLE, flags_set = VK_NULL_HANDLE;
+  VkDescriptorSet prepare_set = VK_NULL_HANDLE, sort_set = VK_NULL_HANDLE, score_set = VK_NULL_HANDLE, flags_set = VK_NULL_HANDLE;
 
   ~DeviceSide() {
     if (pool) vkDestroyDescriptorPool(device, pool, nullptr);
-    for (VkPipeline p : {prepare, flags})
-      if (p) vkDestroyPipeline(device, p, nullptr);
-    for (VkPipelineLayout l : {prepare_layout, flags_layout})
+    for (VkPipeline p : prepare) vkDestroyPipeline(device, p, nullptr);
+    for (VkPipeline p : sort) vkDestroyPipeline(device, p, nullptr);
+    if (flags) vkDestroyPipeline(device, flags, nullptr);
+    for (VkPipelineLayout l : {prepare_layout, sort_layout, flags_layout})
       if (l) vkDestroyPipelineLayout(device, l, nullptr);
-    for (VkDescriptorSetLayout l : {prepare_set_layout, flags_set_layout})
+    for (VkDescriptorSetLayout l : {prepare_set_layout, sort_set_layout, flags_set_layout})
       if (l) vkDestroyDescriptorSetLayout(device, l, nullptr);
-    for (VkShaderModule m : {prepare_shader, flags_shader})
-      if (m) vkDestroyShaderModule(device, m, nullptr);
+    for (VkShaderModule m : shaders) vkDestroyShaderModule(device, m, nullptr);
   }
+  VkShaderModule shader(const std::uint32_t* words, std::size_t bytes) { return shaders.emplace_back(make_shader(device, words, bytes)); }
 };
 
 VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorGeometry geometry, const HarrisParameters& parameters,
@@ -307,31 +342,42 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   DeviceSide& d = *device_side_;
   d.device = device;
   d.caller = buffers;
+  const bool parallel = prepare_pass_ == PreparePass::parallel;
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  const std::size_t pixels = last_sequence_.size();
   d.packed = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::device_local);
   d.previous = std::make_unique<Buffer>(context, batch_size_ * 8, storage, Buffer::Where::device_local);
   d.batch = std::make_unique<Buffer>(context, sizeof(BatchParameters), storage, Buffer::Where::device_local);
-  d.last_sequence = std::make_unique<Buffer>(context, pixels * 8, storage, Buffer::Where::device_local);
-  d.last_step = std::make_unique<Buffer>(context, pixels * 8, storage, Buffer::Where::device_local);
+  d.last_sequence = std::make_unique<Buffer>(context, pixels_ * 8, storage, Buffer::Where::device_local);
+  d.last_step = std::make_unique<Buffer>(context, pixels_ * 8, storage, Buffer::Where::device_local);
   d.status = std::make_unique<Buffer>(context, 4, storage, Buffer::Where::host_visible);
   std::memset(d.status->mapped(), 0, 4);
-  d.prepare_shader = make_shader(device, prepare_events_spv, sizeof prepare_events_spv);
-  d.flags_shader = make_shader(device, corner_flags_spv, sizeof corner_flags_spv);
-  make_layouts(device, 7, sizeof(PreparePushConstants), d.prepare_set_layout, d.prepare_layout);
+  std::vector<VkBuffer> prepare_buffers{buffers.events,         d.packed->handle(), d.previous->handle(), d.last_sequence->handle(),
+                                        d.last_step->handle(), d.batch->handle(),  d.status->handle()};
+  if (parallel) {
+    d.keys = std::make_unique<Buffer>(context, std::max<std::size_t>(kSortBlock, std::bit_ceil(batch_size_)) * 8, storage,
+                                      Buffer::Where::device_local);
+    prepare_buffers.push_back(d.keys->handle());
+  }
+  const auto prepare_bindings = static_cast<std::uint32_t>(prepare_buffers.size());
+  make_layouts(device, prepare_bindings, sizeof(PreparePushConstants), d.prepare_set_layout, d.prepare_layout);
   make_layouts(device, 2, sizeof(FlagsPushConstants), d.flags_set_layout, d.flags_layout);
-  d.prepare = make_pipeline(device, d.prepare_shader, d.prepare_layout);
-  d.flags = make_pipeline(device, d.flags_shader, d.flags_layout);
-  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 7 + 6 + 2};
+  if (parallel) {
+    make_layouts(device, 1, sizeof(SortPushConstants), d.sort_set_layout, d.sort_layout);
+    d.prepare = make_pass_pipelines(device, d.shader(prepare_events_parallel_spv, sizeof prepare_events_parallel_spv), d.prepare_layout, 3);
+    d.sort = make_pass_pipelines(device, d.shader(sort_keys_spv, sizeof sort_keys_spv), d.sort_layout, 3);
+  } else {
+    d.prepare = make_pass_pipelines(device, d.shader(prepare_events_spv, sizeof prepare_events_spv), d.prepare_layout, 2);
+  }
+  d.flags = make_pipeline(device, d.shader(corner_flags_spv, sizeof corner_flags_spv), d.flags_layout);
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prepare_bindings + 1 + 6 + 2};
   VkDescriptorPoolCreateInfo pool_info{};
   pool_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-  pool_info.maxSets = 3;
+  pool_info.maxSets = 4;
   pool_info.poolSizeCount = 1;
   pool_info.pPoolSizes = &size;
   check(vkCreateDescriptorPool(device, &pool_info, nullptr, &d.pool), "vkCreateDescriptorPool");
-  d.prepare_set = make_set(device, d.pool, d.prepare_set_layout,
-                           {buffers.events, d.packed->handle(), d.previous->handle(), d.last_sequence->handle(), d.last_step->handle(),
-                            d.batch->handle(), d.status->handle()});
+  d.prepare_set = make_set(device, d.pool, d.prepare_set_layout, prepare_buffers);
+  if (parallel) d.sort_set = make_set(device, d.pool, d.sort_set_layout, {d.keys->handle()});
   d.score_set = make_set(device, d.pool, set_layout_,
                          {d.packed->handle(), surface_->handle(), d.previous->handle(), buffers.scores, table_buffer_->handle(),
                           d.batch->handle()});
@@ -358,8 +404,8 @@ void VulkanCornerDetector::record(VkCommandBuffer commands, std::uint32_t count)
   if (count == 0) return;
   const DeviceSide& d = *device_side_;
   const BatchParameters batch{sequence_, count, 0};
-  const PreparePushConstants prepare{geometry_.width, geometry_.height, parameters_.split_polarity ? 1u : 0u,
-                                     static_cast<std::uint32_t>(step_size_), steps_begun_};
+  PreparePushConstants prepare{geometry_.width, geometry_.height, parameters_.split_polarity ? 1u : 0u,
+                               static_cast<std::uint32_t>(step_size_), steps_begun_, 0, count};
   sequence_ += count;
   steps_begun_ += steps_;
   const VkPipelineStageFlags compute = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, transfer = VK_PIPELINE_STAGE_TRANSFER_BIT;
@@ -369,11 +415,56 @@ void VulkanCornerDetector::record(VkCommandBuffer commands, std::uint32_t count)
                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
   vkCmdUpdateBuffer(commands, d.batch->handle(), 0, sizeof batch, &batch);
   memory_barrier(commands, transfer, VK_ACCESS_TRANSFER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT);
-  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare);
   vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare_layout, 0, 1, &d.prepare_set, 0, nullptr);
   vkCmdPushConstants(commands, d.prepare_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof prepare, &prepare);
-  vkCmdDispatch(commands, 1, 1, 1);
-  memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  const auto shader_written = [&] {
+    memory_barrier(commands, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  };
+  if (prepare_pass_ == PreparePass::serial) {
+    // Forward through the chunks in order, then back through them last to first.
+    const std::uint32_t chunks = (count + kSerialChunk - 1) / kSerialChunk;
+    for (std::uint32_t k = 0; k < 2 * chunks; ++k) {
+      const std::uint32_t chunk = k < chunks ? k : 2 * chunks - 1 - k;
+      if (k > 0) shader_written();
+      if (k == 0 || k == chunks) vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare[k < chunks ? 0 : 1]);
+      prepare.chunk_first = chunk * kSerialChunk;
+      prepare.chunk_end = std::min(count, prepare.chunk_first + kSerialChunk);
+      vkCmdPushConstants(commands, d.prepare_layout, VK_SHADER_STAGE_COMPUTE_BIT, offsetof(PreparePushConstants, chunk_first),
+                         2 * sizeof(std::uint32_t), &prepare.chunk_first);
+      vkCmdDispatch(commands, 1, 1, 1);
+    }
+  } else {
+    // Keys for a power-of-two run, sorted, then links and marks, then the carried state.
+    const std::uint32_t run = std::max(kSortBlock, std::bit_ceil(count)), blocks = run / kSortBlock;
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare[0]);
+    vkCmdDispatch(commands, run / kPrepareWorkgroup, 1, 1);
+    shader_written();
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.sort_layout, 0, 1, &d.sort_set, 0, nullptr);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.sort[0]);
+    vkCmdDispatch(commands, blocks, 1, 1);
+    for (std::uint32_t stage = 2 * kSortBlock; stage <= run; stage *= 2) {
+      for (std::uint32_t distance = stage / 2; distance >= kSortBlock; distance /= 2) {
+        shader_written();
+        const SortPushConstants wide{stage, distance};
+        vkCmdPushConstants(commands, d.sort_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof wide, &wide);
+        vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.sort[1]);
+        vkCmdDispatch(commands, blocks, 1, 1);
+      }
+      shader_written();
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.sort[2]);
+      vkCmdDispatch(commands, blocks, 1, 1);
+    }
+    shader_written();
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare_layout, 0, 1, &d.prepare_set, 0, nullptr);
+    vkCmdPushConstants(commands, d.prepare_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof prepare, &prepare);
+    const std::uint32_t groups = (count + kPrepareWorkgroup - 1) / kPrepareWorkgroup;
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare[1]);
+    vkCmdDispatch(commands, groups, 1, 1);
+    shader_written();
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, d.prepare[2]);
+    vkCmdDispatch(commands, groups, 1, 1);
+  }
+  shader_written();
   // The steps, as the host path records them (vkCmdDispatch: the counts are known now).
   vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &d.score_set, 0, nullptr);
   vkCmdPushConstants(commands, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push_constants_, push_constants_.data());
@@ -422,29 +513,9 @@ void VulkanCornerDetector::prepare(Slot& slot, EventSpan batch) {
   const std::uint64_t base = sequence_;
   const std::uint64_t first_step = steps_begun_;
   steps_begun_ += steps_;
-  const std::size_t plane = static_cast<std::size_t>(geometry_.width) * geometry_.height;
-  auto* packed = static_cast<std::uint32_t*>(slot.events->mapped());
-  auto* previous = static_cast<std::uint64_t*>(slot.previous->mapped());
   slot.input.assign(batch.begin(), batch.end());
-  for (std::size_t j = 0; j < batch.size(); ++j) {
-    const Event& e = batch[j];
-    if (!geometry_.contains(e.x, e.y)) throw std::invalid_argument("event outside the sensor");
-    const std::size_t pixel = (parameters_.split_polarity ? e.p * plane : 0) + static_cast<std::size_t>(e.y) * geometry_.width + e.x;
-    previous[j] = last_sequence_[pixel];
-    last_sequence_[pixel] = base + j + 1;
-    packed[2 * j] = static_cast<std::uint32_t>(e.x) | (static_cast<std::uint32_t>(e.y) << 16);
-    packed[2 * j + 1] = e.p & 1u;
-  }
-  // Mark each pixel's last event of each step: it alone writes the surface in pass 0.
-  for (std::size_t j = batch.size(); j-- > 0;) {
-    const Event& e = batch[j];
-    const std::size_t pixel = (parameters_.split_polarity ? e.p * plane : 0) + static_cast<std::size_t>(e.y) * geometry_.width + e.x;
-    const std::uint64_t step = first_step + j / step_size_;
-    if (last_step_[pixel] != step) {
-      last_step_[pixel] = step;
-      packed[2 * j + 1] |= 2u;
-    }
-  }
+  prepare_on_host(batch, geometry_, parameters_.split_polarity, {base, first_step, step_size_}, history_,
+                  static_cast<std::uint32_t*>(slot.events->mapped()), static_cast<std::uint64_t*>(slot.previous->mapped()));
   sequence_ += batch.size();
   const BatchParameters parameters{base, static_cast<std::uint32_t>(batch.size()), 0};
   std::memcpy(slot.batch->mapped(), &parameters, sizeof parameters);

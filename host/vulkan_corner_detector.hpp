@@ -16,6 +16,7 @@
 #include "corners/corner_detector.hpp"
 #include "corners/harris_parameters.hpp"
 #include "events/sensor_geometry.hpp"
+#include "prepare_pass.hpp"
 #include "vulkan_buffer.hpp"
 #include "vulkan_context.hpp"
 
@@ -31,12 +32,20 @@ enum class ShaderWork : std::uint32_t { score = 0, none = 1, window = 2 };
 // The largest limit lies below the never-fired mark; only tests lower it, to exercise that path.
 inline constexpr std::uint32_t kLargestAgeLimit = 0xFFFFFFFEu;
 
+// How record() makes its pass over a batch before scoring (prepare_pass.hpp says what the pass
+// gives; both forms give exactly that): serial, one invocation walking the batch in order, or
+// parallel, the batch's events sorted by pixel on the device and each compared with its
+// neighbours. Automatic: serial on a CPU device, where it is the faster (bench_device_prepare),
+// parallel elsewhere.
+enum class PreparePass : std::uint32_t { automatic = 0, serial = 1, parallel = 2 };
+
 // How the Vulkan corner stage batches its work (none of it changes a score).
 struct VulkanCornerOptions {
   std::size_t batch_size = 65536;  // events per upload: a transport unit, results do not depend on it
   std::size_t step_size = 0;       // events per surface update; 0: default_step_size
   std::uint32_t age_limit = kLargestAgeLimit;  // ages saturate here (tests lower it)
   ShaderWork work = ShaderWork::score;         // the floors are for bench_corners only
+  PreparePass prepare = PreparePass::automatic;  // record()'s pass over a batch (tests and benches force one)
 };
 
 // The device-side interface's buffers, which the caller owns (as a GPU event-vision system's own
@@ -61,6 +70,9 @@ class VulkanCornerDetector : public CornerDetector {
   // The step a device gets when none is asked for: short on CPU devices, the batch elsewhere.
   static std::size_t default_step_size(const VulkanContext& context, std::size_t batch_size);
   std::size_t step_size() const { return step_size_; }  // events per surface update, as chosen
+  // The pass over a batch that record() makes, as chosen (serial or parallel); process() makes
+  // it on the host.
+  PreparePass prepare_pass() const { return prepare_pass_; }
   ~VulkanCornerDetector() override;
   VulkanCornerDetector(const VulkanCornerDetector&) = delete;
   VulkanCornerDetector& operator=(const VulkanCornerDetector&) = delete;
@@ -111,10 +123,9 @@ class VulkanCornerDetector : public CornerDetector {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   std::array<Slot, 2> slots_;
   std::size_t next_slot_ = 0;
-  // The host's pass over each batch: the sequence number of the newest event at each pixel
-  // (for the `previous` links) and the step that last touched it (for the last-at-pixel marks).
-  std::vector<std::uint64_t> last_sequence_;
-  std::vector<std::uint64_t> last_step_;
+  PreparePass prepare_pass_;
+  std::size_t pixels_;        // surface pixels, both planes with split polarity
+  PixelHistory history_;      // the host's pass over each batch (process() only)
   std::uint64_t sequence_ = 0;
   std::uint64_t steps_begun_ = 0;
   std::array<std::uint32_t, 8> push_constants_{};  // the scoring pass's, step_first last

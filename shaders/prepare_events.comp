@@ -5,9 +5,15 @@
 // number), and marked when it is its pixel's last of its step. One invocation walks the batch
 // in order, as the host does, since the links follow the events' order; the state carried
 // from batch to batch (each pixel's newest sequence number and last step) stays on the device.
+// prepare_events_parallel.comp gives the same in parallel; this one is the faster on a CPU device.
+// Two passes, chosen by the PASS specialisation constant, each over one chunk of the batch per
+// dispatch, the chunks in order: 0 links and packs them walking forward, 1 marks them walking
+// back (the chunks last to first). Chunks, since lavapipe ends an invocation's loops after
+// 65535 iterations in all (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), silently.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 
 layout(local_size_x = 1) in;
+layout(constant_id = 0) const int PASS = 0;
 
 // imd::Event, 16 bytes: t (two words), x | y << 16, p | reserved bytes << 8.
 layout(std430, set = 0, binding = 0) readonly buffer Input { uvec4 input_events[]; };
@@ -29,6 +35,8 @@ layout(push_constant) uniform Parameters {
   uint split_polarity;
   uint step_size;
   uint64_t first_step;  // the batch's first step number
+  uint chunk_first;     // this dispatch's events: chunk_first .. chunk_end - 1
+  uint chunk_end;
 } params;
 
 // Event j's surface index and its coordinates packed as x | y << 16, moved to the nearest
@@ -46,14 +54,17 @@ uint pixel_of(uint j, out uint packed, out bool outside) {
 void main() {
   uint packed;
   bool outside;
-  for (uint j = 0u; j < batch.count; ++j) {
-    const uint pixel = pixel_of(j, packed, outside);
-    if (outside) status.outside += 1u;
-    previous[j] = last_sequence[pixel];
-    last_sequence[pixel] = batch.base_sequence + uint64_t(j) + 1ul;
-    events[j] = uvec2(packed, input_events[j].w & 1u);
+  if (PASS == 0) {
+    for (uint j = params.chunk_first; j < params.chunk_end; ++j) {
+      const uint pixel = pixel_of(j, packed, outside);
+      if (outside) status.outside += 1u;
+      previous[j] = last_sequence[pixel];
+      last_sequence[pixel] = batch.base_sequence + uint64_t(j) + 1ul;
+      events[j] = uvec2(packed, input_events[j].w & 1u);
+    }
+    return;
   }
-  for (uint j = batch.count; j > 0u;) {
+  for (uint j = params.chunk_end; j > params.chunk_first;) {
     --j;
     const uint pixel = pixel_of(j, packed, outside);
     const uint64_t step = params.first_step + uint64_t(j / params.step_size);

@@ -58,6 +58,7 @@ add_executable(imd_tests
   host/vulkan_context_test.cpp
   host/vulkan_corner_detector_test.cpp
   host/vulkan_device_side_test.cpp
+  host/vulkan_device_prepare_test.cpp
   bench_baseline/time_image_baseline_test.cpp
   cli/align_cli_test.cpp
   cli/bad_input_matrix_test.cpp

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "caller_side.hpp"
 #include "corners/cpu_reference_detector.hpp"
 #include "test_support.hpp"
 #include "vulkan_buffer.hpp"
@@ -15,56 +16,7 @@
 namespace imd::vk {
 namespace {
 
-void succeed(VkResult r) { ASSERT_EQ(r, VK_SUCCESS); }
-
-// The caller's side: its own device (made here with imd's context, standing in for the
-// caller's code), command pool, fence and buffers.
-class CallerSide {
- public:
-  explicit CallerSide(const VulkanContext& context) : context_(context) {
-    VkCommandPoolCreateInfo pool{};
-    pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool.queueFamilyIndex = context.queue_family();
-    succeed(vkCreateCommandPool(context.device(), &pool, nullptr, &pool_));
-    VkCommandBufferAllocateInfo alloc{};
-    alloc.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    alloc.commandPool = pool_;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    succeed(vkAllocateCommandBuffers(context.device(), &alloc, &commands_));
-    VkFenceCreateInfo fence{};
-    fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    succeed(vkCreateFence(context.device(), &fence, nullptr, &fence_));
-  }
-  ~CallerSide() {
-    vkDestroyFence(context_.device(), fence_, nullptr);
-    vkDestroyCommandPool(context_.device(), pool_, nullptr);
-  }
-  VkCommandBuffer begin() {
-    VkCommandBufferBeginInfo begin{};
-    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    vkBeginCommandBuffer(commands_, &begin);
-    return commands_;
-  }
-  void submit_and_wait() {
-    vkEndCommandBuffer(commands_);
-    VkSubmitInfo submit{};
-    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &commands_;
-    succeed(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
-    succeed(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
-    succeed(vkResetFences(context_.device(), 1, &fence_));
-  }
-
- private:
-  const VulkanContext& context_;
-  VkCommandPool pool_ = VK_NULL_HANDLE;
-  VkCommandBuffer commands_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-};
+using test::CallerSide;
 
 TEST(VulkanDeviceSide, ScoresEventsInTheCallersBuffersOnTheCallersDeviceAsTheCpuReference) {
   IMD_REQUIRE_VULKAN();
