@@ -150,6 +150,35 @@ void CpuAvx512Detector::clamp_old_ages(std::uint32_t now) {
   clamped_any_ = true;
 }
 
+void CpuAvx512Detector::import_surface(const std::uint64_t* numbers, std::uint64_t applied) {
+  // As run() keeps them: a pixel fired fewer than 2·period events ago has its exact age; older
+  // and never-fired pixels and the margin are as old as a clamped pixel. The next clamp comes
+  // within a period, so ages stay below 3·period. The guesses start over.
+  const std::uint32_t limit = 2 * refresh_period_;
+  const auto now32 = static_cast<std::uint32_t>(applied);
+  std::fill(stamps_.begin(), stamps_.end(), now32 - limit);
+  std::fill(thresholds_.begin(), thresholds_.end(), now32 - limit);
+  std::copy(numbers, numbers + sequence_numbers_.size(), sequence_numbers_.begin());
+  const auto w = static_cast<std::size_t>(geometry_.width), h = static_cast<std::size_t>(geometry_.height);
+  const auto l = static_cast<std::size_t>(parameters_.radius);
+  clamped_any_ = false;
+  for (std::size_t i = 0; i < sequence_numbers_.size(); ++i) {
+    const std::uint64_t number = sequence_numbers_[i];
+    if (number == 0) continue;
+    if (applied - number >= limit) {
+      clamped_any_ = true;  // its order among the old ones is on the 64-bit surface only
+      continue;
+    }
+    const std::size_t plane = i / (w * h), y = i % (w * h) / w, x = i % w;
+    stamps_[plane * plane_ + (y + l) * stride_ + x + l] = static_cast<std::uint32_t>(number);
+  }
+  sequence_ = applied;
+}
+
+CpuCornerDetector::Surface CpuAvx512Detector::surface() const {
+  return {sequence_numbers_.data(), static_cast<int>(geometry_.width), static_cast<int>(geometry_.height), parameters_.split_polarity ? 2 : 1};
+}
+
 namespace {
 
 IMD_AVX512 inline std::int64_t horizontal_sum(__m128i v) {

@@ -39,7 +39,11 @@ class CpuAvx512Detector : public CpuCornerDetector {
   CpuAvx512Detector(SensorGeometry geometry, const HarrisParameters& parameters, std::uint32_t refresh_period = 1u << 30);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
   void score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) override;
+  void import_surface(const std::uint64_t* numbers, std::uint64_t applied) override;
   const Statistics& statistics() const { return statistics_; }
+
+ protected:
+  Surface surface() const override;
 
  private:
   // Built for AVX-512 whatever the rest is built for; called only where supported(). Without

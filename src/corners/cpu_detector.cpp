@@ -1,10 +1,23 @@
 #include "corners/cpu_detector.hpp"
 
+#include <algorithm>
+
 #include "corners/cpu_avx512_detector.hpp"
 #include "corners/cpu_fast_detector.hpp"
 #include "corners/strip_threaded_detector.hpp"
 
 namespace imd {
+
+void CpuCornerDetector::export_columns(int first, int end, std::uint64_t* numbers) const {
+  const Surface s = surface();
+  const auto columns = static_cast<std::size_t>(end - first);
+  for (int plane = 0; plane < s.planes; ++plane)
+    for (int y = 0; y < s.height; ++y) {
+      const std::uint64_t* row = s.numbers + (static_cast<std::size_t>(plane) * s.height + y) * s.width;
+      std::copy(row + first, row + end, numbers);
+      numbers += columns;
+    }
+}
 
 std::string cpu_path(const HarrisParameters& parameters) {
   return CpuAvx512Detector::supported(parameters) ? "avx-512" : "portable";

@@ -1,5 +1,6 @@
 #include "corners/cpu_fast_detector.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "corners/window_selection.hpp"
@@ -90,6 +91,15 @@ void CpuFastDetector::score_subset(EventSpan events, const std::uint8_t* scored,
       *scores++ = apply_and_score(events[i]);
     else
       apply(events[i]);
+}
+
+void CpuFastDetector::import_surface(const std::uint64_t* numbers, std::uint64_t applied) {
+  std::copy(numbers, numbers + surface_.size(), surface_.begin());
+  sequence_ = applied;
+}
+
+CpuCornerDetector::Surface CpuFastDetector::surface() const {
+  return {surface_.data(), static_cast<int>(geometry_.width), static_cast<int>(geometry_.height), parameters_.split_polarity ? 2 : 1};
 }
 
 }  // namespace imd

@@ -19,6 +19,10 @@ class CpuFastDetector : public CpuCornerDetector {
   CpuFastDetector(SensorGeometry geometry, const HarrisParameters& parameters);
   void process(EventSpan events, std::vector<CornerEvent>& out) override;
   void score_subset(EventSpan events, const std::uint8_t* scored, std::int64_t* scores) override;
+  void import_surface(const std::uint64_t* numbers, std::uint64_t applied) override;
+
+ protected:
+  Surface surface() const override;
 
  private:
   std::int64_t score(const std::uint32_t* rows) const;

@@ -13,8 +13,18 @@ namespace {
 // Below this many events a packet is run strip after strip on the calling thread: waking the
 // workers would cost more than it saves. The result is the same either way.
 constexpr std::size_t kThreadedPacketEvents = 4096;
+// A long call's sub-runs: long enough that a sub-run's hand-over between the threads costs
+// little, short enough that the strips' buffers stay in cache and can be re-cut often.
+constexpr std::size_t kSubRunEvents = 65536;
 // Strips number a run's events in 32 bits.
 constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
+// The strips are weighed once they have counted this many own events, and re-cut when the
+// busiest has more than a tenth above the mean.
+constexpr std::size_t kWeighedEvents = 32768;
+constexpr std::size_t kImbalanceTenths = 11;
+// A strip renumbers its surface into the stream's numbers when it has kept this many events'
+// numbers, so that the list stays short.
+constexpr std::size_t kMostKeptNumbers = std::size_t{1} << 20;
 
 }  // namespace
 
@@ -33,17 +43,17 @@ std::vector<int> StripThreadedDetector::boundaries() const {
   return b;
 }
 
-void StripThreadedDetector::cut_strips(EventSpan first_packet) {
-  const int w = static_cast<int>(geometry_.width), l = parameters_.radius;
+std::vector<int> StripThreadedDetector::cuts_for(const std::vector<std::size_t>& column_events) const {
+  const int w = static_cast<int>(geometry_.width);
   const auto n = static_cast<int>(pool_.size());
-  // Column k + 1 of `cumulative`: the packet's events left of column k + 1. Too few events to
-  // go by: every column counts as one event, so the strips are equally wide.
+  // Column k + 1 of `cumulative`: the events left of column k + 1. Too few events to go by:
+  // every column counts as one event, so the strips are equally wide.
+  std::size_t total = 0;
+  for (const std::size_t c : column_events) total += c;
+  const bool by_events = total >= 64 * static_cast<std::size_t>(n);
   std::vector<std::size_t> cumulative(static_cast<std::size_t>(w) + 1, 0);
-  const bool by_events = first_packet.size() >= 64 * static_cast<std::size_t>(n);
-  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] = by_events ? 0 : 1;
-  if (by_events)
-    for (const Event& e : first_packet) ++cumulative[static_cast<std::size_t>(e.x) + 1];
-  for (int x = 0; x < w; ++x) cumulative[static_cast<std::size_t>(x) + 1] += cumulative[static_cast<std::size_t>(x)];
+  for (int x = 0; x < w; ++x)
+    cumulative[static_cast<std::size_t>(x) + 1] = cumulative[static_cast<std::size_t>(x)] + (by_events ? column_events[static_cast<std::size_t>(x)] : 1);
   std::vector<int> cuts{0};
   for (int k = 1; k < n; ++k) {
     const std::size_t target = cumulative.back() * static_cast<std::size_t>(k) / static_cast<std::size_t>(n);
@@ -53,31 +63,111 @@ void StripThreadedDetector::cut_strips(EventSpan first_packet) {
     cuts.push_back(x);
   }
   cuts.push_back(w);
-  strips_.resize(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    Strip& s = strips_[static_cast<std::size_t>(k)];
-    s.x0 = cuts[static_cast<std::size_t>(k)];
-    s.x1 = cuts[static_cast<std::size_t>(k) + 1];
+  return cuts;
+}
+
+void StripThreadedDetector::export_in_stream_numbers(const Strip& s, int first, int end, std::uint64_t* numbers) const {
+  s.detector->export_columns(first, end, numbers);
+  const std::size_t count = static_cast<std::size_t>(end - first) * geometry_.height * (parameters_.split_polarity ? 2 : 1);
+  for (std::size_t i = 0; i < count; ++i)
+    if (numbers[i] > s.numbered_to) numbers[i] = s.kept_numbers[numbers[i] - s.numbered_to - 1];
+}
+
+void StripThreadedDetector::cut(const std::vector<int>& cuts) {
+  const int w = static_cast<int>(geometry_.width), h = static_cast<int>(geometry_.height), l = parameters_.radius;
+  const int planes = parameters_.split_polarity ? 2 : 1;
+  const auto rows = static_cast<std::size_t>(h) * static_cast<std::size_t>(planes);
+  const bool handing_over = !strips_.empty();
+  std::vector<std::uint64_t> columns;
+  if (handing_over) {
+    // Every column from the strip that owns it, in the stream's numbering.
+    handover_.resize(static_cast<std::size_t>(w) * rows);
+    for (const Strip& s : strips_) {
+      const auto width = static_cast<std::size_t>(s.x1 - s.x0);
+      columns.resize(width * rows);
+      export_in_stream_numbers(s, s.x0 - s.first, s.x1 - s.first, columns.data());
+      for (std::size_t r = 0; r < rows; ++r)
+        std::copy_n(columns.begin() + static_cast<std::ptrdiff_t>(r * width), width, handover_.begin() + static_cast<std::ptrdiff_t>(r * w + s.x0));
+    }
+    ++recuts_;
+  } else {
+    strips_.resize(static_cast<std::size_t>(pool_.size()));
+  }
+  for (std::size_t k = 0; k < strips_.size(); ++k) {
+    Strip& s = strips_[k];
+    s.x0 = cuts[k];
+    s.x1 = cuts[k + 1];
     s.first = std::max(0, s.x0 - l);
     s.end = std::min(w, s.x1 + l);
-    s.detector = make_one_thread_cpu_detector({static_cast<std::uint32_t>(s.end - s.first), geometry_.height}, parameters_);
+    const auto width = static_cast<std::size_t>(s.end - s.first);
+    s.detector = make_one_thread_cpu_detector({static_cast<std::uint32_t>(width), geometry_.height}, parameters_);
+    // A fresh detector numbers from 1, as the stream does from its first event.
+    s.numbered_to = 0;
+    if (handing_over) {
+      columns.resize(width * rows);
+      for (std::size_t r = 0; r < rows; ++r)
+        std::copy_n(handover_.begin() + static_cast<std::ptrdiff_t>(r * w + s.first), width, columns.begin() + static_cast<std::ptrdiff_t>(r * width));
+      s.detector->import_surface(columns.data(), applied_);
+      s.numbered_to = applied_;
+    }
+    s.kept = 0;
+    s.column_events.assign(width + 1, 0);
   }
 }
 
-void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* out) {
-  // Sized for the largest packet so far (plus one: the scan below writes one past its last
-  // event), and written through pointers: push_back would store the vector's end per event.
-  if (s.events.size() <= events.size()) {
-    s.events.resize(events.size() + 1);
-    s.own.resize(events.size() + 1);
-    s.source.resize(events.size() + 1);
-    s.scores.resize(events.size() + 1);
+void StripThreadedDetector::cut_first(EventSpan events) {
+  if (!strips_.empty() || events.empty()) return;
+  std::vector<std::size_t> column_events(geometry_.width, 0);
+  for (const Event& e : events) ++column_events[e.x];
+  cut(cuts_for(column_events));
+  progress_ = std::make_unique<StripProgress[]>(strips_.size());
+}
+
+void StripThreadedDetector::balance() {
+  if (strips_.size() < 2) return;
+  std::size_t total = 0, most = 0;
+  for (const Strip& s : strips_) {
+    std::size_t own = 0;
+    for (int x = s.x0; x < s.x1; ++x) own += s.column_events[static_cast<std::size_t>(x - s.first)];
+    total += own;
+    most = std::max(most, own);
+  }
+  if (total < kWeighedEvents) return;
+  std::vector<std::size_t> column_events(geometry_.width, 0);
+  for (Strip& s : strips_) {
+    for (int x = s.x0; x < s.x1; ++x) column_events[static_cast<std::size_t>(x)] = s.column_events[static_cast<std::size_t>(x - s.first)];
+    std::fill(s.column_events.begin(), s.column_events.end(), 0u);
+  }
+  if (most * strips_.size() * 10 <= total * kImbalanceTenths) return;
+  const std::vector<int> cuts = cuts_for(column_events);
+  if (cuts != boundaries()) cut(cuts);
+}
+
+void StripThreadedDetector::score_run(Strip& s, Run& r, EventSpan events, std::uint64_t applied) {
+  if (s.kept > 0 && s.kept + events.size() > kMostKeptNumbers) {
+    // The surface in the stream's numbers, as if just handed over.
+    std::vector<std::uint64_t> numbers(static_cast<std::size_t>(s.end - s.first) * geometry_.height * (parameters_.split_polarity ? 2 : 1));
+    export_in_stream_numbers(s, 0, s.end - s.first, numbers.data());
+    s.detector->import_surface(numbers.data(), applied);
+    s.numbered_to = applied;
+    s.kept = 0;
+  }
+  // Sized for the largest run so far (plus one: the scan below writes one past its last event),
+  // and written through pointers: push_back would store the vector's end per event.
+  if (s.kept_numbers.size() <= s.kept + events.size()) s.kept_numbers.resize(s.kept + events.size() + 1);
+  if (r.events.size() <= events.size()) {
+    r.events.resize(events.size() + 1);
+    r.own.resize(events.size() + 1);
+    r.source.resize(events.size() + 1);
+    r.scores.resize(events.size() + 1);
   }
   // Without branches on the column, which is as good as random between strips: every event is
   // written, and the write positions advance only past the ones kept.
-  Event* shifted = s.events.data();
-  std::uint8_t* own = s.own.data();
-  std::uint32_t* source = s.source.data();
+  Event* shifted = r.events.data();
+  std::uint8_t* own = r.own.data();
+  std::uint32_t* source = r.source.data();
+  std::uint64_t* number = s.kept_numbers.data() + s.kept;
+  std::uint32_t* column_events = s.column_events.data();
   const auto first = static_cast<unsigned>(s.first), width = static_cast<unsigned>(s.end - s.first);
   const auto own_first = static_cast<unsigned>(s.x0 - s.first), own_width = static_cast<unsigned>(s.x1 - s.x0);
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -90,14 +180,23 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
     own += kept;
     *source = static_cast<std::uint32_t>(i);
     source += mine;
+    *number = applied + i + 1;
+    number += kept;
+    ++column_events[std::min(x, width)];
   }
-  s.detector->score_subset(EventSpan(s.events.data(), static_cast<std::size_t>(shifted - s.events.data())), s.own.data(), s.scores.data());
-  const std::size_t scored = static_cast<std::size_t>(source - s.source.data());
-  for (std::size_t j = 0; j < scored; ++j) {
+  s.kept = static_cast<std::size_t>(number - s.kept_numbers.data());
+  s.detector->score_subset(EventSpan(r.events.data(), static_cast<std::size_t>(shifted - r.events.data())), r.own.data(), r.scores.data());
+  r.scored = static_cast<std::size_t>(source - r.source.data());
+}
+
+void StripThreadedDetector::write_back(const Run& r, EventSpan events, std::size_t from, std::size_t to, CornerEvent* out) const {
+  const std::uint32_t* begin = std::lower_bound(r.source.data(), r.source.data() + r.scored, from);
+  const std::uint32_t* end = std::lower_bound(begin, r.source.data() + r.scored, to);
+  for (const std::uint32_t* j = begin; j < end; ++j) {
     // Field by field: a whole-record assignment is built on the stack and copied back with
     // overlapping moves, whose load waits on the store before it (measured: most of this loop).
-    const std::uint32_t i = s.source[j];
-    const std::int64_t score = s.scores[j];
+    const std::uint32_t i = *j;
+    const std::int64_t score = r.scores[static_cast<std::size_t>(j - r.source.data())];
     CornerEvent& c = out[i];
     c.event = events[i];
     c.score = score;
@@ -105,45 +204,69 @@ void StripThreadedDetector::run_strip(Strip& s, EventSpan events, CornerEvent* o
   }
 }
 
-EventSpan StripThreadedDetector::valid_prefix(EventSpan events) {
+EventSpan StripThreadedDetector::valid_prefix(EventSpan events) const {
   // An event outside the sensor belongs to no strip: find the first one before any strip runs,
   // so that, as on one thread, the events before it are scored and then the call throws.
   const auto bad = std::find_if(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); });
-  const EventSpan valid = events.first(static_cast<std::size_t>(bad - events.begin()));
-  if (!valid.empty() && strips_.empty()) {
-    cut_strips(valid);
-    progress_ = std::make_unique<StripProgress[]>(strips_.size());
-  }
-  return valid;
+  return events.first(static_cast<std::size_t>(bad - events.begin()));
 }
 
 void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
-  EventSpan valid = valid_prefix(events);
-  const bool outside = valid.size() < events.size();
+  const EventSpan valid = valid_prefix(events);
+  cut_first(valid);
   const std::size_t first = out.size();
-  out.resize(first + valid.size());
-  CornerEvent* written = out.data() + first;
-  while (!valid.empty()) {
-    const EventSpan run = valid.first(std::min(valid.size(), kMostPerRun));
-    if (run.size() < kThreadedPacketEvents) {
-      for (Strip& s : strips_) run_strip(s, run, written);
-    } else {
-      pool_.run([&](unsigned k) { run_strip(strips_[k], run, written); });
+  if (valid.size() < kThreadedPacketEvents) {
+    out.resize(first + valid.size());
+    if (!valid.empty()) {
+      balance();
+      for (Strip& s : strips_) {
+        score_run(s, s.runs[0], valid, applied_);
+        write_back(s.runs[0], valid, 0, valid.size(), out.data() + first);
+      }
+      applied_ += valid.size();
     }
-    written += run.size();
-    valid = valid.subspan(run.size());
+  } else {
+    // In sub-runs: step k scores sub-run k, strip by strip, while sub-run k - 1 is written back
+    // by position and the calling thread grows the output for sub-run k (its first touch of
+    // fresh memory would otherwise run alone).
+    const std::size_t runs = (valid.size() + kSubRunEvents - 1) / kSubRunEvents, n = strips_.size();
+    const auto sub_run = [&](std::size_t k) { return valid.subspan(k * kSubRunEvents, std::min(kSubRunEvents, valid.size() - k * kSubRunEvents)); };
+    out.reserve(first + valid.size());
+    CornerEvent* const written = out.data() + first;
+    for (std::size_t k = 0; k <= runs; ++k) {
+      if (k < runs) balance();
+      const std::uint64_t applied = applied_;
+      // The workers writing back: all of them after the last sub-run, else all but the calling
+      // thread (on one thread, that one too).
+      const unsigned writers_from = k < runs && n > 1 ? 1 : 0;
+      pool_.run([&](unsigned worker) {
+        if (worker == 0 && k < runs) out.resize(first + k * kSubRunEvents + sub_run(k).size());
+        if (k > 0 && worker >= writers_from) {
+          const EventSpan before = sub_run(k - 1);
+          const std::size_t writers = n - writers_from, share = worker - writers_from;
+          const std::size_t from = before.size() * share / writers, to = before.size() * (share + 1) / writers;
+          for (const Strip& s : strips_) write_back(s.runs[(k - 1) % 2], before, from, to, written + (k - 1) * kSubRunEvents);
+        }
+        if (k < runs) score_run(strips_[worker], strips_[worker].runs[k % 2], sub_run(k), applied);
+      });
+      if (k < runs) applied_ += sub_run(k).size();
+    }
   }
-  if (outside) throw std::invalid_argument("event outside the sensor");
+  if (valid.size() < events.size()) throw std::invalid_argument("event outside the sensor");
 }
 
 void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
                                               const std::function<void(std::size_t)>& beside) {
   check_chunks(events, chunk_events, out);
   const EventSpan valid = valid_prefix(events);
+  cut_first(valid);
   if (valid.size() < kThreadedPacketEvents || chunk_events > kMostPerRun || strips_.size() < 2) {
     CornerDetector::process_in_chunks(valid, chunk_events, out.first(valid.size()), beside);  // in turn, on this thread
   } else {
+    balance();
     const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
+    const std::uint64_t applied = applied_;
+    applied_ += valid.size();  // every chunk is scored, whatever beside does
     CornerEvent* written = out.data();
     for (std::size_t s = 0; s < n; ++s) {
       progress_[s].chunks.store(0, std::memory_order_relaxed);
@@ -158,17 +281,31 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
       const std::size_t c = p.chunks.load(std::memory_order_relaxed);
       if (c < chunks) {
         const std::size_t at = c * chunk_events;
-        run_strip(strips_[s], valid.subspan(at, std::min(chunk_events, valid.size() - at)), written + at);
+        const EventSpan chunk = valid.subspan(at, std::min(chunk_events, valid.size() - at));
+        Strip& strip = strips_[s];
+        score_run(strip, strip.runs[0], chunk, applied + at);
+        write_back(strip.runs[0], chunk, 0, chunk.size(), written + at);
         p.chunks.store(c + 1, std::memory_order_release);
       }
       p.taken.store(false, std::memory_order_release);
       return c < chunks;
     };
-    // Its own strip first: its surface is in this thread's cache.
+    // The strip furthest behind that no thread is scoring, its own on a tie (its surface is in
+    // this thread's cache): the work beside waits for the slowest strip.
     const auto run_any = [&](unsigned own) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (run_next((own + i) % n)) return true;
-      return false;
+      for (;;) {
+        std::size_t behind = n, behind_chunks = chunks;
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t s = (own + i) % n;
+          const std::size_t c = progress_[s].chunks.load(std::memory_order_relaxed);
+          if (c < behind_chunks && !progress_[s].taken.load(std::memory_order_relaxed)) {
+            behind = s;
+            behind_chunks = c;
+          }
+        }
+        if (behind == n) return false;
+        if (run_next(behind)) return true;  // else another thread took it meanwhile: look again
+      }
     };
     const auto complete = [&](std::size_t k) {  // chunks 0 .. k - 1, in every strip
       for (std::size_t s = 0; s < n; ++s)

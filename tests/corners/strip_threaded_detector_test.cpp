@@ -4,6 +4,7 @@
 #include "corners/strip_threaded_detector.hpp"
 
 #include <algorithm>
+#include <random>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -209,6 +210,59 @@ TEST(StripThreadedDetector, StripsAreBalancedByTheFirstPacketsColumns) {
   expect_identical(out, one_thread(g, {}, events), "balanced strips");
 }
 
+// Events in a band 24 columns wide that sweeps across the sensor and back, so that strips cut
+// by the first events' columns end up with all the events of later ones.
+EventBuffer sweeping_band(std::size_t n, SensorGeometry g, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  EventBuffer events;
+  events.reserve(n);
+  const std::size_t span = g.width - 24;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t phase = i * 2 * span / n;  // 0 .. 2 span: there and back
+    const std::size_t left = phase < span ? phase : 2 * span - phase;
+    events.push_back(make_event(static_cast<std::int64_t>(i / 4), static_cast<std::uint16_t>(left + rng() % 24),
+                                static_cast<std::uint16_t>(rng() % g.height), static_cast<std::uint8_t>(rng() & 1)));
+  }
+  return events;
+}
+
+// The strips follow the events: re-cut between packets, within one long call and between calls
+// in chunks, each strip's surface handed over from the strips before, every score the
+// one-thread path's. Both one-thread paths, both polarity modes.
+TEST(StripThreadedDetector, StripsRecutAsTheEventsMoveGiveTheOneThreadScores) {
+  const SensorGeometry g{160, 40};
+  const EventBuffer events = sweeping_band(400000, g, 11);
+  for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.split_polarity = true}, HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
+    const auto want = one_thread(g, p, events);
+    for (const unsigned threads : {2u, 3u}) {
+      const std::string what = std::to_string(threads) + " threads, " + cpu_path(p) + (p.split_polarity ? ", split polarity" : "");
+      for (const std::size_t packet : {std::size_t{1000}, std::size_t{8192}, events.size()}) {
+        StripThreadedDetector d(g, p, threads);
+        std::vector<CornerEvent> got;
+        for (std::size_t i = 0; i < events.size(); i += packet) d.process(EventSpan(events).subspan(i, std::min(packet, events.size() - i)), got);
+        EXPECT_GE(d.recuts(), 2u) << what << ", packets of " << packet << ": the band crosses the strips";
+        expect_identical(got, want, what + ", packets of " + std::to_string(packet));
+      }
+      StripThreadedDetector d(g, p, threads);
+      expect_identical(in_chunks(d, events, 65536, 16384, want, what + " in chunks"), want, what + " in chunks");
+      EXPECT_GE(d.recuts(), 2u) << what << " in chunks";
+    }
+  }
+}
+
+// A strip keeps, for each event it applied since its surface was last in the stream's numbers,
+// which event of the stream it was; past 2^20 of them it renumbers its surface. 2.4 M events
+// cross that on each of two strips.
+TEST(StripThreadedDetector, IdenticalToOneThreadPastTheStripsRenumbering) {
+  const SensorGeometry g{64, 32};
+  const EventBuffer events = test::synthetic_events(2400000, g, 13);
+  const auto want = one_thread(g, {}, events);
+  StripThreadedDetector d(g, {}, 2);
+  std::vector<CornerEvent> got;
+  for (std::size_t i = 0; i < events.size(); i += 100000) d.process(EventSpan(events).subspan(i, std::min<std::size_t>(100000, events.size() - i)), got);
+  expect_identical(got, want, "2.4 M events on 2 strips");
+}
+
 // As on one thread, an event outside the sensor stops the packet there: the events before it
 // are scored, the call throws.
 TEST(StripThreadedDetector, AnEventOutsideTheSensorScoresThoseBeforeItAndThrows) {
@@ -239,6 +293,41 @@ TEST(CpuCornerDetector, ScoringASubsetGivesThoseEventsFullPassScores) {
       if (scored[i]) want.push_back(all[i].score);
     got.resize(want.size());
     EXPECT_EQ(got, want) << "a third of the events scored";
+  }
+}
+
+// A surface handed over: a detector that imports another's surface (in its own numbers, or
+// renumbered keeping their order) scores what follows as the other does. The AVX-512 path with
+// a short refresh period, so that old pixels are clamped and the order among them comes from
+// the 64-bit surface.
+TEST(CpuCornerDetector, AnImportedSurfaceScoresTheEventsAfterAsTheExportingDetector) {
+  const SensorGeometry g{48, 40};
+  const EventBuffer events = test::synthetic_events(30000, g, 17);
+  const EventSpan before = EventSpan(events).first(12000), after = EventSpan(events).subspan(12000);
+  for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.split_polarity = true}}) {
+    struct Pair {
+      std::string path;
+      std::unique_ptr<CpuCornerDetector> exporting, importing;
+    };
+    std::vector<Pair> pairs;
+    pairs.push_back({"portable", std::make_unique<CpuFastDetector>(g, p), std::make_unique<CpuFastDetector>(g, p)});
+    if (CpuAvx512Detector::supported(p)) {
+      pairs.push_back({"avx-512", std::make_unique<CpuAvx512Detector>(g, p), std::make_unique<CpuAvx512Detector>(g, p)});
+      pairs.push_back({"avx-512, refresh period 64", std::make_unique<CpuAvx512Detector>(g, p, 64), std::make_unique<CpuAvx512Detector>(g, p, 64)});
+    }
+    for (auto& [path, exporting, importing] : pairs) {
+      std::vector<CornerEvent> ignored, want, got;
+      exporting->process(before, ignored);
+      std::vector<std::uint64_t> numbers(static_cast<std::size_t>(g.width) * g.height * (p.split_polarity ? 2 : 1));
+      exporting->export_columns(0, static_cast<int>(g.width), numbers.data());
+      // Spread out, as a strip's are among the stream's: same order, gaps between.
+      for (std::uint64_t& n : numbers)
+        if (n != 0) n = 3 * n + 1000;
+      importing->import_surface(numbers.data(), 3 * before.size() + 1000);
+      exporting->process(after, want);
+      importing->process(after, got);
+      expect_identical(got, want, path + (p.split_polarity ? ", split polarity" : ", one plane"));
+    }
   }
 }
 
