@@ -15,7 +15,7 @@ add_executable(bench_tracking bench_tracking.cpp)
 target_link_libraries(bench_tracking PRIVATE imd_sim imd_corners imd_tracking CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(bench_latency bench_latency.cpp)
-target_link_libraries(bench_latency PRIVATE imd_sim imd_pipeline imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_latency PRIVATE imd_sim imd_pipeline imd_eval imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE imd_sim imd_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,122 +1,177 @@
-// The pipeline live: a simulated test recording replayed in real time at a fixed input rate
-// (1 M ev/s by default: event i arrives i µs after the start, its timestamp and the velocity
-// samples' compressed to match), in packets of 1 ms as a camera driver hands them over. For
-// each event, the latency from its arrival (and from its packet's hand-over) to its label,
-// median and 99th percentile, per corner backend (the CPU path on one thread and on all cores, and Vulkan). A backend that cannot keep up falls
-// behind: its latency grows with the run, and the achieved rate says so.
+// The pipeline live under load: a simulated recording (test-hand-130, with the object stage on)
+// replayed as a camera hands it over (pipeline/realtime_replay.hpp: packets of 1 ms of event
+// time, each when its span has passed), faster and faster. Its capacity is measured first (the
+// same packets run back to back, median of three runs); then the replay runs at 0.5× to 10× that
+// rate, each rate twice: live, with the latency budget (the pipeline sheds what it cannot label
+// in time), and without a budget (nothing shed, the latency unbounded). For each: the achieved
+// rate, the latency from each event's arrival to its packet's labels (median, 99th percentile),
+// the share of the events shed, and the accuracy kept: precision at 40 % recall of the flow
+// labels and the 10 ms windows' object success and false alarms of the event labels, against
+// the simulator's truth. JSON, and the curves as a PNG.
 //
-//   build/bin/bench_latency [--rate EV_PER_S] [--packet-us US] [--seconds S] [--json FILE]
+//   build/bin/bench_latency [--seconds S] [--budget DURATION] [--backend auto|cpu|vulkan] [--json FILE] [--png FILE]
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <thread>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench_scene.hpp"
 #include "corner_backend.hpp"
-#include "eval/quantile.hpp"
+#include "eval/dense_label_evaluation.hpp"
+#include "eval/gnuplot_figure.hpp"
+#include "eval/label_evaluation.hpp"
+#include "io/event_array_format.hpp"
 #include "io/native_format.hpp"
+#include "objects/object_parameters.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
-#include "pipeline/recording_velocities.hpp"
-#include "pipeline/training_samples.hpp"
-#include "sim/simulator.hpp"
+#include "pipeline/realtime_replay.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using namespace imd;
+
+struct RunResult {
+  ReplaySummary replay;
+  std::vector<LabelledEvent> flow;
+  std::vector<EventLabel> labels;  // one per event
+};
+
+// One replay of the test recording at `speed` times real time (a huge speed: back to back),
+// with `budget_s` (0: none); the labels kept in memory, so that only the pipeline is timed.
+RunResult replay_once(const std::string& dir, vk::CornerBackendKind kind, double speed, double budget_s) {
+  NativeReader events(dir + "/test/events.imdev");
+  const SensorGeometry g = events.info().geometry;
+  vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, 65536, all_cores());
+  IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, load_flow_predictor(dir + "/model"), {});
+  pipeline.set_objects(ObjectParameters{});
+  pipeline.set_latency_budget(budget_s);
+  for (const VelocitySample& v : bench::encoder_velocities_of(dir + "/test")) pipeline.push_velocity(v);
+  RunResult r;
+  r.labels.reserve(events.event_count());
+  const auto keep = [&](const PipelineOutput& o) {
+    r.flow.insert(r.flow.end(), o.flow.begin(), o.flow.end());
+    for (const SegmentedEvent& s : o.events) r.labels.push_back(s.independent ? EventLabel::object : EventLabel::background);
+  };
+  RealtimeReplay replay({speed, 1000});
+  r.replay = replay.run(events, pipeline, [&](const ReplayPacket&, const PipelineOutput& o) { keep(o); });
+  PipelineOutput rest;
+  pipeline.finish(rest);
+  keep(rest);
+  return r;
+}
+
+// Precision at 40 % recall of the flow labels, and the 10 ms windows' success and false alarms of the event labels.
+nlohmann::json accuracy(const std::string& dir, const RunResult& r) {
+  LabelEvaluator evaluator(dir + "/test", {});
+  evaluator.add(r.flow, "bench_latency");
+  const LabelEvaluation flow = evaluator.finish();
+  const std::string labels_path = dir + "/event_labels.imdarr";
+  EventArrayWriter<EventLabel> writer(labels_path);
+  writer.write(r.labels);
+  writer.commit();
+  DenseEvaluationInputs inputs;
+  inputs.recording = dir + "/test";
+  inputs.event_labels = labels_path;
+  inputs.windows_us = {10000};
+  const DenseEvaluation dense = evaluate_dense_labels(inputs);
+  return {{"flow_precision_at_40_recall", flow.curve.precision_at_recall(0.4)},
+          {"object_window_success", dense.windows.front().success_rate},
+          {"false_alarm_windows", dense.windows.front().false_alarm_rate},
+          {"event_f1", dense.scores.f1()}};
+}
+
+nlohmann::json describe(const RunResult& r) {
+  const ReplaySummary& s = r.replay;
+  return {{"input_mev_per_s", s.input_rate / 1e6},
+          {"achieved_mev_per_s", s.achieved_rate / 1e6},
+          {"latency_ms", {{"p50", 1e3 * s.latency.quantile(0.5)}, {"p99", 1e3 * s.latency.quantile(0.99)}, {"max", 1e3 * s.latency.max()}}},
+          {"shed_share", s.events ? static_cast<double>(s.shed_events) / static_cast<double>(s.events) : 0.0},
+          {"shed_packets", s.shed_packets},
+          {"packets_at_shed_level", s.packets_at_level},
+          {"packets", s.packets}};
+}
+
+void plot(const nlohmann::json& rates, double budget_ms, const std::string& png) {
+  std::ostringstream data;
+  for (const nlohmann::json& r : rates)
+    data << r["multiple"].get<double>() << ' ' << r["live"]["latency_ms"]["p99"].get<double>() << ' '
+         << r["unbounded"]["latency_ms"]["p99"].get<double>() << ' ' << 100 * r["live"]["shed_share"].get<double>() << ' '
+         << 100 * r["live"]["accuracy"]["object_window_success"].get<double>() << ' '
+         << 100 * r["live"]["accuracy"]["flow_precision_at_40_recall"].get<double>() << '\n';
+  std::ostringstream script;
+  script << "set terminal pngcairo size 1200,500 font 'sans,10'\nset output out\n$d << EOD\n" << data.str() << "EOD\n"
+         << "set multiplot layout 1,2 title 'imd live under load (test-hand-130, 1 ms packets)'\n"
+         << "set logscale xy\nset xlabel 'input rate / capacity'\nset ylabel 'p99 latency from arrival, ms'\nset grid\nset key top left\n"
+         << "plot $d using 1:3 with linespoints title 'no budget', $d using 1:2 with linespoints title 'live, budget " << budget_ms
+         << " ms', " << budget_ms << " with lines dashtype 2 title 'budget'\n"
+         << "unset logscale y\nset yrange [0:105]\nset ylabel '%'\nset key bottom left\n"
+         << "plot $d using 1:4 with linespoints title 'events shed', $d using 1:5 with linespoints title 'object window success', "
+         << "$d using 1:6 with linespoints title 'flow precision at 40 % recall'\nunset multiplot\n";
+  render_gnuplot_png(script.str(), png);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace imd;
-  CLI::App app{"pipeline latency, live replay at a fixed input rate"};
-  std::string json_path, dir = "/tmp/imd-bench-latency";
-  double rate = 1e6, seconds = 3;
-  std::int64_t packet_us = 1000;
-  app.add_option("--rate", rate, "input events per second")->check(CLI::PositiveNumber);
-  app.add_option("--packet-us", packet_us, "µs of input per packet")->check(CLI::PositiveNumber);
-  app.add_option("--seconds", seconds, "simulated seconds of test-hand-130 to replay")->check(CLI::PositiveNumber);
+  CLI::App app{"the pipeline live under load: latency, shedding and accuracy from 0.5x to 10x its capacity"};
+  std::string json_path, png_path, dir = "/tmp/imd-bench-latency", backend_name = "cpu";
+  double seconds = 3, budget_ms = 20;
+  std::vector<double> multiples = {0.5, 1, 2, 3, 5, 10};
+  app.add_option("--seconds", seconds, "simulated seconds of test-hand-130 to replay")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--budget", budget_ms, "latency budget, ms")->check(CLI::Range(0.1, 10000.0));
+  app.add_option("--multiples", multiples, "input rates, as multiples of the measured capacity")->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--backend", backend_name, "corner stage: cpu (default: all cores), vulkan or auto")->check(CLI::IsMember({"auto", "cpu", "vulkan"}));
   app.add_option("--json", json_path, "write the results as JSON here");
+  app.add_option("--png", png_path, "draw the curves here");
   CLI11_PARSE(app, argc, argv);
+  const vk::CornerBackendKind kind = vk::parse_corner_backend(backend_name);
 
-  // A model from 5 s of the static scene (a small grid: the model's quality does not change the latency).
   bench::simulate_scene(dir, seconds);
-  const auto velocities_of = bench::encoder_velocities_of;
-  NativeReader train_events(dir + "/train/events.imdev");
-  TrainingRunSummary summary;
-  TrainingOptions options;
-  options.folds = 2, options.c_grid = {10}, options.gamma_grid = {1}, options.nu_grid = {0.5};
-  EgoMotionModel::train(collect_training_samples(train_events, velocities_of(dir + "/train"), {}, summary), options).save(dir + "/model");
+  bench::train_default_model(dir);
+  const std::uint64_t events = NativeReader(dir + "/test/events.imdev").event_count();
+  const double recording_rate = static_cast<double>(events) / seconds;
 
-  // The input re-timed to the rate: event i at i / rate seconds.
-  NativeReader reader(dir + "/test/events.imdev");
-  const SensorGeometry g = reader.info().geometry;
-  EventBuffer events(reader.event_count());
-  events.resize(reader.read(events));
-  const double us_per_event = 1e6 / rate;
-  const std::int64_t t0 = events.front().t, t_last = events.back().t;
-  const double squeeze = static_cast<double>(events.size()) * us_per_event / static_cast<double>(std::max<std::int64_t>(t_last - t0, 1));
-  for (std::size_t i = 0; i < events.size(); ++i) events[i].t = static_cast<std::int64_t>(static_cast<double>(i) * us_per_event);
-  std::vector<VelocitySample> velocities = velocities_of(dir + "/test");
-  for (VelocitySample& v : velocities) v.t = static_cast<std::int64_t>(static_cast<double>(v.t - t0) * squeeze);
+  // Capacity: the packets back to back (a speed no pipeline keeps up with), the median of three.
+  std::vector<double> capacities;
+  for (int i = 0; i < 3; ++i) capacities.push_back(replay_once(dir, kind, 1e6, 0).replay.achieved_rate);
+  std::sort(capacities.begin(), capacities.end());
+  const double capacity = capacities[1];
+  std::printf("capacity %.2f M ev/s (runs %.2f, %.2f, %.2f); the recording's own rate %.2f M ev/s; budget %g ms\n", capacity / 1e6,
+              capacities[0] / 1e6, capacities[1] / 1e6, capacities[2] / 1e6, recording_rate / 1e6, budget_ms);
 
-  nlohmann::json results = nlohmann::json::array();
-  // The CPU path on one thread and on all cores, and Vulkan.
-  const std::vector<std::pair<vk::CornerBackendKind, unsigned>> backends = {
-      {vk::CornerBackendKind::cpu, 1u}, {vk::CornerBackendKind::cpu, all_cores()}, {vk::CornerBackendKind::vulkan, 1u}};
-  for (const auto& [kind, threads] : backends) {
-    const auto packet_events = static_cast<std::size_t>(std::max(1.0, static_cast<double>(packet_us) / us_per_event));
-    vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, packet_events, threads);
-    if (!backend.fallback_reason.empty()) {
-      std::fprintf(stderr, "bench_latency: no Vulkan device (%s); skipped\n", backend.fallback_reason.c_str());
-      continue;
+  nlohmann::json rates = nlohmann::json::array();
+  for (const double m : multiples) {
+    const double speed = m * capacity / recording_rate;
+    nlohmann::json row = {{"multiple", m}, {"speed", speed}};
+    for (const bool live : {true, false}) {
+      const RunResult r = replay_once(dir, kind, speed, live ? budget_ms * 1e-3 : 0);
+      nlohmann::json d = describe(r);
+      d["accuracy"] = accuracy(dir, r);
+      std::printf("%5.1fx %-9s input %6.2f M ev/s, achieved %6.2f; latency p50 %8.2f ms, p99 %8.2f ms; shed %5.1f %%; "
+                  "P@40 %.3f, object windows %.3f, false alarms %.3f\n",
+                  m, live ? "live" : "no budget", d["input_mev_per_s"].get<double>(), d["achieved_mev_per_s"].get<double>(),
+                  d["latency_ms"]["p50"].get<double>(), d["latency_ms"]["p99"].get<double>(), 100 * d["shed_share"].get<double>(),
+                  d["accuracy"]["flow_precision_at_40_recall"].get<double>(), d["accuracy"]["object_window_success"].get<double>(),
+                  d["accuracy"]["false_alarm_windows"].get<double>());
+      row[live ? "live" : "unbounded"] = d;
     }
-    IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, load_flow_predictor(dir + "/model"), {});
-    std::vector<double> from_arrival, from_handover;
-    std::vector<LabelledEvent> labelled;
-    std::size_t next_sample = 0;
-    const Clock::time_point start = Clock::now();
-    for (std::size_t i = 0; i < events.size();) {
-      const std::size_t n = std::min(packet_events, events.size() - i);
-      const std::int64_t packet_end = events[i + n - 1].t;
-      // The packet is handed over when its last event has arrived.
-      const Clock::time_point handover = start + std::chrono::microseconds(packet_end + 1);
-      std::this_thread::sleep_until(handover);
-      const Clock::time_point taken = std::max(Clock::now(), handover);
-      while (next_sample < velocities.size() && velocities[next_sample].t <= packet_end) pipeline.push_velocity(velocities[next_sample++]);
-      labelled.clear();
-      pipeline.process(EventSpan(events).subspan(i, n), labelled);
-      const Clock::time_point done = Clock::now();
-      const double processing = std::chrono::duration<double, std::micro>(done - taken).count();
-      const double waited = std::chrono::duration<double, std::micro>(taken - handover).count();
-      for (const LabelledEvent& l : labelled) {
-        from_handover.push_back(waited + processing);
-        from_arrival.push_back(std::chrono::duration<double, std::micro>(done - (start + std::chrono::microseconds(l.flow.event.t))).count());
-      }
-      i += n;
-    }
-    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-    const nlohmann::json r = {{"backend", backend.name},
-                              {"device", backend.device},
-                              {"threads", backend.threads},
-                              {"events", events.size()},
-                              {"labelled_events", from_arrival.size()},
-                              {"input_rate_mev_per_s", rate / 1e6},
-                              {"achieved_rate_mev_per_s", static_cast<double>(events.size()) / wall / 1e6},
-                              {"packet_us", packet_us},
-                              {"latency_from_arrival_us", {{"median", quantile(from_arrival, 0.5)}, {"p99", quantile(from_arrival, 0.99)}}},
-                              {"latency_from_handover_us", {{"median", quantile(from_handover, 0.5)}, {"p99", quantile(from_handover, 0.99)}}}};
-    std::printf("%-9s %2u thr %-34s input %.2f M ev/s, achieved %.2f; latency from arrival median %.0f µs, p99 %.0f µs; from hand-over median %.0f, p99 %.0f\n",
-                backend.name.c_str(), backend.threads, backend.device.c_str(), rate / 1e6, r["achieved_rate_mev_per_s"].get<double>(),
-                r["latency_from_arrival_us"]["median"].get<double>(), r["latency_from_arrival_us"]["p99"].get<double>(),
-                r["latency_from_handover_us"]["median"].get<double>(), r["latency_from_handover_us"]["p99"].get<double>());
-    results.push_back(r);
+    rates.push_back(row);
   }
+  const nlohmann::json results = {{"recording", "test-hand-130"},
+                                  {"seconds", seconds},
+                                  {"events", events},
+                                  {"budget_ms", budget_ms},
+                                  {"backend", backend_name},
+                                  {"capacity_mev_per_s", capacity / 1e6},
+                                  {"capacity_runs_mev_per_s", {capacities[0] / 1e6, capacities[1] / 1e6, capacities[2] / 1e6}},
+                                  {"rates", rates}};
   if (!json_path.empty()) std::ofstream(json_path) << results.dump(2) << "\n";
+  if (!png_path.empty()) plot(rates, budget_ms, png_path);
   return 0;
 }

@@ -107,7 +107,9 @@ target_link_libraries(imd_objects PUBLIC imd_events)
 add_library(imd_pipeline STATIC
   pipeline/flow_oracle.cpp
   pipeline/independent_motion_pipeline.cpp
+  pipeline/load_shedder.cpp
   pipeline/model_training.cpp
+  pipeline/realtime_replay.cpp
   pipeline/recording_velocities.cpp
   pipeline/training_samples.cpp
   pipeline/velocity_schedule.cpp)

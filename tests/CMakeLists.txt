@@ -44,6 +44,7 @@ add_executable(imd_tests
   objects/object_segmenter_test.cpp
   parallel/worker_pool_test.cpp
   pipeline/independent_motion_pipeline_test.cpp
+  pipeline/live_mode_test.cpp
   pipeline/time_base_test.cpp
   pipeline/recording_velocities_test.cpp
   pipeline/source_events_test.cpp

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,7 @@
 #include "cli/object_options.hpp"
 #include "cli/option_values.hpp"
 #include "cli/progress.hpp"
+#include "cli/read_options.hpp"
 #include "cli/reorder_window_option.hpp"
 #include "cli/threads_option.hpp"
 #include "cli/time_offset_option.hpp"
@@ -32,6 +35,7 @@
 #include "io/read_ahead_stream.hpp"
 #include "pipeline/flow_oracle.hpp"
 #include "pipeline/independent_motion_pipeline.hpp"
+#include "pipeline/realtime_replay.hpp"
 #include "pipeline/recording_velocities.hpp"
 #include "pipeline/source_events.hpp"
 
@@ -51,6 +55,11 @@ struct RunArgs {
   BagTopics topics;
   std::int64_t reorder_window_us = kDefaultReorderWindowUs;
   std::string overlap = "on";
+  // --live: the recording replayed in real time (times --speed), in packets of --packet, with
+  // --latency-budget ("0": none, the latency unbounded).
+  bool live = false;
+  double speed = 1;
+  std::string latency_budget = "20ms", packet = "1ms";
   bool json = false, quiet = false;
 };
 
@@ -146,6 +155,7 @@ void run_pipeline(const RunArgs& a) {
   const std::string model_kind = model->kind();
   const ClassifierOptions classifier = a.classifier.resolved(a.harris.paper());
   const bool use_oracle = a.oracle == "flow";
+  if (use_oracle && a.live) throw std::invalid_argument("--oracle needs each packet's truth before its run, which a live replay does not wait for: leave out --live");
   const RecordingPaths paths{a.recording, a.topics, a.reorder_window_us};
   const RecordingVelocities velocities = recording_velocities(paths, parse_velocity_source(a.velocity), a.estimator, parse_time_offset_us(a.time_offset));
   std::unique_ptr<ReorderingStream> opened = open_recording_events(paths);
@@ -179,8 +189,11 @@ void run_pipeline(const RunArgs& a) {
   // The overlap runs on across packets, each packet's last chunk tracked beside the next one's
   // corners, except where the labels are paired with the packet's own truth (the oracle's too:
   // it needs the truth).
-  const bool deferred = overlap && !truth;
+  // Live, a held-back chunk would come out a packet late.
+  const bool deferred = overlap && !truth && !a.live;
   pipeline.set_deferred(deferred);
+  const double budget_s = static_cast<double>(parse_duration_us(a.latency_budget)) * 1e-6;
+  if (a.live) pipeline.set_latency_budget(budget_s);
   EventArrayWriter<LabelledEvent> writer(folder.file("labelled.imdlab"));
   // The object stage's files, written beside it where it runs.
   std::optional<EventArrayWriter<EventLabel>> event_labels;
@@ -212,7 +225,25 @@ void run_pipeline(const RunArgs& a) {
   PipelineOutput labelled;
   double reading_seconds = 0;
   const Stopwatch wall;
-  while (true) {
+  std::optional<ReplaySummary> replayed;
+  if (a.live) {
+    // One row per packet: what it held, whether it was shed, how long its labels took.
+    std::ofstream packets(folder.file("packets.csv"));
+    packets << "first_t_us,last_t_us,events,shed_level,shed_events,waited_ms,latency_ms\n";
+    RealtimeReplay replay({a.speed, parse_duration_us(a.packet)});
+    replayed = replay.run(*events, pipeline, [&](const ReplayPacket& p, const PipelineOutput& o) {
+      if (truth) {
+        truth->read(p.events);
+        truth->add(pipeline.corner_events(), o.flow);
+      }
+      write_output(o);
+      packets << p.first_t << ',' << p.last_t << ',' << p.events << ',' << static_cast<int>(p.shed_level) << ',' << p.shed_events << ',' << p.waited_s * 1e3 << ','
+              << p.latency_s * 1e3 << '\n';
+      progress.update(pipeline.statistics().events, events->fraction_done());
+    });
+    if (!packets.flush()) throw std::runtime_error(folder.file("packets.csv") + ": cannot write");
+  }
+  while (!a.live) {
     const Stopwatch reading;
     const std::size_t n = events->read(block);
     reading_seconds += reading.seconds();
@@ -274,6 +305,24 @@ void run_pipeline(const RunArgs& a) {
                         {"corners", stage(s.corner_seconds, s.events)},
                         {"tracking", stage(s.tracking_seconds, s.corner_events)},
                         {"classification", stage(s.classification_seconds, s.flow_events)}}}};
+  if (replayed) {
+    const ReplaySummary& r = *replayed;
+    j["live"] = {{"speed", a.speed},
+                 {"packet_us", parse_duration_us(a.packet)},
+                 {"latency_budget_s", budget_s},
+                 {"packets", r.packets},
+                 {"shed_packets", r.shed_packets},
+                 {"packets_at_shed_level", r.packets_at_level},
+                 {"shed_events", r.shed_events},
+                 {"thinned_events", s.thinned_events},
+                 {"passed_events", s.passed_events},
+                 {"shed_share", r.events ? static_cast<double>(r.shed_events) / static_cast<double>(r.events) : 0.0},
+                 {"input_mev_per_s", r.input_rate / 1e6},
+                 {"achieved_mev_per_s", r.achieved_rate / 1e6},
+                 {"latency_s", {{"p50", r.latency.quantile(0.5)}, {"p99", r.latency.quantile(0.99)}, {"max", r.latency.max()}}},
+                 {"packets_csv", a.out + "/packets.csv"}};
+    j["stages"]["shed"] = stage(s.shed_seconds, s.shed_events);
+  }
   if (const ObjectStatistics* o = pipeline.object_statistics()) {
     j["stages"]["objects"] = stage(s.object_seconds, s.events);
     j["event_labels"] = a.out + "/event_labels.imdarr";
@@ -301,6 +350,11 @@ void run_pipeline(const RunArgs& a) {
       std::fprintf(stderr, "  median distance: background %.2f, object %.2f; precision %.1f %%, recall %.1f %%\n",
                    j["truth"]["median_distance_background"].get<double>(), j["truth"]["median_distance_object"].get<double>(),
                    100 * j["truth"]["precision"].get<double>(), 100 * j["truth"]["recall"].get<double>());
+    if (replayed)
+      std::fprintf(stderr, "  live at %g× real time: latency p50 %.1f ms, p99 %.1f ms (budget %s); %llu of %llu packets shed (%.1f %% of the events)\n",
+                   a.speed, 1e3 * replayed->latency.quantile(0.5), 1e3 * replayed->latency.quantile(0.99),
+                   budget_s > 0 ? a.latency_budget.c_str() : "none", static_cast<unsigned long long>(replayed->shed_packets),
+                   static_cast<unsigned long long>(replayed->packets), 100 * j["live"]["shed_share"].get<double>());
     std::fprintf(stderr, "  wrote %s/labelled.imdlab and %s/run.json\n", a.out.c_str(), a.out.c_str());
   }
 }
@@ -336,6 +390,19 @@ void add_run_command(CLI::App& app) {
   add_time_offset_option(*sub, args->time_offset);
   add_tracker_options(*sub, args->tracker);
   add_harris_options(*sub, args->harris);
+  CLI::Option* live = sub->add_flag("--live", args->live,
+                "replay the recording in real time, as a camera hands it over, in packets (--packet) at --speed times real time, "
+                "within --latency-budget; run.json's live part and packets.csv say what was shed and how late the labels were");
+  sub->add_option("--speed", args->speed, "with --live: times real time (e.g. 4 to hand the events over four times faster)")
+      ->check(number_within(1e-3, 1e6, "x"))
+      ->needs(live);
+  add_duration_option(*sub, "--latency-budget", args->latency_budget,
+                      "with --live: a packet that would be labelled later than this after its first event arrived is shed (no "
+                      "corners, labels from the objects as they stand; docs/live.md); 0: no budget, nothing shed (default 20ms)",
+                      0, 10'000'000)
+      ->needs(live);
+  add_duration_option(*sub, "--packet", args->packet, "with --live: wall time between packets handed over, the driver's period (default 1ms; each holds that times --speed of event time)", 1, 10'000'000)
+      ->needs(live);
   sub->add_flag("--json", args->json, "print the JSON summary");
   sub->add_flag("--quiet", args->quiet, "no progress display");
   sub->callback([args] { run_pipeline(*args); });

@@ -73,7 +73,7 @@ void NormalFlowEstimator::rebase(std::int64_t t) {
   base_ += shift;
 }
 
-bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
+bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow, bool fit) {
   if (!started_) {
     started_ = true;
     base_ = e.t;
@@ -108,6 +108,7 @@ bool NormalFlowEstimator::update(const Event& e, NormalFlow& flow) {
     if (near < parameters_.min_neighbours) return false;
   }
   surface[pixel] = static_cast<std::int32_t>(now);
+  if (!fit) return false;
   std::array<Sample, 25> samples;
   int n = 0, centre = 0;
   const int x0 = e.x, y0 = e.y;

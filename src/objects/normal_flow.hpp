@@ -43,7 +43,9 @@ class NormalFlowEstimator {
   // plane leave the flow unknown.
   // True with the flow in `flow` (a plain out-parameter: returning an optional made the caller's
   // first read of it stall on store forwarding, a seventh of the stage's time).
-  bool update(const Event& e, NormalFlow& flow);
+  // With fit false, the surfaces are written as ever but nothing is fitted (the object stage
+  // under load: the next fits see the same surface).
+  bool update(const Event& e, NormalFlow& flow, bool fit = true);
 
  private:
   std::uint32_t width_, height_;

@@ -1,5 +1,6 @@
 #include "objects/object_segmenter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -52,16 +53,16 @@ void ObjectSegmenter::set_prediction(const FlowField& field) {
   has_field_ = true;
 }
 
-float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label) {
+float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label, bool fit, float weight) {
   float w = label && label->independent ? static_cast<float>(parameters_.flow_label_weight) : 0.0f;
   NormalFlow n;
-  if (!normal_flow_.update(e, n) || !has_field_ || n.speed > parameters_.max_normal_speed_px_s) return w;
+  if (!normal_flow_.update(e, n, fit) || !has_field_ || n.speed > parameters_.max_normal_speed_px_s) return w;
   const FlowPrediction p = field_.at(e.x, e.y);
   const double along = p.mu_vx * n.nx + p.mu_vy * n.ny;
   const double variance = n.nx * n.nx * p.s_vx + 2 * n.nx * n.ny * p.s_vxvy + n.ny * n.ny * p.s_vy +
                           parameters_.sigma_px_s * parameters_.sigma_px_s;
   const double z = (n.speed - along) / std::sqrt(std::max(variance, 1e-12));
-  if (std::abs(z) >= parameters_.z_threshold) w += 1;
+  if (std::abs(z) >= parameters_.z_threshold) w += weight;
   return w;
 }
 
@@ -120,7 +121,8 @@ void ObjectSegmenter::step_to(std::int64_t t, std::vector<SegmentedEvent>& out, 
 }
 
 void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels,
-                              std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
+                              std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects, std::uint32_t fit_every) {
+  fit_every = std::max<std::uint32_t>(1, fit_every);
   std::size_t next_label = 0;
   for (const CornerEvent& c : events) {
     const Event& e = c.event;
@@ -129,7 +131,8 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
     const LabelledEvent* label = nullptr;
     if (next_label < labels.size() && c.corner && labels[next_label].flow.event == e) label = &labels[next_label++];
     const int cell = grid_.cell_of(e.x, e.y);
-    const float w = evidence(e, label);
+    const bool fit = fit_every == 1 || thinned_++ % fit_every == 0;
+    const float w = evidence(e, label, fit, static_cast<float>(fit_every));
     grid_.add(cell, w, e.x, e.y);
     if (label && label->independent) tracker_.count_flow_label(cell, e.t, label->flow.vx, label->flow.vy);
     statistics_.evidence_events += w > 0;
@@ -137,6 +140,18 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
   }
   statistics_.events += events.size();
   statistics_.tracks = tracker_.tracks_started();
+}
+
+void ObjectSegmenter::pass(std::span<const CornerEvent> events, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
+  for (const CornerEvent& c : events) {
+    const Event& e = c.event;
+    // Between refreshes step_to only moves the grid's window, which adding nothing needs not:
+    // the next refresh or evidence moves it there.
+    if (!started_ || e.t >= next_refresh_) step_to(e.t, out, objects);
+    last_t_ = e.t;
+    pending_.push_back({e, grid_.cell_of(e.x, e.y)});
+  }
+  statistics_.events += events.size();
 }
 
 void ObjectSegmenter::finish(std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {

@@ -44,8 +44,16 @@ class ObjectSegmenter {
   // order; `labels` are the classifier's labels of some of those events (a subsequence, in
   // order). Rows of objects.csv go to `objects` for each report period whose events are all
   // labelled.
+  // Under load (IndependentMotionPipeline's latency budget), the normal flow is fitted for one
+  // event in fit_every, whose evidence then weighs fit_every: the grid's sums stay about what
+  // they are, for a fraction of the fits, the stage's main cost. Every event still counts in
+  // the grid and writes the normal flow's surfaces.
   void process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels, std::vector<SegmentedEvent>& out,
-               std::vector<ObjectTrack>& objects);
+               std::vector<ObjectTrack>& objects, std::uint32_t fit_every = 1);
+  // As process() for events shed whole: each is labelled as ever when its delay has passed, but
+  // adds no evidence and touches no surface, so it costs a grid lookup. Without evidence the
+  // blobs fade within the support window, so a long shed span is labelled ego-motion.
+  void pass(std::span<const CornerEvent> events, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
   // Labels the events still waiting and reports their periods, as if time went on without
   // events (nothing if no event came).
   void finish(std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
@@ -54,7 +62,8 @@ class ObjectSegmenter {
 
  private:
   // Evidence weight of one event: its normal flow's departure from the prediction, and its label.
-  float evidence(const Event& e, const LabelledEvent* label);
+  // With `fit` false, the normal flow is not fitted (its surfaces are written); its evidence weighs `weight`.
+  float evidence(const Event& e, const LabelledEvent* label, bool fit = true, float weight = 1);
   void step_to(std::int64_t t, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
   // Labels the waiting events of time <= r − label_delay_s.
   void decide_until(std::int64_t r, std::vector<SegmentedEvent>& out);
@@ -75,6 +84,7 @@ class ObjectSegmenter {
   bool has_field_ = false;
   std::int64_t refresh_us_, report_us_, delay_us_;
   bool started_ = false;
+  std::uint64_t thinned_ = 0;  // events seen with fit_every > 1: every fit_every-th is fitted
   std::int64_t next_refresh_ = 0, next_report_ = 0, last_t_ = 0;
   ObjectStatistics statistics_;
 };

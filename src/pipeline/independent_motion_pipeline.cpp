@@ -42,12 +42,22 @@ void IndependentMotionPipeline::push_velocity(VelocitySample s) {
 
 void IndependentMotionPipeline::set_deferred(bool on) {
   if (on && flow_hook_) throw std::logic_error("pipeline: labels cannot be deferred with a flow hook");
+  if (on && shedder_) throw std::logic_error("pipeline: labels cannot be deferred in live mode (a latency budget)");
   deferred_ = on;
 }
 
 void IndependentMotionPipeline::set_flow_hook(std::function<void(std::span<FlowEvent>)> hook) {
   if (hook && deferred_) throw std::logic_error("pipeline: a flow hook cannot run on deferred labels");
   flow_hook_ = std::move(hook);
+}
+
+void IndependentMotionPipeline::set_latency_budget(double budget_s) {
+  if (budget_s == 0) {
+    shedder_.reset();
+    return;
+  }
+  if (deferred_) throw std::logic_error("pipeline: live mode (a latency budget) cannot run on deferred labels");
+  shedder_.emplace(budget_s);
 }
 
 void IndependentMotionPipeline::set_objects(const ObjectParameters& parameters) {
@@ -63,9 +73,57 @@ void IndependentMotionPipeline::process(EventSpan events, std::vector<LabelledEv
   out.swap(o.flow);
 }
 
-void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out) {
+void IndependentMotionPipeline::check_inside(EventSpan events) const {
   if (std::any_of(events.begin(), events.end(), [&](const Event& e) { return !geometry_.contains(e.x, e.y); }))
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
+}
+
+void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point arrival) {
+  if (!shedder_) return process(events, out);
+  const ShedLevel level = shedder_->level_for(events.size(), seconds_since(arrival));
+  const auto start = std::chrono::steady_clock::now();
+  if (level == ShedLevel::full || level == ShedLevel::thinned) {
+    object_fit_every_ = level == ShedLevel::thinned ? LoadShedder::kThinnedFitEvery : 1;
+    process(events, out);
+    object_fit_every_ = 1;
+    if (level == ShedLevel::thinned) {
+      statistics_.thinned_events += events.size();
+      ++statistics_.shed_packets;
+    }
+    out.shed_level = level;
+  } else {
+    shed(events, level, out);
+  }
+  shedder_->measured(level, events.size(), seconds_since(start));
+}
+
+void IndependentMotionPipeline::shed(EventSpan events, ShedLevel level, PipelineOutput& out) {
+  check_inside(events);
+  const auto start = std::chrono::steady_clock::now();
+  corner_events_.clear();
+  corner_events_.reserve(events.size());
+  for (const Event& e : events) corner_events_.push_back({e, 0, false});
+  corner_events_ready_ = corner_events_.size();
+  schedule_.run(
+      corner_events_,
+      [&](std::span<const CornerEvent> run) {
+        if (!objects_) return;
+        if (level == ShedLevel::whole) objects_->pass(run, out.events, out.objects);
+        else objects_->process(run, {}, out.events, out.objects, LoadShedder::kThinnedFitEvery);
+      },
+      [&](const VelocitySample& v) { apply(v); });
+  statistics_.events += events.size();
+  statistics_.shed_events += events.size();
+  statistics_.thinned_events += level == ShedLevel::corners ? events.size() : 0;
+  statistics_.passed_events += level == ShedLevel::whole ? events.size() : 0;
+  ++statistics_.shed_packets;
+  statistics_.shed_seconds += seconds_since(start);
+  out.shed_level = level;
+  out.shed_events += events.size();
+}
+
+void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out) {
+  check_inside(events);
   // The held-back chunk lies in the last packet's corner events: they are kept aside until it is run.
   std::swap(corner_events_, previous_corner_events_);
   corner_events_ready_ = 0;
@@ -175,7 +233,7 @@ void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corn
         statistics_.classification_seconds += seconds_since(start);
         if (objects_) {
           start = std::chrono::steady_clock::now();
-          objects_->process(run, std::span<const LabelledEvent>(out.flow).subspan(first), out.events, out.objects);
+          objects_->process(run, std::span<const LabelledEvent>(out.flow).subspan(first), out.events, out.objects, object_fit_every_);
           statistics_.object_seconds += seconds_since(start);
         }
       },

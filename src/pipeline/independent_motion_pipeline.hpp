@@ -5,6 +5,7 @@
 // robot can run it live; a recording is the same calls in a loop. Memory is bounded: the
 // corner surface, the live clusters and the velocity samples not yet reached.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "events/sensor_geometry.hpp"
 #include "objects/object_segmenter.hpp"
 #include "parallel/worker_pool.hpp"
+#include "pipeline/load_shedder.hpp"
 #include "pipeline/velocity_schedule.hpp"
 #include "tracking/corner_tracker.hpp"
 
@@ -33,11 +35,17 @@ struct PipelineStatistics {
   std::uint64_t flow_events = 0;         // corner events given a velocity (each labelled)
   std::uint64_t independent_events = 0;  // flow events labelled independent motion
   std::uint64_t velocity_samples = 0;    // velocity samples applied
+  // Under the latency budget (pipeline/load_shedder.hpp): events whose corner stage was shed
+  // (levels 2 and 3), whose object stage was thinned (1 and 2) or shed (3), and packets run at
+  // any level but full.
+  std::uint64_t shed_events = 0, thinned_events = 0, passed_events = 0;
+  std::uint64_t shed_packets = 0;
   // Time spent in the corner stage, seconds of wall clock.
   double corner_seconds = 0;
   double tracking_seconds = 0;        // in tracking, s
   double classification_seconds = 0;  // in classification, s
   double object_seconds = 0;          // in the object stage (set_objects), s
+  double shed_seconds = 0;            // in the cheap path of shed packets, s
 };
 
 // What a packet gives: the labelled flow events (corner level) and, with set_objects, a label
@@ -46,11 +54,17 @@ struct PipelineOutput {
   std::vector<LabelledEvent> flow;     // one per flow event
   std::vector<SegmentedEvent> events;  // one per input event (set_objects)
   std::vector<ObjectTrack> objects;    // one per live track per report period (set_objects)
-  // Empties all three, for the next packet.
+  // Live: the call's shed level (one per packet), and its events whose corner stage was shed
+  // (levels 2 and 3).
+  ShedLevel shed_level = ShedLevel::full;
+  std::uint64_t shed_events = 0;
+  // Empties all three and the counts, for the next packet.
   void clear() {
     flow.clear();
     events.clear();
     objects.clear();
+    shed_level = ShedLevel::full;
+    shed_events = 0;
   }
 };
 
@@ -77,6 +91,19 @@ class IndependentMotionPipeline {
   // so each call appends the labels of the events up to that long before its last (with
   // set_deferred, before its held-back chunk), in input order, and finish(out) the rest.
   void process(EventSpan events, PipelineOutput& out);
+  // Live, with set_latency_budget: the packet runs fully, or with part of its work shed where
+  // it would otherwise be labelled later than the budget after `arrival` (when its oldest event
+  // arrived), at the level pipeline/load_shedder.hpp's rule picks. A shed packet's velocity
+  // samples still apply, and with set_objects each of its events is still labelled, in order; its level
+  // and events are in out.shed_level and out.shed_events and in the statistics, and
+  // corner_events() holds its events as non-corners. Without a budget, process(events, out).
+  void process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point arrival);
+  // On (budget_s > 0) or off (0, the default): live mode, for process(events, out, arrival).
+  // Throws std::invalid_argument for a budget outside (0, 10] s, std::logic_error with
+  // set_deferred (a held-back chunk would be labelled a packet late).
+  void set_latency_budget(double budget_s);
+  // The live mode's rule and its prediction; nullptr without a budget.
+  const LoadShedder* load_shedder() const { return shedder_ ? &*shedder_ : nullptr; }
   // On: every event is labelled and the moving objects tracked (the object stage,
   // objects/object_segmenter.hpp), before the first packet. Then process(events, out) with a
   // vector of flow labels alone throws std::logic_error.
@@ -123,6 +150,11 @@ class IndependentMotionPipeline {
   // The held-back chunk, tracked and classified (nothing if none is held back).
   void run_held_back(PipelineOutput& out);
   void count_labels(const PipelineOutput& out, std::size_t first);
+  // A packet whose corners are shed under the latency budget (level corners or whole): its
+  // velocity samples, and the object stage as the level has it.
+  void shed(EventSpan events, ShedLevel level, PipelineOutput& out);
+  // Throws std::invalid_argument if an event lies outside the sensor.
+  void check_inside(EventSpan events) const;
 
   SensorGeometry geometry_;
   bool overlap_ = true;
@@ -137,6 +169,8 @@ class IndependentMotionPipeline {
   std::unique_ptr<FlowPredictor> model_;
   MahalanobisClassifier classifier_;  // refers to *model_
   std::optional<ObjectSegmenter> objects_;
+  std::optional<LoadShedder> shedder_;  // live mode
+  std::uint32_t object_fit_every_ = 1;  // the object stage's thinning, for the packet at hand
   std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
   std::vector<CornerEvent> corner_events_, previous_corner_events_;
