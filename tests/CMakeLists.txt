@@ -69,6 +69,7 @@ add_executable(imd_tests
   cli/imd_cli_test.cpp
   cli/interruption_cli_test.cpp
   cli/option_values_test.cpp
+  cli/run_live_cli_test.cpp
   cli/track_cli_test.cpp
   cli/train_run_cli_test.cpp)
 set_target_properties(imd_tests PROPERTIES UNITY_BUILD ${IMD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
