@@ -13,9 +13,12 @@ namespace {
 // Below this many events a packet is run strip after strip on the calling thread: waking the
 // workers would cost more than it saves. The result is the same either way.
 constexpr std::size_t kThreadedPacketEvents = 4096;
-// A long call's sub-runs: long enough that a sub-run's hand-over between the threads costs
-// little, short enough that the strips' buffers stay in cache and can be re-cut often.
-constexpr std::size_t kSubRunEvents = 65536;
+// A long call runs in sub-runs, the strips weighed and perhaps re-cut between them, each in
+// chunks that the threads take strip by strip without waiting for each other: long enough that
+// a sub-run's start and end (where the threads do wait) cost little, short enough to follow the
+// events across the sensor.
+constexpr std::size_t kSubRunEvents = 262144;
+constexpr std::size_t kSubRunChunkEvents = 32768;
 // Strips number a run's events in 32 bits.
 constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
 // The strips are weighed once they have counted this many own events, and re-cut when the
@@ -189,14 +192,12 @@ void StripThreadedDetector::score_run(Strip& s, Run& r, EventSpan events, std::u
   r.scored = static_cast<std::size_t>(source - r.source.data());
 }
 
-void StripThreadedDetector::write_back(const Run& r, EventSpan events, std::size_t from, std::size_t to, CornerEvent* out) const {
-  const std::uint32_t* begin = std::lower_bound(r.source.data(), r.source.data() + r.scored, from);
-  const std::uint32_t* end = std::lower_bound(begin, r.source.data() + r.scored, to);
-  for (const std::uint32_t* j = begin; j < end; ++j) {
+void StripThreadedDetector::write_back(const Run& r, EventSpan events, CornerEvent* out) const {
+  for (std::size_t j = 0; j < r.scored; ++j) {
     // Field by field: a whole-record assignment is built on the stack and copied back with
     // overlapping moves, whose load waits on the store before it (measured: most of this loop).
-    const std::uint32_t i = *j;
-    const std::int64_t score = r.scores[static_cast<std::size_t>(j - r.source.data())];
+    const std::uint32_t i = r.source[j];
+    const std::int64_t score = r.scores[j];
     CornerEvent& c = out[i];
     c.event = events[i];
     c.score = score;
@@ -211,48 +212,56 @@ EventSpan StripThreadedDetector::valid_prefix(EventSpan events) const {
   return events.first(static_cast<std::size_t>(bad - events.begin()));
 }
 
+void StripThreadedDetector::run_in_turn(EventSpan valid, CornerEvent* out) {
+  if (valid.empty()) return;
+  balance();
+  for (Strip& s : strips_) {
+    score_run(s, s.run, valid, applied_);
+    write_back(s.run, valid, out);
+  }
+  applied_ += valid.size();
+}
+
 void StripThreadedDetector::process(EventSpan events, std::vector<CornerEvent>& out) {
-  const EventSpan valid = valid_prefix(events);
-  cut_first(valid);
   const std::size_t first = out.size();
-  if (valid.size() < kThreadedPacketEvents) {
+  std::size_t done = 0;  // the events before the first outside the sensor
+  if (events.size() < kThreadedPacketEvents || pool_.size() < 2) {
+    const EventSpan valid = valid_prefix(events);
+    cut_first(valid);
     out.resize(first + valid.size());
-    if (!valid.empty()) {
-      balance();
-      for (Strip& s : strips_) {
-        score_run(s, s.runs[0], valid, applied_);
-        write_back(s.runs[0], valid, 0, valid.size(), out.data() + first);
-      }
-      applied_ += valid.size();
-    }
+    run_in_turn(valid, out.data() + first);
+    done = valid.size();
   } else {
-    // In sub-runs: step k scores sub-run k, strip by strip, while sub-run k - 1 is written back
-    // by position and the calling thread grows the output for sub-run k (its first touch of
-    // fresh memory would otherwise run alone).
-    const std::size_t runs = (valid.size() + kSubRunEvents - 1) / kSubRunEvents, n = strips_.size();
-    const auto sub_run = [&](std::size_t k) { return valid.subspan(k * kSubRunEvents, std::min(kSubRunEvents, valid.size() - k * kSubRunEvents)); };
-    out.reserve(first + valid.size());
-    CornerEvent* const written = out.data() + first;
-    for (std::size_t k = 0; k <= runs; ++k) {
-      if (k < runs) balance();
-      const std::uint64_t applied = applied_;
-      // The workers writing back: all of them after the last sub-run, else all but the calling
-      // thread (on one thread, that one too).
-      const unsigned writers_from = k < runs && n > 1 ? 1 : 0;
-      pool_.run([&](unsigned worker) {
-        if (worker == 0 && k < runs) out.resize(first + k * kSubRunEvents + sub_run(k).size());
-        if (k > 0 && worker >= writers_from) {
-          const EventSpan before = sub_run(k - 1);
-          const std::size_t writers = n - writers_from, share = worker - writers_from;
-          const std::size_t from = before.size() * share / writers, to = before.size() * (share + 1) / writers;
-          for (const Strip& s : strips_) write_back(s.runs[(k - 1) % 2], before, from, to, written + (k - 1) * kSubRunEvents);
-        }
-        if (k < runs) score_run(strips_[worker], strips_[worker].runs[k % 2], sub_run(k), applied);
-      });
-      if (k < runs) applied_ += sub_run(k).size();
+    // In sub-runs. While the strips score one, the calling thread checks the next one's events
+    // and grows the output for them (a first touch of fresh memory would otherwise run alone).
+    const auto sub_run = [&](std::size_t from) { return valid_prefix(events.subspan(from, std::min(kSubRunEvents, events.size() - from))); };
+    EventSpan run = sub_run(0);
+    cut_first(run);
+    out.reserve(first + events.size());
+    out.resize(first + run.size());
+    while (!run.empty()) {
+      const bool whole = run.size() == std::min(kSubRunEvents, events.size() - done);  // no event outside the sensor
+      CornerEvent* written = out.data() + first + done;
+      EventSpan next;
+      const auto check_next = [&] {
+        if (!whole || done + run.size() == events.size()) return;
+        next = sub_run(done + run.size());
+        out.resize(out.size() + next.size());
+      };
+      if (run.size() < kThreadedPacketEvents) {
+        check_next();
+        run_in_turn(run, written);
+      } else {
+        balance();
+        run_in_chunks(run, kSubRunChunkEvents, written, [&](std::size_t chunk) {
+          if (chunk == 0) check_next();
+        });
+      }
+      done += run.size();
+      run = next;
     }
   }
-  if (valid.size() < events.size()) throw std::invalid_argument("event outside the sensor");
+  if (done < events.size()) throw std::invalid_argument("event outside the sensor");
 }
 
 void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chunk_events, std::span<CornerEvent> out,
@@ -264,85 +273,89 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
     CornerDetector::process_in_chunks(valid, chunk_events, out.first(valid.size()), beside);  // in turn, on this thread
   } else {
     balance();
-    const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
-    const std::uint64_t applied = applied_;
-    applied_ += valid.size();  // every chunk is scored, whatever beside does
-    CornerEvent* written = out.data();
-    for (std::size_t s = 0; s < n; ++s) {
-      progress_[s].chunks.store(0, std::memory_order_relaxed);
-      progress_[s].taken.store(false, std::memory_order_relaxed);  // a strip that threw last time kept it
-    }
-    std::atomic<bool> failed{false};
-    // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.
-    // Taking the strip orders this thread's work on its surface after the last one's.
-    const auto run_next = [&](std::size_t s) {
-      StripProgress& p = progress_[s];
-      if (p.chunks.load(std::memory_order_relaxed) >= chunks || p.taken.exchange(true, std::memory_order_acquire)) return false;
-      const std::size_t c = p.chunks.load(std::memory_order_relaxed);
-      if (c < chunks) {
-        const std::size_t at = c * chunk_events;
-        const EventSpan chunk = valid.subspan(at, std::min(chunk_events, valid.size() - at));
-        Strip& strip = strips_[s];
-        score_run(strip, strip.runs[0], chunk, applied + at);
-        write_back(strip.runs[0], chunk, 0, chunk.size(), written + at);
-        p.chunks.store(c + 1, std::memory_order_release);
-      }
-      p.taken.store(false, std::memory_order_release);
-      return c < chunks;
-    };
-    // The strip furthest behind that no thread is scoring, its own on a tie (its surface is in
-    // this thread's cache): the work beside waits for the slowest strip.
-    const auto run_any = [&](unsigned own) {
-      for (;;) {
-        std::size_t behind = n, behind_chunks = chunks;
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::size_t s = (own + i) % n;
-          const std::size_t c = progress_[s].chunks.load(std::memory_order_relaxed);
-          if (c < behind_chunks && !progress_[s].taken.load(std::memory_order_relaxed)) {
-            behind = s;
-            behind_chunks = c;
-          }
-        }
-        if (behind == n) return false;
-        if (run_next(behind)) return true;  // else another thread took it meanwhile: look again
-      }
-    };
-    const auto complete = [&](std::size_t k) {  // chunks 0 .. k - 1, in every strip
-      for (std::size_t s = 0; s < n; ++s)
-        if (progress_[s].chunks.load(std::memory_order_acquire) < k) return false;
-      return true;
-    };
-    // Scores strips' chunks until chunks 0 .. k - 1 are in every strip; false if a thread failed.
-    const auto score_until = [&](std::size_t k, unsigned own) {
-      while (!complete(k)) {
-        if (failed.load(std::memory_order_relaxed)) return false;
-        if (!run_any(own)) std::this_thread::yield();  // every strip left is being scored: the wait is short
-      }
-      return true;
-    };
-    pool_.run([&](unsigned worker) {
-      try {
-        if (worker != 0) {  // no work beside: every chunk
-          score_until(chunks, worker);
-          return;
-        }
-        for (std::size_t k = 0; k <= chunks && score_until(k, 0); ++k) {
-          try {
-            beside(k);
-          } catch (...) {
-            // The packet's corners are still all found, so that the strips' surfaces stay the
-            // one-thread path's; then the work's exception goes on.
-            score_until(chunks, 0);
-            throw;
-          }
-        }
-      } catch (...) {
-        failed.store(true, std::memory_order_relaxed);
-        throw;
-      }
-    });
+    run_in_chunks(valid, chunk_events, out.data(), beside);
   }
   if (valid.size() < events.size()) throw std::invalid_argument("event outside the sensor");
+}
+
+void StripThreadedDetector::run_in_chunks(EventSpan valid, std::size_t chunk_events, CornerEvent* written,
+                                          const std::function<void(std::size_t)>& beside) {
+  const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
+  const std::uint64_t applied = applied_;
+  applied_ += valid.size();  // every chunk is scored, whatever beside does
+  for (std::size_t s = 0; s < n; ++s) {
+    progress_[s].chunks.store(0, std::memory_order_relaxed);
+    progress_[s].taken.store(false, std::memory_order_relaxed);  // a strip that threw last time kept it
+  }
+  std::atomic<bool> failed{false};
+  // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.
+  // Taking the strip orders this thread's work on its surface after the last one's.
+  const auto run_next = [&](std::size_t s) {
+    StripProgress& p = progress_[s];
+    if (p.chunks.load(std::memory_order_relaxed) >= chunks || p.taken.exchange(true, std::memory_order_acquire)) return false;
+    const std::size_t c = p.chunks.load(std::memory_order_relaxed);
+    if (c < chunks) {
+      const std::size_t at = c * chunk_events;
+      const EventSpan chunk = valid.subspan(at, std::min(chunk_events, valid.size() - at));
+      Strip& strip = strips_[s];
+      score_run(strip, strip.run, chunk, applied + at);
+      write_back(strip.run, chunk, written + at);
+      p.chunks.store(c + 1, std::memory_order_release);
+    }
+    p.taken.store(false, std::memory_order_release);
+    return c < chunks;
+  };
+  // The strip furthest behind that no thread is scoring, its own on a tie (its surface is in
+  // this thread's cache): the work beside waits for the slowest strip.
+  const auto run_any = [&](unsigned own) {
+    for (;;) {
+      std::size_t behind = n, behind_chunks = chunks;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t s = (own + i) % n;
+        const std::size_t c = progress_[s].chunks.load(std::memory_order_relaxed);
+        if (c < behind_chunks && !progress_[s].taken.load(std::memory_order_relaxed)) {
+          behind = s;
+          behind_chunks = c;
+        }
+      }
+      if (behind == n) return false;
+      if (run_next(behind)) return true;  // else another thread took it meanwhile: look again
+    }
+  };
+  const auto complete = [&](std::size_t k) {  // chunks 0 .. k - 1, in every strip
+    for (std::size_t s = 0; s < n; ++s)
+      if (progress_[s].chunks.load(std::memory_order_acquire) < k) return false;
+    return true;
+  };
+  // Scores strips' chunks until chunks 0 .. k - 1 are in every strip; false if a thread failed.
+  const auto score_until = [&](std::size_t k, unsigned own) {
+    while (!complete(k)) {
+      if (failed.load(std::memory_order_relaxed)) return false;
+      if (!run_any(own)) std::this_thread::yield();  // every strip left is being scored: the wait is short
+    }
+    return true;
+  };
+  pool_.run([&](unsigned worker) {
+    try {
+      if (worker != 0) {  // no work beside: every chunk
+        score_until(chunks, worker);
+        return;
+      }
+      for (std::size_t k = 0; k <= chunks && score_until(k, 0); ++k) {
+        try {
+          beside(k);
+        } catch (...) {
+          // The packet's corners are still all found, so that the strips' surfaces stay the
+          // one-thread path's; then the work's exception goes on.
+          score_until(chunks, 0);
+          throw;
+        }
+      }
+    } catch (...) {
+      failed.store(true, std::memory_order_relaxed);
+      throw;
+    }
+  });
 }
 
 }  // namespace imd

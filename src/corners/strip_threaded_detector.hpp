@@ -11,16 +11,15 @@
 // columns the old ones held, renumbered into the stream's order: a strip numbers the events it
 // applies 1, 2, 3 ... and keeps which event of the stream each number was, so every pixel's last
 // event is known in the stream's numbering, and a strip's surface is then exactly what it would
-// be had it held its columns from the start. A long call is run in sub-runs, the strips measured
-// and re-cut between them; each sub-run's scores are written back during the next by position,
-// not by strip (two threads would share the cache lines of interleaved events), while the
-// calling thread grows the output.
+// be had it held its columns from the start.
 //
 // In chunks (process_in_chunks), a strip is a task that any thread may run, one chunk at a time
 // and in order: a thread runs the next chunk of the strip that is furthest behind, and the
 // calling thread runs the work beside as soon as a chunk is complete. So no thread waits for the
 // others chunk by chunk, the work beside waits as little as it can, and is shared out whatever
-// the strips' widths. The strips are re-cut between calls.
+// the strips' widths. The strips are re-cut between calls. A long process() call runs the same
+// way in sub-runs, re-cut between them, the calling thread growing the output for the next
+// sub-run meanwhile.
 
 #include <atomic>
 #include <memory>
@@ -51,8 +50,9 @@ class StripThreadedDetector : public CornerDetector {
   std::size_t recuts() const { return recuts_; }
 
  private:
-  // One run of a strip: the events in its columns and halo, shifted by -first, whether each is
-  // the strip's own, each own event's position in the run, and the own events' scores. Reused.
+  // A strip's run of events (a packet or a chunk): the events in its columns and halo, shifted
+  // by -first, whether each is the strip's own, each own event's position in the run, and the
+  // own events' scores. Reused.
   struct Run {
     std::vector<Event> events;
     std::vector<std::uint8_t> own;
@@ -73,7 +73,7 @@ class StripThreadedDetector : public CornerDetector {
     // Events per column of [first, end) since the strips were last weighed (the last: those
     // outside, not counted).
     std::vector<std::uint32_t> column_events;
-    Run runs[2];  // a sub-run's, and the one before it being written back
+    Run run;
   };
   // A strip's chunks scored so far in process_in_chunks, and whether a thread is scoring one.
   // A line each: the threads poll them.
@@ -96,8 +96,13 @@ class StripThreadedDetector : public CornerDetector {
   // Filters and scores a run of events into r: the stream numbers them after `applied`. Strips
   // run this in parallel, each on its own.
   void score_run(Strip& s, Run& r, EventSpan events, std::uint64_t applied);
-  // Writes run r's scores of events [from, to) of the run back to out (indexed as events).
-  void write_back(const Run& r, EventSpan events, std::size_t from, std::size_t to, CornerEvent* out) const;
+  // Writes run r's scores back to out (indexed as the run's events).
+  void write_back(const Run& r, EventSpan events, CornerEvent* out) const;
+  // The valid events strip after strip on the calling thread, into out[i] for event i.
+  void run_in_turn(EventSpan valid, CornerEvent* out);
+  // process_in_chunks on the strips' threads, into out[i] for event i (at least
+  // kThreadedPacketEvents valid events, two strips or more).
+  void run_in_chunks(EventSpan valid, std::size_t chunk_events, CornerEvent* out, const std::function<void(std::size_t)>& beside);
   // Events up to the first outside the sensor.
   EventSpan valid_prefix(EventSpan events) const;
 

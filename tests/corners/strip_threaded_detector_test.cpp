@@ -231,7 +231,8 @@ EventBuffer sweeping_band(std::size_t n, SensorGeometry g, std::uint32_t seed) {
 // one-thread path's. Both one-thread paths, both polarity modes.
 TEST(StripThreadedDetector, StripsRecutAsTheEventsMoveGiveTheOneThreadScores) {
   const SensorGeometry g{160, 40};
-  const EventBuffer events = sweeping_band(400000, g, 11);
+  // Long enough for one call of several sub-runs (262,144 events each).
+  const EventBuffer events = sweeping_band(1100000, g, 11);
   for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.split_polarity = true}, HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
     const auto want = one_thread(g, p, events);
     for (const unsigned threads : {2u, 3u}) {
@@ -265,15 +266,18 @@ TEST(StripThreadedDetector, IdenticalToOneThreadPastTheStripsRenumbering) {
 
 // As on one thread, an event outside the sensor stops the packet there: the events before it
 // are scored, the call throws.
+// In a packet of one sub-run, and in a long call's second sub-run.
 TEST(StripThreadedDetector, AnEventOutsideTheSensorScoresThoseBeforeItAndThrows) {
   const SensorGeometry g{64, 48};
-  EventBuffer events = test::synthetic_events(9000, g, 3);
-  events[7000].x = 64;
-  StripThreadedDetector d(g, {}, 3);
-  std::vector<CornerEvent> got;
-  EXPECT_THROW(d.process(events, got), std::invalid_argument);
-  const auto want = one_thread(g, {}, EventSpan(events).first(7000));
-  expect_identical(got, want, "prefix before the bad event");
+  for (const auto& [size, bad] : {std::pair<std::size_t, std::size_t>{9000, 7000}, {300000, 280000}}) {
+    EventBuffer events = test::synthetic_events(size, g, 3);
+    events[bad].x = 64;
+    StripThreadedDetector d(g, {}, 3);
+    std::vector<CornerEvent> got;
+    EXPECT_THROW(d.process(events, got), std::invalid_argument);
+    const auto want = one_thread(g, {}, EventSpan(events).first(bad));
+    expect_identical(got, want, "prefix before the bad event at " + std::to_string(bad));
+  }
 }
 
 // The halo's events are applied without a score; what is scored is what the full pass gives.
