@@ -50,6 +50,7 @@ add_executable(imd_tests
   pipeline/source_events_test.cpp
   pipeline/velocity_schedule_test.cpp
   sim/event_generator_test.cpp
+  sim/hd_presets_test.cpp
   sim/head_kinematics_test.cpp
   sim/simulator_test.cpp
   sim/true_corners_test.cpp

@@ -50,8 +50,7 @@ void run_simulate(const SimulateArgs& a) {
   config.seed = a.seed;
   if (!a.geometry.empty()) {
     const SensorGeometry g = parse_geometry(a.geometry);
-    config.width = static_cast<int>(g.width);
-    config.height = static_cast<int>(g.height);
+    config = sim::resized(config, static_cast<int>(g.width), static_cast<int>(g.height));
   }
   if (a.duration_s > 0) config.duration_s = a.duration_s;
   if (!a.log_offset.empty()) config.log_offset_us = parse_time_offset_us(a.log_offset);
@@ -91,7 +90,8 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--config", args->config, "JSON file of parameters (see meta.json of any recording for every key)");
   sub->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes")
       ->check(integer_within(0, 18446744073709551615.0));
-  sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT (default 304x240, the iCub's ATIS)");
+  sub->add_option("--geometry", args->geometry, "sensor size WIDTHxHEIGHT: the same view at other pixels (field of view kept, "
+                  "speeds and rectangles in pixels scaled; default the preset's: 304x240, the iCub's ATIS, or the hd presets')");
   sub->add_option("--duration", args->duration_s, "simulated seconds (overrides the preset)")->check(number_within(0.001, 86400, "s"));
   sub->add_option("--log-offset", args->log_offset,
                   "write joints.txt or imu.txt on a clock this far behind the events' (log time + this = event time: what imd align "

@@ -1,6 +1,7 @@
 #include "sim/simulation_config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -245,7 +246,25 @@ void validate(const SimulationConfig& c) {
 std::vector<std::string> preset_names() {
   return {"train",       "test-hand-120", "test-hand-130", "test-hand-140", "test-hand-150",
           "test-head-3", "test-head-5",   "test-head-10",  "test-noise",    "test-multi",
-          "test-arm",    "train-gyro",    "test-gyro"};
+          "test-arm",    "train-gyro",    "test-gyro",     "train-hd-640",  "test-hd-640",
+          "train-hd-1280", "test-hd-1280"};
+}
+
+SimulationConfig resized(SimulationConfig c, int width, int height) {
+  const double width_scale = static_cast<double>(width) / c.width, height_scale = static_cast<double>(height) / c.height;
+  // fx = (width / 2) / tan(fov / 2): the focal length scales as the width.
+  c.ball.speed_min_px_s = c.ball.speed_min_px_s * width / c.width;
+  c.ball.speed_max_px_s = c.ball.speed_max_px_s * width / c.width;
+  FlickerParameters& f = c.pixels.flicker;
+  if (f.width > 0 && f.height > 0) {
+    f.x = std::min(static_cast<int>(std::lround(f.x * width_scale)), width - 1);
+    f.y = std::min(static_cast<int>(std::lround(f.y * height_scale)), height - 1);
+    f.width = std::clamp(static_cast<int>(std::lround(f.width * width_scale)), 1, width - f.x);
+    f.height = std::clamp(static_cast<int>(std::lround(f.height * width_scale)), 1, height - f.y);
+  }
+  c.width = width;
+  c.height = height;
+  return c;
 }
 
 SimulationConfig preset_config(const std::string& name) {
@@ -254,6 +273,16 @@ SimulationConfig preset_config(const std::string& name) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown preset \"" + name + "\" (presets: " + list + ")");
+  }
+  if (name.rfind("train-hd-", 0) == 0 || name.rfind("test-hd-", 0) == 0) {
+    // The room and motions of train and test-hand-130 on Prophesee's VGA (640 x 480) and HD
+    // (1280 x 720: Gen4, IMX636) sensors. The event rate grows with the pixel count, and so do the
+    // files and the time to simulate them: 10 s and 5 s instead of the paper's 60 s and 20 s.
+    const bool vga = name.ends_with("-640"), train = name.rfind("train-", 0) == 0;
+    SimulationConfig c = resized(preset_config(train ? "train" : "test-hand-130"), vga ? 640 : 1280, vga ? 480 : 720);
+    c.preset = name;
+    c.duration_s = vga ? 10 : 5;
+    return c;
   }
   SimulationConfig c;
   c.preset = name;

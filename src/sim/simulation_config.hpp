@@ -65,9 +65,19 @@ struct SimulationConfig {
 };
 
 // "train", "test-hand-120" ... "test-hand-150", "test-head-3", "test-head-5", "test-head-10",
-// "test-noise", "test-multi", "test-arm", "train-gyro", "test-gyro".
+// "test-noise", "test-multi", "test-arm", "train-gyro", "test-gyro", and "train-hd-640",
+// "test-hd-640", "train-hd-1280", "test-hd-1280" (train and test-hand-130 on Prophesee's VGA and
+// HD sensors, shorter).
 SimulationConfig preset_config(const std::string& name);
 std::vector<std::string> preset_names();  // as preset_config takes them
+
+// The same scene and motions seen by a sensor of width x height pixels: the horizontal field of
+// view kept, so the focal length in pixels, every object's size and image speed in pixels, and
+// the event rate (about the pixel count) grow with the width. Parameters given in pixels follow:
+// the ball's image speeds scale with the focal length, the flickering rectangle keeps its place
+// on the sensor (its corner scaled with the width and the height) and its size in the focal
+// length's scale, cut to the sensor.
+SimulationConfig resized(SimulationConfig config, int width, int height);
 
 // Every parameter, as meta.json and --config hold them.
 nlohmann::json to_json(const SimulationConfig& config);
