@@ -6,6 +6,7 @@ add_executable(imd_tests
   corners/cpu_avx512_detector_test.cpp
   corners/cpu_fast_detector_test.cpp
   corners/cpu_reference_detector_test.cpp
+  corners/hd_sensor_corners_test.cpp
   corners/strip_threaded_detector_test.cpp
   egomotion/adaptive_window_estimator_test.cpp
   egomotion/clock_offset_estimator_test.cpp
@@ -67,6 +68,7 @@ add_executable(imd_tests
   cli/corner_quality_cli_test.cpp
   cli/corners_cli_test.cpp
   cli/eval_dense_cli_test.cpp
+  cli/hd_sensor_cli_test.cpp
   cli/imd_cli_test.cpp
   cli/interruption_cli_test.cpp
   cli/option_values_test.cpp

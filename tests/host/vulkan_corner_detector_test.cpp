@@ -149,5 +149,31 @@ TEST(VulkanCornerDetector, RejectsWhatItCannotHold) {
   EXPECT_THROW(VulkanCornerDetector(context, {304, 240}, HarrisParameters{}, {.batch_size = 4096, .age_limit = 0}), std::invalid_argument);
 }
 
+// Prophesee's HD sensor (Gen4, IMX636, 1280x720): a surface of 0.9 M pixels, addresses past 10
+// bits, on the simulated preset of that size and, with IMD_DATA_DIR, the real Gen4 recording.
+TEST(VulkanCornerDetector, MatchesTheCpuReferenceAt1280x720) {
+  IMD_REQUIRE_VULKAN();
+  const SensorGeometry g{1280, 720};
+  const HarrisParameters p;
+  std::vector<std::pair<std::string, EventBuffer>> inputs;
+  inputs.emplace_back("test-hd-1280, 20 ms", test::simulated_events("test-hd-1280", 0.02));
+  if (!test::data_dir().empty()) {
+    auto gen4 = open_event_reader(test::data_file("prophesee_raw/expelliarmus_evt3_sample.raw"));
+    ASSERT_EQ(gen4->info().geometry, g);
+    inputs.emplace_back("Gen4 EVT 3.0 sample", test::read_all(*gen4, 65536));
+  }
+  VulkanContext context;
+  for (const auto& [what, events] : inputs) {
+    const auto want = reference(g, p, events);
+    for (const std::size_t batch : {std::size_t{4096}, std::size_t{65536}}) {
+      VulkanCornerDetector d(context, g, p, {.batch_size = batch});
+      std::vector<CornerEvent> got;
+      d.process(EventSpan(events).first(events.size() / 3), got);
+      d.process(EventSpan(events).subspan(events.size() / 3), got);
+      expect_identical(got, want, what + ", batch " + std::to_string(batch));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace imd::vk
