@@ -19,8 +19,12 @@ constexpr std::size_t kThreadedPacketEvents = 4096;
 // events across the sensor.
 constexpr std::size_t kSubRunEvents = 262144;
 constexpr std::size_t kSubRunChunkEvents = 32768;
-// Strips number a run's events in 32 bits.
-constexpr std::size_t kMostPerRun = std::size_t{1} << 31;
+// The threads take a chunk's events from a strip in tasks of about this many: a thread that the
+// machine stops (another process's turn on a shared core) holds up at most one of them, and the
+// other threads can take over the rest of the strip.
+constexpr std::size_t kTaskEvents = 4096;
+// Longer chunks run in turn on the calling thread (their tasks' bounds are reckoned in 64 bits).
+constexpr std::size_t kMostChunkEvents = std::size_t{1} << 31;
 // The strips are weighed once they have counted this many own events, and re-cut when the
 // busiest has more than a tenth above the mean.
 constexpr std::size_t kWeighedEvents = 32768;
@@ -269,7 +273,7 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
   check_chunks(events, chunk_events, out);
   const EventSpan valid = valid_prefix(events);
   cut_first(valid);
-  if (valid.size() < kThreadedPacketEvents || chunk_events > kMostPerRun || strips_.size() < 2) {
+  if (valid.size() < kThreadedPacketEvents || chunk_events > kMostChunkEvents || strips_.size() < 2) {
     CornerDetector::process_in_chunks(valid, chunk_events, out.first(valid.size()), beside);  // in turn, on this thread
   } else {
     balance();
@@ -281,41 +285,51 @@ void StripThreadedDetector::process_in_chunks(EventSpan events, std::size_t chun
 void StripThreadedDetector::run_in_chunks(EventSpan valid, std::size_t chunk_events, CornerEvent* written,
                                           const std::function<void(std::size_t)>& beside) {
   const std::size_t chunks = (valid.size() + chunk_events - 1) / chunk_events, n = strips_.size();
+  // Each chunk in `parts` tasks, task t being part t % parts of chunk t / parts (the last chunk's
+  // may be empty).
+  const std::size_t parts = (chunk_events + kTaskEvents - 1) / kTaskEvents, tasks = chunks * parts;
+  const auto task = [&](std::size_t t) {
+    const std::size_t chunk = t / parts * chunk_events, part = t % parts;
+    const std::size_t from = std::min(valid.size(), chunk + chunk_events * part / parts);
+    return valid.subspan(from, std::min(valid.size(), chunk + chunk_events * (part + 1) / parts) - from);
+  };
   const std::uint64_t applied = applied_;
   applied_ += valid.size();  // every chunk is scored, whatever beside does
   for (std::size_t s = 0; s < n; ++s) {
-    progress_[s].chunks.store(0, std::memory_order_relaxed);
+    progress_[s].tasks.store(0, std::memory_order_relaxed);
     progress_[s].taken.store(false, std::memory_order_relaxed);  // a strip that threw last time kept it
   }
   std::atomic<bool> failed{false};
-  // Strip s's next chunk, if it has one and no thread is scoring it: whether this thread ran it.
+  // Strip s's next task, if it has one and no thread is scoring it: whether this thread ran it.
   // Taking the strip orders this thread's work on its surface after the last one's.
   const auto run_next = [&](std::size_t s) {
     StripProgress& p = progress_[s];
-    if (p.chunks.load(std::memory_order_relaxed) >= chunks || p.taken.exchange(true, std::memory_order_acquire)) return false;
-    const std::size_t c = p.chunks.load(std::memory_order_relaxed);
-    if (c < chunks) {
-      const std::size_t at = c * chunk_events;
-      const EventSpan chunk = valid.subspan(at, std::min(chunk_events, valid.size() - at));
+    if (p.tasks.load(std::memory_order_relaxed) >= tasks || p.taken.exchange(true, std::memory_order_acquire)) return false;
+    const std::size_t t = p.tasks.load(std::memory_order_relaxed);
+    if (t < tasks) {
+      const EventSpan events = task(t);
+      const std::size_t at = static_cast<std::size_t>(events.data() - valid.data());
       Strip& strip = strips_[s];
-      score_run(strip, strip.run, chunk, applied + at);
-      write_back(strip.run, chunk, written + at);
-      p.chunks.store(c + 1, std::memory_order_release);
+      if (!events.empty()) {
+        score_run(strip, strip.run, events, applied + at);
+        write_back(strip.run, events, written + at);
+      }
+      p.tasks.store(t + 1, std::memory_order_release);
     }
     p.taken.store(false, std::memory_order_release);
-    return c < chunks;
+    return t < tasks;
   };
   // The strip furthest behind that no thread is scoring, its own on a tie (its surface is in
   // this thread's cache): the work beside waits for the slowest strip.
   const auto run_any = [&](unsigned own) {
     for (;;) {
-      std::size_t behind = n, behind_chunks = chunks;
+      std::size_t behind = n, behind_tasks = tasks;
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t s = (own + i) % n;
-        const std::size_t c = progress_[s].chunks.load(std::memory_order_relaxed);
-        if (c < behind_chunks && !progress_[s].taken.load(std::memory_order_relaxed)) {
+        const std::size_t t = progress_[s].tasks.load(std::memory_order_relaxed);
+        if (t < behind_tasks && !progress_[s].taken.load(std::memory_order_relaxed)) {
           behind = s;
-          behind_chunks = c;
+          behind_tasks = t;
         }
       }
       if (behind == n) return false;
@@ -324,7 +338,7 @@ void StripThreadedDetector::run_in_chunks(EventSpan valid, std::size_t chunk_eve
   };
   const auto complete = [&](std::size_t k) {  // chunks 0 .. k - 1, in every strip
     for (std::size_t s = 0; s < n; ++s)
-      if (progress_[s].chunks.load(std::memory_order_acquire) < k) return false;
+      if (progress_[s].tasks.load(std::memory_order_acquire) < k * parts) return false;
     return true;
   };
   // Scores strips' chunks until chunks 0 .. k - 1 are in every strip; false if a thread failed.

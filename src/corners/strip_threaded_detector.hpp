@@ -13,8 +13,9 @@
 // event is known in the stream's numbering, and a strip's surface is then exactly what it would
 // be had it held its columns from the start.
 //
-// In chunks (process_in_chunks), a strip is a task that any thread may run, one chunk at a time
-// and in order: a thread runs the next chunk of the strip that is furthest behind, and the
+// In chunks (process_in_chunks), a strip's events are tasks of a few thousand events that any
+// thread may run, one at a time and in order: a thread runs the next task of the strip that is
+// furthest behind, and the
 // calling thread runs the work beside as soon as a chunk is complete. So no thread waits for the
 // others chunk by chunk, the work beside waits as little as it can, and is shared out whatever
 // the strips' widths. The strips are re-cut between calls. A long process() call runs the same
@@ -75,10 +76,10 @@ class StripThreadedDetector : public CornerDetector {
     std::vector<std::uint32_t> column_events;
     Run run;
   };
-  // A strip's chunks scored so far in process_in_chunks, and whether a thread is scoring one.
-  // A line each: the threads poll them.
+  // A strip's tasks (parts of chunks) scored so far in process_in_chunks, and whether a thread
+  // is scoring one. A line each: the threads poll them.
   struct alignas(64) StripProgress {
-    std::atomic<std::size_t> chunks{0};
+    std::atomic<std::size_t> tasks{0};
     std::atomic<bool> taken{false};
   };
   // Strip boundaries (n + 1 of them) that share out these events per column about evenly.
