@@ -23,6 +23,9 @@ target_link_libraries(bench_pipeline PRIVATE imd_sim imd_pipeline CLI11::CLI11 n
 add_executable(bench_pipeline_memory bench_pipeline_memory.cpp)
 target_link_libraries(bench_pipeline_memory PRIVATE imd_pipeline imd_vulkan CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+add_executable(bench_hd bench_hd.cpp)
+target_link_libraries(bench_hd PRIVATE imd_sim imd_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 add_executable(bench_soak bench_soak.cpp)
 target_link_libraries(bench_soak PRIVATE imd_sim imd_pipeline imd_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(bench_soak imd)
