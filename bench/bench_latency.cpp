@@ -1,18 +1,21 @@
 // The pipeline live under load: a simulated recording (test-hand-130, with the object stage on)
-// replayed as a camera hands it over (pipeline/realtime_replay.hpp: packets of 1 ms of event
-// time, each when its span has passed), faster and faster. Its capacity is measured first (the
-// same packets run back to back, median of three runs); then the replay runs at 0.5× to 10× that
-// rate, each rate twice: live, with the latency budget (the pipeline sheds what it cannot label
-// in time), and without a budget (nothing shed, the latency unbounded). For each: the achieved
-// rate, the latency from each event's arrival to its packet's labels (median, 99th percentile),
-// the share of the events shed, and the accuracy kept: precision at 40 % recall of the flow
-// labels and the 10 ms windows' object success and false alarms of the event labels, against
-// the simulator's truth. JSON, and the curves as a PNG.
+// replayed as a camera hands it over (pipeline/realtime_replay.hpp: a packet every 1 ms of
+// wall time), faster and faster. Its capacity is measured first (the recording's packets back
+// to back, median of three runs); then the replay runs at 0.5× to 10× that rate, each rate
+// twice: live, with the latency budget (the pipeline sheds what it cannot label in time), and
+// without a budget (nothing shed, the latency unbounded). So that each replay lasts about a
+// second of wall time at any rate, the recording is looped (each pass shifted in time past the
+// last), and the accuracy is scored on the last pass, in the steady state. For each: the
+// achieved rate, the latency from each event's arrival to its packet's labels (median, 99th
+// percentile), the share of the events shed, and the accuracy kept: precision at 40 % recall
+// of the flow labels and the 10 ms windows' object success and false alarms of the event
+// labels, against the simulator's truth. JSON, and the curves as a PNG.
 //
-//   build/bin/bench_latency [--seconds S] [--budget DURATION] [--backend auto|cpu|vulkan] [--json FILE] [--png FILE]
+//   build/bin/bench_latency [--seconds S] [--budget MS] [--multiples M,...] [--backend auto|cpu|vulkan] [--json FILE] [--png FILE]
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,30 +39,83 @@ namespace {
 
 using namespace imd;
 
+// The recording `passes` times over, each pass `period_us` after the one before.
+class LoopedRecording : public EventStream {
+ public:
+  LoopedRecording(std::string path, int passes, std::int64_t period_us)
+      : path_(std::move(path)), passes_(passes), period_us_(period_us), reader_(std::make_unique<NativeReader>(path_)) {}
+  const StreamInfo& info() const override { return reader_->info(); }
+  std::size_t read(std::span<Event> out) override {
+    while (pass_ < passes_) {
+      const std::size_t n = reader_->read(out);
+      if (n > 0) {
+        for (std::size_t i = 0; i < n; ++i) out[i].t += pass_ * period_us_;
+        return n;
+      }
+      if (++pass_ < passes_) reader_ = std::make_unique<NativeReader>(path_);
+    }
+    return 0;
+  }
+  double fraction_done() const override { return (pass_ + reader_->fraction_done()) / passes_; }
+
+ private:
+  std::string path_;
+  int passes_, pass_ = 0;
+  std::int64_t period_us_;
+  std::unique_ptr<NativeReader> reader_;
+};
+
 struct RunResult {
   ReplaySummary replay;
   std::vector<LabelledEvent> flow;
   std::vector<EventLabel> labels;  // one per event
+  std::vector<double> ns_per_event_by_level;  // the shed rule's predictions at the end, the caller's last (live only)
 };
 
-// One replay of the test recording at `speed` times real time (a huge speed: back to back),
-// with `budget_s` (0: none); the labels kept in memory, so that only the pipeline is timed.
-RunResult replay_once(const std::string& dir, vk::CornerBackendKind kind, double speed, double budget_s) {
-  NativeReader events(dir + "/test/events.imdev");
+// One replay of the test recording, `passes` times over, at `speed` times real time (a huge
+// speed: back to back), with `budget_s` (0: none); the last pass's labels kept in memory (so
+// that only the pipeline is timed), shifted back onto the recording's times.
+RunResult replay_once(const std::string& dir, vk::CornerBackendKind kind, int passes, double speed, double budget_s) {
+  const std::string events_path = dir + "/test/events.imdev";
+  NativeReader probe(events_path);
+  const std::uint64_t events_per_pass = probe.event_count();
+  EventBuffer all(events_per_pass);
+  all.resize(probe.read(all));
+  // Each pass starts 1 ms after the last one's last event or velocity sample.
+  const std::vector<VelocitySample> velocities = bench::encoder_velocities_of(dir + "/test");
+  const std::int64_t t0 = all.front().t;
+  const std::int64_t period_us = std::max(all.back().t, velocities.back().t) - t0 + 1000;
+  LoopedRecording events(events_path, passes, period_us);
   const SensorGeometry g = events.info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, 65536, all_cores());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, load_flow_predictor(dir + "/model"), {});
   pipeline.set_objects(ObjectParameters{});
   pipeline.set_latency_budget(budget_s);
-  for (const VelocitySample& v : bench::encoder_velocities_of(dir + "/test")) pipeline.push_velocity(v);
+  for (int k = 0; k < passes; ++k)
+    for (VelocitySample v : velocities) {
+      v.t += k * period_us;
+      pipeline.push_velocity(std::move(v));
+    }
   RunResult r;
-  r.labels.reserve(events.event_count());
+  const std::int64_t last_pass = (passes - 1) * period_us;
+  std::uint64_t labelled = 0;
+  const std::uint64_t last_first = (static_cast<std::uint64_t>(passes) - 1) * events_per_pass;
+  r.labels.reserve(events_per_pass);
   const auto keep = [&](const PipelineOutput& o) {
-    r.flow.insert(r.flow.end(), o.flow.begin(), o.flow.end());
-    for (const SegmentedEvent& s : o.events) r.labels.push_back(s.independent ? EventLabel::object : EventLabel::background);
+    for (LabelledEvent l : o.flow)
+      if (l.flow.event.t >= t0 + last_pass) {
+        l.flow.event.t -= last_pass;
+        r.flow.push_back(l);
+      }
+    for (const SegmentedEvent& s : o.events)
+      if (labelled++ >= last_first) r.labels.push_back(s.independent ? EventLabel::object : EventLabel::background);
   };
   RealtimeReplay replay({speed, 1000});
   r.replay = replay.run(events, pipeline, [&](const ReplayPacket&, const PipelineOutput& o) { keep(o); });
+  if (const LoadShedder* shedder = pipeline.load_shedder())
+    for (std::size_t level = 0; level < LoadShedder::kLevels; ++level)
+      r.ns_per_event_by_level.push_back(1e9 * shedder->seconds_per_event(static_cast<ShedLevel>(level)));
+  if (const LoadShedder* shedder = pipeline.load_shedder()) r.ns_per_event_by_level.push_back(1e9 * shedder->caller_seconds_per_event());
   PipelineOutput rest;
   pipeline.finish(rest);
   keep(rest);
@@ -94,7 +150,8 @@ nlohmann::json describe(const RunResult& r) {
           {"shed_share", s.events ? static_cast<double>(s.shed_events) / static_cast<double>(s.events) : 0.0},
           {"shed_packets", s.shed_packets},
           {"packets_at_shed_level", s.packets_at_level},
-          {"packets", s.packets}};
+          {"packets", s.packets},
+          {"predicted_ns_per_event_by_level", r.ns_per_event_by_level}};
 }
 
 void plot(const nlohmann::json& rates, double budget_ms, const std::string& png) {
@@ -139,7 +196,7 @@ int main(int argc, char** argv) {
 
   // Capacity: the packets back to back (a speed no pipeline keeps up with), the median of three.
   std::vector<double> capacities;
-  for (int i = 0; i < 3; ++i) capacities.push_back(replay_once(dir, kind, 1e6, 0).replay.achieved_rate);
+  for (int i = 0; i < 3; ++i) capacities.push_back(replay_once(dir, kind, 1, 1e6, 0).replay.achieved_rate);
   std::sort(capacities.begin(), capacities.end());
   const double capacity = capacities[1];
   std::printf("capacity %.2f M ev/s (runs %.2f, %.2f, %.2f); the recording's own rate %.2f M ev/s; budget %g ms\n", capacity / 1e6,
@@ -148,9 +205,11 @@ int main(int argc, char** argv) {
   nlohmann::json rates = nlohmann::json::array();
   for (const double m : multiples) {
     const double speed = m * capacity / recording_rate;
-    nlohmann::json row = {{"multiple", m}, {"speed", speed}};
+    // About a second of wall time: the passes of the recording that take at this rate.
+    const int passes = std::max(2, static_cast<int>(std::ceil(m * capacity / static_cast<double>(events))));
+    nlohmann::json row = {{"multiple", m}, {"speed", speed}, {"passes", passes}};
     for (const bool live : {true, false}) {
-      const RunResult r = replay_once(dir, kind, speed, live ? budget_ms * 1e-3 : 0);
+      const RunResult r = replay_once(dir, kind, passes, speed, live ? budget_ms * 1e-3 : 0);
       nlohmann::json d = describe(r);
       d["accuracy"] = accuracy(dir, r);
       std::printf("%5.1fx %-9s input %6.2f M ev/s, achieved %6.2f; latency p50 %8.2f ms, p99 %8.2f ms; shed %5.1f %%; "

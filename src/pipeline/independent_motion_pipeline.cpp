@@ -78,48 +78,67 @@ void IndependentMotionPipeline::check_inside(EventSpan events) const {
     throw std::invalid_argument("pipeline: an event outside the " + geometry_.to_string() + " sensor");
 }
 
-void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point arrival) {
+void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point handed_over) {
   if (!shedder_) return process(events, out);
-  const ShedLevel level = shedder_->level_for(events.size(), seconds_since(arrival));
   const auto start = std::chrono::steady_clock::now();
-  if (level == ShedLevel::full || level == ShedLevel::thinned) {
-    object_fit_every_ = level == ShedLevel::thinned ? LoadShedder::kThinnedFitEvery : 1;
-    process(events, out);
-    object_fit_every_ = 1;
-    if (level == ShedLevel::thinned) {
-      statistics_.thinned_events += events.size();
-      ++statistics_.shed_packets;
-    }
-    out.shed_level = level;
-  } else {
-    shed(events, level, out);
-  }
-  shedder_->measured(level, events.size(), seconds_since(start));
+  shedder_->arrived(events.size(), std::chrono::duration<double>(handed_over.time_since_epoch()).count());
+  // Since the last run the caller wrote the last one's labels and took this packet: when this
+  // one was there already, all of that time was the caller's work.
+  if (live_runs_ > 0 && handed_over <= last_run_end_)
+    shedder_->caller_time(last_run_events_, std::chrono::duration<double>(start - last_run_end_).count());
+  const ShedLevel level = shedder_->level_for(events.size(), std::chrono::duration<double>(start - handed_over).count());
+  if (level == ShedLevel::full) process(events, out);
+  else shed(events, level, out);
+  last_run_end_ = std::chrono::steady_clock::now();
+  last_run_events_ = events.size();
+  ++live_runs_;
+  shedder_->measured(level, events.size(), std::chrono::duration<double>(last_run_end_ - start).count());
 }
 
 void IndependentMotionPipeline::shed(EventSpan events, ShedLevel level, PipelineOutput& out) {
   check_inside(events);
   const auto start = std::chrono::steady_clock::now();
+  const ShedWork work = LoadShedder::work(level);
+  const std::size_t first = out.flow.size();
+  std::swap(corner_events_, previous_corner_events_);
   corner_events_.clear();
   corner_events_.reserve(events.size());
-  for (const Event& e : events) corner_events_.push_back({e, 0, false});
-  corner_events_ready_ = corner_events_.size();
-  schedule_.run(
-      corner_events_,
-      [&](std::span<const CornerEvent> run) {
-        if (!objects_) return;
-        if (level == ShedLevel::whole) objects_->pass(run, out.events, out.objects);
-        else objects_->process(run, {}, out.events, out.objects, LoadShedder::kThinnedFitEvery);
-      },
-      [&](const VelocitySample& v) { apply(v); });
+  std::uint64_t scored = 0;
+  if (work.corner_every > 0) {
+    sampled_.clear();
+    for (std::size_t i = 0; i < events.size(); ++i)
+      if ((shed_counter_ + i) % work.corner_every == 0) sampled_.push_back(events[i]);
+    const auto corners_start = std::chrono::steady_clock::now();
+    sampled_corners_.clear();
+    corners_->process(sampled_, sampled_corners_);
+    statistics_.corner_seconds += seconds_since(corners_start);
+    for (std::size_t i = 0, j = 0; i < events.size(); ++i) {
+      if ((shed_counter_ + i) % work.corner_every == 0) corner_events_.push_back(sampled_corners_[j++]);
+      else corner_events_.push_back({events[i], 0, false});
+    }
+    scored = sampled_.size();
+    corner_events_ready_ = corner_events_.size();
+    run_downstream(corner_events_, out, work.fit_every);
+  } else {
+    for (const Event& e : events) corner_events_.push_back({e, 0, false});
+    corner_events_ready_ = corner_events_.size();
+    schedule_.run(
+        corner_events_,
+        [&](std::span<const CornerEvent> run) {
+          if (objects_) objects_->pass(run, out.events, out.objects);
+        },
+        [&](const VelocitySample& v) { apply(v); });
+  }
+  shed_counter_ += events.size();
   statistics_.events += events.size();
-  statistics_.shed_events += events.size();
-  statistics_.thinned_events += level == ShedLevel::corners ? events.size() : 0;
-  statistics_.passed_events += level == ShedLevel::whole ? events.size() : 0;
+  statistics_.shed_events += events.size() - scored;
+  statistics_.thinned_events += work.fit_every > 1 ? events.size() : 0;
+  statistics_.passed_events += work.fit_every == 0 ? events.size() : 0;
   ++statistics_.shed_packets;
   statistics_.shed_seconds += seconds_since(start);
+  count_labels(out, first);
   out.shed_level = level;
-  out.shed_events += events.size();
+  out.shed_events += events.size() - scored;
 }
 
 void IndependentMotionPipeline::process(EventSpan events, PipelineOutput& out) {
@@ -218,7 +237,7 @@ void IndependentMotionPipeline::process_overlapped(EventSpan events, PipelineOut
   }
 }
 
-void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out) {
+void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out, std::uint32_t fit_every) {
   schedule_.run(
       corners,
       [&](std::span<const CornerEvent> run) {
@@ -233,7 +252,7 @@ void IndependentMotionPipeline::run_downstream(std::span<const CornerEvent> corn
         statistics_.classification_seconds += seconds_since(start);
         if (objects_) {
           start = std::chrono::steady_clock::now();
-          objects_->process(run, std::span<const LabelledEvent>(out.flow).subspan(first), out.events, out.objects, object_fit_every_);
+          objects_->process(run, std::span<const LabelledEvent>(out.flow).subspan(first), out.events, out.objects, fit_every);
           statistics_.object_seconds += seconds_since(start);
         }
       },

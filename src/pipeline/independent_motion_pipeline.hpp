@@ -35,9 +35,9 @@ struct PipelineStatistics {
   std::uint64_t flow_events = 0;         // corner events given a velocity (each labelled)
   std::uint64_t independent_events = 0;  // flow events labelled independent motion
   std::uint64_t velocity_samples = 0;    // velocity samples applied
-  // Under the latency budget (pipeline/load_shedder.hpp): events whose corner stage was shed
-  // (levels 2 and 3), whose object stage was thinned (1 and 2) or shed (3), and packets run at
-  // any level but full.
+  // Under the latency budget (pipeline/load_shedder.hpp): events left out of the corner stage,
+  // events whose object stage was thinned (level eighth) or left out too (whole), and packets
+  // run at any level but full.
   std::uint64_t shed_events = 0, thinned_events = 0, passed_events = 0;
   std::uint64_t shed_packets = 0;
   // Time spent in the corner stage, seconds of wall clock.
@@ -54,8 +54,7 @@ struct PipelineOutput {
   std::vector<LabelledEvent> flow;     // one per flow event
   std::vector<SegmentedEvent> events;  // one per input event (set_objects)
   std::vector<ObjectTrack> objects;    // one per live track per report period (set_objects)
-  // Live: the call's shed level (one per packet), and its events whose corner stage was shed
-  // (levels 2 and 3).
+  // Live: the call's shed level (one per packet), and its events left out of the corner stage.
   ShedLevel shed_level = ShedLevel::full;
   std::uint64_t shed_events = 0;
   // Empties all three and the counts, for the next packet.
@@ -92,13 +91,15 @@ class IndependentMotionPipeline {
   // set_deferred, before its held-back chunk), in input order, and finish(out) the rest.
   void process(EventSpan events, PipelineOutput& out);
   // Live, with set_latency_budget: the packet runs fully, or with part of its work shed where
-  // it would otherwise be labelled later than the budget after `arrival` (when its oldest event
-  // arrived), at the level pipeline/load_shedder.hpp's rule picks. A shed packet's velocity
-  // samples still apply, and with set_objects each of its events is still labelled, in order; its level
-  // and events are in out.shed_level and out.shed_events and in the statistics, and
-  // corner_events() holds its events as non-corners. Without a budget, process(events, out).
-  void process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point arrival);
-  // On (budget_s > 0) or off (0, the default): live mode, for process(events, out, arrival).
+  // it would otherwise be labelled later than the budget after `handed_over` (when the driver
+  // handed it over: its events arrived up to a driver's period before), at the level
+  // pipeline/load_shedder.hpp's rule picks. A shed packet's velocity samples still apply, and
+  // with set_objects each of its events is still labelled, in order; its level and events
+  // left out of the corner stage are in out.shed_level and out.shed_events and in the
+  // statistics, and corner_events() holds one record per event. Without a budget,
+  // process(events, out).
+  void process(EventSpan events, PipelineOutput& out, std::chrono::steady_clock::time_point handed_over);
+  // On (budget_s > 0) or off (0, the default): live mode, for process(events, out, handed_over).
   // Throws std::invalid_argument for a budget outside (0, 10] s, std::logic_error with
   // set_deferred (a held-back chunk would be labelled a packet late).
   void set_latency_budget(double budget_s);
@@ -145,13 +146,14 @@ class IndependentMotionPipeline {
   // A velocity sample's time is reached: idle clusters expire, the prediction changes.
   void apply(const VelocitySample& v);
   // Tracking and classification of corner events, and the velocity samples among them.
-  void run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out);
+  // fit_every: the object stage's thinning (ShedWork).
+  void run_downstream(std::span<const CornerEvent> corners, PipelineOutput& out, std::uint32_t fit_every = 1);
   void process_overlapped(EventSpan events, PipelineOutput& out);
   // The held-back chunk, tracked and classified (nothing if none is held back).
   void run_held_back(PipelineOutput& out);
   void count_labels(const PipelineOutput& out, std::size_t first);
-  // A packet whose corners are shed under the latency budget (level corners or whole): its
-  // velocity samples, and the object stage as the level has it.
+  // A packet shed under the latency budget at `level` (not full): its velocity samples, and
+  // the object stage as the level has it.
   void shed(EventSpan events, ShedLevel level, PipelineOutput& out);
   // Throws std::invalid_argument if an event lies outside the sensor.
   void check_inside(EventSpan events) const;
@@ -170,7 +172,15 @@ class IndependentMotionPipeline {
   MahalanobisClassifier classifier_;  // refers to *model_
   std::optional<ObjectSegmenter> objects_;
   std::optional<LoadShedder> shedder_;  // live mode
-  std::uint32_t object_fit_every_ = 1;  // the object stage's thinning, for the packet at hand
+  // A shed level's subsample for the corner stage, and its corners; events fed at shed levels
+  // so far (the subsample is every k-th of the stream).
+  EventBuffer sampled_;
+  std::vector<CornerEvent> sampled_corners_;
+  std::uint64_t shed_counter_ = 0;
+  // The last live run's end and size, for the caller's time between runs.
+  std::chrono::steady_clock::time_point last_run_end_;
+  std::size_t last_run_events_ = 0;
+  std::uint64_t live_runs_ = 0;
   std::function<void(std::span<FlowEvent>)> flow_hook_;
   VelocitySchedule schedule_;
   std::vector<CornerEvent> corner_events_, previous_corner_events_;

@@ -3,15 +3,23 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace imd {
 
 namespace {
 
-// Each run moves its level's prediction this far towards its own seconds per event: a few
-// packets follow a change of scene, one slow packet (a page fault, a preempted thread) does not
-// swing it.
+// Each run moves its level's prediction this far towards its own seconds per event, counted
+// as at most kStall times the prediction: a few packets follow a change of scene, one stalled
+// run (a page fault, another program's turn on the core) does not price a level out for long.
 constexpr double kFollow = 0.25;
+constexpr double kStall = 2;
+
+// The prediction moved towards `sample`.
+void follow(double& predicted, double sample) {
+  if (predicted == 0) predicted = sample;
+  else predicted += kFollow * (std::min(sample, kStall * predicted) - predicted);
+}
 
 }  // namespace
 
@@ -19,18 +27,41 @@ LoadShedder::LoadShedder(double budget_s) : budget_s_(budget_s) {
   if (!(budget_s > 0 && budget_s <= 10)) throw std::invalid_argument("latency budget " + std::to_string(budget_s) + " s: need 0 < budget <= 10 s");
 }
 
+void LoadShedder::arrived(std::size_t events, double arrival_s) {
+  if (arrived_ && arrival_s > last_arrival_s_) {
+    const double interval = arrival_s - last_arrival_s_, n = static_cast<double>(events);
+    if (interval_s_ == 0) {
+      events_ = n;
+      interval_s_ = interval;
+    } else {
+      events_ += kFollow * (n - events_);
+      interval_s_ += kFollow * (interval - interval_s_);
+    }
+  }
+  arrived_ = true;
+  last_arrival_s_ = std::max(last_arrival_s_, arrival_s);
+}
+
+void LoadShedder::caller_time(std::size_t events, double seconds) {
+  if (events == 0) return;
+  follow(caller_seconds_per_event_, std::max(0.0, seconds) / static_cast<double>(events));
+}
+
 ShedLevel LoadShedder::level_for(std::size_t events, double waited_s) const {
-  for (std::size_t level = 0; level + 1 < kLevels; ++level)
-    if (waited_s + static_cast<double>(events) * seconds_per_event_[level] <= kPlannedShare * budget_s_) return static_cast<ShedLevel>(level);
+  const double rate = input_rate();
+  for (std::size_t level = 0; level + 1 < kLevels; ++level) {
+    const double per_event = seconds_per_event_[level];
+    if ((per_event + caller_seconds_per_event_) * rate <= kKeepUp && waited_s + static_cast<double>(events) * per_event <= kPlannedShare * budget_s_)
+      return static_cast<ShedLevel>(level);
+  }
   return ShedLevel::whole;
 }
 
 void LoadShedder::measured(ShedLevel level, std::size_t events, double seconds) {
   if (events == 0) return;
   for (std::size_t below = 0; below < static_cast<std::size_t>(level); ++below) seconds_per_event_[below] *= kForget;
-  double& predicted = seconds_per_event_[static_cast<std::size_t>(level)];
-  const double per_event = std::max(0.0, seconds) / static_cast<double>(events);
-  predicted = predicted == 0 ? per_event : predicted + kFollow * (per_event - predicted);
+  if (!std::exchange(warmed_[static_cast<std::size_t>(level)], true)) return;
+  follow(seconds_per_event_[static_cast<std::size_t>(level)], std::max(0.0, seconds) / static_cast<double>(events));
 }
 
 }  // namespace imd

@@ -97,7 +97,7 @@ ReplaySummary RealtimeReplay::run(EventStream& events, IndependentMotionPipeline
     wait_until(handover);
     const Clock::time_point taken = Clock::now();
     out.clear();
-    pipeline.process(packet, out, std::min(arrival(packet.front().t), taken));
+    pipeline.process(packet, out, handover);
     const Clock::time_point done = Clock::now();
     ReplayPacket p;
     p.first_t = packet.front().t;

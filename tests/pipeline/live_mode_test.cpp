@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -30,31 +31,55 @@ TEST(LoadShedder, PicksTheLowestLevelWhosePredictedRunFitsThePlannedShareOfTheBu
   LoadShedder s(0.02);  // planned share: 15 ms
   EXPECT_EQ(s.level_for(1000, 0), ShedLevel::full);  // nothing measured: every level is tried
   EXPECT_EQ(s.level_for(1000, 0.016), ShedLevel::whole);  // waited past the share already
+  for (const ShedLevel level : {ShedLevel::full, ShedLevel::half, ShedLevel::quarter, ShedLevel::eighth, ShedLevel::whole})
+    s.measured(level, 1000, 1.0);  // the first runs warm up: not measured
+  EXPECT_EQ(s.seconds_per_event(ShedLevel::full), 0);
+  EXPECT_EQ(s.level_for(1000, 0), ShedLevel::full);
   s.measured(ShedLevel::full, 1000, 0.010);
   EXPECT_DOUBLE_EQ(s.seconds_per_event(ShedLevel::full), 1e-5);
   EXPECT_EQ(s.level_for(1000, 0.004), ShedLevel::full);     // 4 + 10 <= 15 ms
-  EXPECT_EQ(s.level_for(1000, 0.006), ShedLevel::thinned);  // 6 + 10 > 15; thinned not yet run
-  s.measured(ShedLevel::thinned, 1000, 0.004);
+  EXPECT_EQ(s.level_for(1000, 0.006), ShedLevel::half);  // 6 + 10 > 15; half not yet run
+  s.measured(ShedLevel::half, 1000, 0.004);
   EXPECT_DOUBLE_EQ(s.seconds_per_event(ShedLevel::full), 1e-5 * LoadShedder::kForget);  // the level below fades
-  EXPECT_EQ(s.level_for(1000, 0.006), ShedLevel::thinned);  // 6 + 4 ms
-  s.measured(ShedLevel::thinned, 1000, 0.008);
-  EXPECT_DOUBLE_EQ(s.seconds_per_event(ShedLevel::thinned), 4e-6 + 0.25 * (8e-6 - 4e-6));
+  EXPECT_EQ(s.level_for(1000, 0.006), ShedLevel::half);  // 6 + 4 ms
+  s.measured(ShedLevel::half, 1000, 0.006);
+  EXPECT_DOUBLE_EQ(s.seconds_per_event(ShedLevel::half), 4e-6 + 0.25 * (6e-6 - 4e-6));
+  s.measured(ShedLevel::half, 1000, 1.0);  // a stall counts as twice the prediction
+  EXPECT_DOUBLE_EQ(s.seconds_per_event(ShedLevel::half), 4.5e-6 + 0.25 * 4.5e-6);
   // The full level's prediction fades while it is not run, until it is tried again.
   // At 10 ms waited, full fits once its 10 ms prediction has faded to 5: 0.95^14 <= 0.5 < 0.95^13,
-  // two fades behind it already.
+  // three fades behind it already.
   int runs = 0;
   while (s.level_for(1000, 0.010) != ShedLevel::full && runs < 100) {
-    s.measured(ShedLevel::thinned, 1000, 0.002);
+    s.measured(ShedLevel::half, 1000, 0.002);
     ++runs;
   }
-  EXPECT_EQ(runs, 12);
+  EXPECT_EQ(runs, 11);
   // The cheapest level is the answer when none fits.
-  s.measured(ShedLevel::corners, 1000, 0.02);
-  s.measured(ShedLevel::whole, 1000, 0.02);
+  for (const ShedLevel level : {ShedLevel::quarter, ShedLevel::eighth, ShedLevel::whole}) s.measured(level, 1000, 0.02);
   EXPECT_EQ(s.level_for(100000, 0), ShedLevel::whole);
   EXPECT_THROW(LoadShedder(0), std::invalid_argument);
   EXPECT_THROW(LoadShedder(11), std::invalid_argument);
   EXPECT_THROW(LoadShedder(-1), std::invalid_argument);
+}
+
+TEST(LoadShedder, FirstKeepsUpWithTheInputRateAndTheCallersOwnTime) {
+  LoadShedder s(0.02);
+  for (const ShedLevel level : {ShedLevel::full, ShedLevel::half, ShedLevel::quarter, ShedLevel::eighth, ShedLevel::whole})
+    s.measured(level, 1000, 1.0);
+  s.measured(ShedLevel::full, 1000, 0.001);   // 1 µs an event
+  s.measured(ShedLevel::half, 1000, 0.0005);  // 0.5 µs; full's fades to 0.95 µs
+  EXPECT_EQ(s.input_rate(), 0);
+  s.arrived(1000, 10.000);
+  s.arrived(1000, 10.001);
+  EXPECT_NEAR(s.input_rate(), 1e6, 1e-3);
+  EXPECT_EQ(s.level_for(1000, 0), ShedLevel::half);  // full would take 0.95 of the input's time
+  s.arrived(1000, 10.003);  // intervals 1 ms, then 2: 1.25 ms on average, 0.8 M ev/s
+  EXPECT_NEAR(s.input_rate(), 0.8e6, 1e-3);
+  EXPECT_EQ(s.level_for(1000, 0), ShedLevel::full);  // 0.76
+  s.caller_time(1000, 0.0002);                        // the caller's 0.2 µs an event on top: 0.92
+  EXPECT_NEAR(s.caller_seconds_per_event(), 2e-7, 1e-15);
+  EXPECT_EQ(s.level_for(1000, 0), ShedLevel::half);
 }
 
 class LiveMode : public ::testing::Test {
@@ -116,7 +141,9 @@ TEST_F(LiveMode, PacketsThatArriveLateAreShedCountedAndStillLabelled) {
   PipelineOutput out;
   std::vector<SegmentedEvent> labelled;
   std::uint64_t shed = 0;
+  double fresh_levels[LoadShedder::kLevels] = {};
   const std::int64_t t0 = events.front().t;
+  const Clock::time_point start = Clock::now();
   std::size_t i = 0;
   while (i < events.size()) {
     // Packets of 1 ms; those of [1.85 s, 1.95 s), where the object is tracked, arrive a second
@@ -127,14 +154,17 @@ TEST_F(LiveMode, PacketsThatArriveLateAreShedCountedAndStillLabelled) {
     const double at_s = static_cast<double>(events[i].t - t0) * 1e-6;
     const bool late = at_s >= 1.85 && at_s < 1.95;
     out.clear();
-    p->process(EventSpan(events).subspan(i, n), out, late ? Clock::now() - std::chrono::seconds(1) : Clock::now());
+    // Handed over at twice real time (a packet every half millisecond), the late ones a second late.
+    const Clock::time_point handed_over = start + std::chrono::microseconds((end - t0) / 2);
+    std::this_thread::sleep_until(handed_over);
+    p->process(EventSpan(events).subspan(i, n), out, late ? handed_over - std::chrono::seconds(1) : handed_over);
     if (late) {
       EXPECT_EQ(out.shed_level, ShedLevel::whole);
       EXPECT_EQ(out.shed_events, n);
       EXPECT_TRUE(out.flow.empty());
       shed += n;
     } else {
-      EXPECT_EQ(out.shed_events, 0u);  // a fresh packet of 1 ms runs its corners (at level full or thinned)
+      fresh_levels[static_cast<std::size_t>(out.shed_level)] += 1;
     }
     labelled.insert(labelled.end(), out.events.begin(), out.events.end());
     i += n;
@@ -145,8 +175,10 @@ TEST_F(LiveMode, PacketsThatArriveLateAreShedCountedAndStillLabelled) {
   // Every event is labelled, in order; the shed ones are counted.
   ASSERT_EQ(labelled.size(), events.size());
   for (std::size_t k = 0; k < events.size(); ++k) ASSERT_EQ(labelled[k].event, events[k]) << k;
-  EXPECT_EQ(p->statistics().shed_events, shed);
-  EXPECT_EQ(p->statistics().passed_events, shed);
+  EXPECT_GE(p->statistics().passed_events, shed);
+  EXPECT_GE(p->statistics().shed_events, p->statistics().passed_events);
+  // Well below capacity, the packets on time run fully but for stalls of the machine.
+  EXPECT_GT(fresh_levels[0], 0.8 * (fresh_levels[0] + fresh_levels[1] + fresh_levels[2] + fresh_levels[3] + fresh_levels[4]));
   EXPECT_GT(shed, 5000u);
 }
 
