@@ -17,10 +17,14 @@
 // --wait-quiet starts each timed run once other processes have left the cores idle (a shared
 // machine's builds come and go), and counts the runs that started busy after 3 s of waiting.
 //
-//   build/bin/bench_corners [--data DIR] [--seconds S] [--stream-seconds S] [--rounds R] [--cpu-only] [--wait-quiet] [--json FILE]
+// --strips-only times the one-thread path and the strips alone.
+//
+//   build/bin/bench_corners [--data DIR] [--seconds S] [--stream-seconds S] [--rounds R] [--cpu-only] [--strips-only]
+//       [--wait-quiet] [--json FILE]
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <optional>
 #include <thread>
@@ -106,10 +110,12 @@ int main(int argc, char** argv) {
   app.add_option("--stream-seconds", stream_seconds, "simulated seconds of test-hand-130 for the synthetic stream (0: none)")->check(CLI::NonNegativeNumber);
   app.add_option("--rounds", rounds, "interleaved rounds; medians are reported")->check(CLI::PositiveNumber);
   app.add_option("--json", json_path, "write the results as JSON here");
-  bool cpu_only = false, quiet = false;
+  bool cpu_only = false, strips_only = false, quiet = false;
   app.add_flag("--cpu-only", cpu_only, "leave out the Vulkan backend");
+  app.add_flag("--strips-only", strips_only, "only the one-thread path and the strips (implies --cpu-only)");
   app.add_flag("--wait-quiet", quiet, "start each timed run once other processes leave the cores idle (at most 3 s)");
   CLI11_PARSE(app, argc, argv);
+  cpu_only = cpu_only || strips_only;
 
   std::vector<Input> inputs;
   inputs.push_back(simulated("sim test-hand-130", seconds, dir));
@@ -150,28 +156,30 @@ int main(int argc, char** argv) {
     CornerDetector* d = detector.get();
     detectors.push_back(std::move(detector));
     const Input* input = &in;
-    candidates.push_back({in.name + ": " + name, [d, input] {
-                            std::vector<CornerEvent> out;
-                            out.reserve(input->events.size());
+    // Each run appends to the candidate's own output, cleared: its memory stays mapped from run
+    // to run, as a stream's buffer does, so that no run pays the kernel's first touch of it.
+    auto out = std::make_shared<std::vector<CornerEvent>>();
+    candidates.push_back({in.name + ": " + name, [d, input, out] {
+                            out->clear();
                             const EventSpan all(input->events);
                             const std::size_t block = input->block > 0 ? input->block : all.size();
-                            for (std::size_t i = 0; i < all.size(); i += block) d->process(all.subspan(i, std::min(block, all.size() - i)), out);
-                            return static_cast<std::uint64_t>(out.size());
+                            for (std::size_t i = 0; i < all.size(); i += block) d->process(all.subspan(i, std::min(block, all.size() - i)), *out);
+                            return static_cast<std::uint64_t>(out->size());
                           }, in.name, baseline});
     // A packet large enough for the workers (8192 events; the surface takes them as the run's would).
     candidates.back().prepare = [d, input, wake_first, quiet, &noisy_runs] {
       if (quiet && !wait_for_quiet(std::chrono::seconds(3))) ++noisy_runs;
       if (!wake_first) return;
-      std::vector<CornerEvent> out;
-      d->process(EventSpan(input->events).first(std::min<std::size_t>(input->events.size(), 8192)), out);
+      std::vector<CornerEvent> woken;
+      d->process(EventSpan(input->events).first(std::min<std::size_t>(input->events.size(), 8192)), woken);
     };
   };
   for (const Input& in : inputs) {
-    if (in.every_backend) {
+    if (in.every_backend && !strips_only) {
       add(in, "cpu reference", std::make_unique<CpuReferenceDetector>(in.geometry, p), true);
       add(in, "cpu portable", std::make_unique<CpuFastDetector>(in.geometry, p), false);
     }
-    add(in, "cpu " + cpu_path(p), make_one_thread_cpu_detector(in.geometry, p), !in.every_backend);
+    add(in, "cpu " + cpu_path(p), make_one_thread_cpu_detector(in.geometry, p), !in.every_backend || strips_only);
     // The fastest path in strips: 1 thread (the strips' bookkeeping alone) and up to all cores.
     for (unsigned threads = 1; threads <= std::max(2u, all_cores()); threads *= 2) {
       if (threads > 1) add(in, strips_name(threads, true), std::make_unique<StripThreadedDetector>(in.geometry, p, threads), false);
