@@ -127,16 +127,19 @@ void LiveNodeCore::convert(NodeOutput& out) {
 NodeStatus LiveNodeCore::status(Clock::time_point now) {
   const LiveStatus s = labeller_->status(now);
   NodeStatus n;
-  n.warning = s.events_ahead_of_motion > 0 || dropped_ > 0;
+  n.warning = s.events_ahead_of_motion > 0 || s.events_shed > 0 || dropped_ > 0;
   n.message = s.events_received == 0            ? "waiting for events"
               : s.events_ahead_of_motion > 0 ? "some events ran ahead of the motion log (max_wait)"
                                              : "labelling";
+  if (s.events_shed > 0) n.message += "; work shed under the latency budget (latency_budget)";
   if (dropped_ > 0) n.message += "; messages dropped, the last: " + error_;
   n.values = {{"input_rate_ev_s", s.input_rate},
               {"processed_rate_ev_s", s.processed_rate},
               {"latency_s", s.latency_s},
               {"latency_mean_s", s.latency_mean_s},
               {"latency_max_s", s.latency_max_s},
+              {"events_shed", static_cast<double>(s.events_shed)},
+              {"events_shed_whole", static_cast<double>(s.events_shed_whole)},
               {"events_received", static_cast<double>(s.events_received)},
               {"events_processed", static_cast<double>(s.events_processed)},
               {"events_labelled", static_cast<double>(s.events_labelled)},

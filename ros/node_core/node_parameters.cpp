@@ -9,7 +9,7 @@ namespace imd {
 const std::vector<OptionParameter> kOptionParameters{
     {"model", "--model"},     {"threshold", "--threshold"}, {"objects", "--objects"}, {"velocity", "--velocity"},
     {"backend", "--backend"}, {"threads", "--threads"},     {"preset", "--preset"},   {"max_wait", "--max-wait"},
-    {"time_offset", "--time-offset"}};
+    {"time_offset", "--time-offset"}, {"latency_budget", "--latency-budget"}};
 
 std::vector<std::string> live_arguments(const ParameterLookup& lookup) {
   std::vector<std::string> args;

@@ -19,7 +19,7 @@ struct OptionParameter {
   const char* option;  // imd run's option, e.g. "--threshold"
 };
 
-// model, threshold, objects, velocity, backend, threads, preset, max_wait, time_offset (imd
+// model, threshold, objects, velocity, backend, threads, preset, max_wait, time_offset, latency_budget (imd
 // run's names with '_' for '-'); every other imd run option goes in the string parameter
 // "options".
 extern const std::vector<OptionParameter> kOptionParameters;

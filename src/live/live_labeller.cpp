@@ -39,6 +39,7 @@ void LiveLabeller::start_stream(SensorGeometry geometry) {
   // As imd run: overlapped stages, labels handed out with their own packet (never deferred, which
   // would hold a chunk back until the next packet).
   pipeline_->set_overlap(settings_.overlap);
+  pipeline_->set_latency_budget(settings_.latency_budget_s);
   geometry_ = geometry;
   for (VelocitySample& v : waiting_velocities_) pipeline_->push_velocity(std::move(v));
   waiting_velocities_.clear();
@@ -146,7 +147,16 @@ void LiveLabeller::release(LiveOutput& out, bool everything) {
 
 void LiveLabeller::run(EventSpan events, LiveOutput& out) {
   pipeline_output_.clear();
-  pipeline_->process(events, pipeline_output_);
+  if (settings_.latency_budget_s > 0) {
+    // The latency runs from the arrival of the oldest packet among these events.
+    const auto oldest = std::find_if(arrivals_.begin(), arrivals_.end(), [&](const Arrival& a) { return a.end > status_.events_processed; });
+    pipeline_->process(events, pipeline_output_, oldest != arrivals_.end() ? oldest->at : Clock::now());
+  } else {
+    pipeline_->process(events, pipeline_output_);
+  }
+  out.shed_events += pipeline_output_.shed_events;
+  status_.events_shed += pipeline_output_.shed_events;
+  if (pipeline_output_.shed_level == ShedLevel::whole) status_.events_shed_whole += pipeline_output_.shed_events;
   // The object stage labels each event 30 ms later; its flow distance waits for it here.
   if (settings_.objects) {
     const std::uint64_t first = status_.events_processed;

@@ -45,6 +45,9 @@ struct LiveStatus {
   std::uint64_t events_held = 0;       // waiting for the motion log
   std::uint64_t events_ahead_of_motion = 0;  // run before the motion log reached them (max_wait_s)
   std::uint64_t independent_events = 0;      // handed out as independent
+  // Of the events processed, left out of the corner stage under the latency budget (and of
+  // those, left out of the object stage too); each is still labelled.
+  std::uint64_t events_shed = 0, events_shed_whole = 0;
   std::uint64_t motion_samples = 0;    // motion samples used
   std::uint64_t motion_ignored = 0;    // of the other kind than the one in use
   std::int64_t newest_event_us = 0;    // the newest event's time (0 before any)
@@ -62,10 +65,12 @@ struct LiveStatus {
 struct LiveOutput {
   std::vector<IndependentEvent> independent;  // in input order
   std::vector<ObjectTrack> objects;           // objects.csv's rows, in time order
-  // Empties both.
+  std::uint64_t shed_events = 0;              // events this call ran with work shed (LiveStatus::events_shed)
+  // Empties both and the count.
   void clear() {
     independent.clear();
     objects.clear();
+    shed_events = 0;
   }
 };
 

@@ -27,6 +27,8 @@ LiveSettings parse_live_settings(const std::vector<std::string>& args) {
   app.add_option("--overlap", overlap, "on, auto or off")->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--batch", s.batch, "events per Vulkan batch")->check(CLI::Range(std::size_t{1}, std::size_t{65535} * 64));
   app.add_option("--max-wait", s.max_wait_s, "longest an event waits for the motion log, s of event time")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--latency-budget", s.latency_budget_s, "shed work past this latency from a packet's arrival, s; 0: never")
+      ->check(CLI::Range(0.0, 10.0));
   cli::add_classifier_options(app, classifier);
   cli::add_object_options(app, objects);
   cli::add_velocity_options(app, velocity, s.estimator);

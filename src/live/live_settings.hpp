@@ -38,10 +38,14 @@ struct LiveSettings {
   // Longest an event waits for the motion log to reach its time, in event time (s): once the
   // newest event is this far past the newest motion sample, older events run without it.
   double max_wait_s = 0.1;
+  // --latency-budget S: a packet that would be labelled later than this after its arrival has
+  // part of its work shed (pipeline/load_shedder.hpp); 0 (the default): nothing is shed, the
+  // labels are imd run's, and under overload they come later and later.
+  double latency_budget_s = 0;
 };
 
 // Parses imd run's pipeline options (everything but REC, --out, --oracle, --json and --quiet;
-// --model is required) plus --max-wait S. `args` are the words after the program's name.
+// --model is required) plus --max-wait S and --latency-budget S. `args` are the words after the program's name.
 // Throws std::invalid_argument with the option parser's message for unknown options,
 // impossible values and missing --model.
 LiveSettings parse_live_settings(const std::vector<std::string>& args);

@@ -35,11 +35,11 @@ struct PipelineStatistics {
   std::uint64_t flow_events = 0;         // corner events given a velocity (each labelled)
   std::uint64_t independent_events = 0;  // flow events labelled independent motion
   std::uint64_t velocity_samples = 0;    // velocity samples applied
-  // Under the latency budget (pipeline/load_shedder.hpp): events left out of the corner stage,
-  // events whose object stage was thinned (level eighth) or left out too (whole), and packets
-  // run at any level but full.
-  std::uint64_t shed_events = 0, thinned_events = 0, passed_events = 0;
-  std::uint64_t shed_packets = 0;
+  // Under the latency budget (pipeline/load_shedder.hpp):
+  std::uint64_t shed_events = 0;     // events left out of the corner stage
+  std::uint64_t thinned_events = 0;  // events whose object stage was thinned (level eighth)
+  std::uint64_t passed_events = 0;   // events left out of the object stage too (level whole)
+  std::uint64_t shed_packets = 0;    // packets run at any level but full
   // Time spent in the corner stage, seconds of wall clock.
   double corner_seconds = 0;
   double tracking_seconds = 0;        // in tracking, s
@@ -54,9 +54,8 @@ struct PipelineOutput {
   std::vector<LabelledEvent> flow;     // one per flow event
   std::vector<SegmentedEvent> events;  // one per input event (set_objects)
   std::vector<ObjectTrack> objects;    // one per live track per report period (set_objects)
-  // Live: the call's shed level (one per packet), and its events left out of the corner stage.
-  ShedLevel shed_level = ShedLevel::full;
-  std::uint64_t shed_events = 0;
+  ShedLevel shed_level = ShedLevel::full;  // live: the call's shed level (one per packet)
+  std::uint64_t shed_events = 0;           // live: the call's events left out of the corner stage
   // Empties all three and the counts, for the next packet.
   void clear() {
     flow.clear();

@@ -36,18 +36,21 @@
 
 namespace imd {
 
+// How much of a packet's work is shed (the levels above).
 enum class ShedLevel : std::uint8_t { full = 0, half = 1, quarter = 2, eighth = 3, whole = 4 };
 
 // What runs at a level: the corner stage on one event in corner_every (0: none), the object
 // stage's normal flow fitted for one event in fit_every (0: no object stage but labels).
 struct ShedWork {
-  std::uint32_t corner_every;
-  std::uint32_t fit_every;
+  std::uint32_t corner_every;  // the corner stage takes every corner_every-th event; 0: none
+  std::uint32_t fit_every;     // the object stage fits every fit_every-th; 0: no object stage
 };
 
+// The shed rule: a prediction per level, the input rate and the caller's time, and the choice.
 class LoadShedder {
  public:
-  static constexpr std::size_t kLevels = 5;
+  static constexpr std::size_t kLevels = 5;  // ShedLevel's values
+  // What runs at `level`.
   static constexpr ShedWork work(ShedLevel level) {
     constexpr ShedWork table[kLevels] = {{1, 1}, {2, 1}, {4, 1}, {8, 8}, {0, 0}};
     return table[static_cast<std::size_t>(level)];
@@ -56,6 +59,7 @@ class LoadShedder {
   static constexpr double kPlannedShare = 0.75;
   // The share of the wall time a level may take of the input's to keep up.
   static constexpr double kKeepUp = 0.9;
+  // A level below the one run has its prediction multiplied by this, per run.
   static constexpr double kForget = 0.95;
   // Throws std::invalid_argument unless 0 < budget_s <= 10.
   explicit LoadShedder(double budget_s);

@@ -20,6 +20,7 @@
 
 namespace imd {
 
+// How a recording is handed over.
 struct ReplayOptions {
   double speed = 1;              // times real time: > 0
   std::int64_t packet_us = 1000;  // wall time per packet: > 0
@@ -29,10 +30,11 @@ struct ReplayOptions {
 
 // One packet's fate.
 struct ReplayPacket {
-  std::int64_t first_t = 0, last_t = 0;  // its first and last event's time, µs
-  std::uint32_t events = 0;              // its events
-  std::uint32_t shed_events = 0;         // of those, shed under the latency budget (at shed_level)
-  ShedLevel shed_level = ShedLevel::full;
+  std::int64_t first_t = 0;               // its first event's time, µs
+  std::int64_t last_t = 0;                // its last event's time, µs
+  std::uint32_t events = 0;               // its events
+  std::uint32_t shed_events = 0;          // of those, left out of the corner stage
+  ShedLevel shed_level = ShedLevel::full;  // the level it ran at
   double waited_s = 0;                   // from its hand-over to the start of its run
   double latency_s = 0;                  // from its first event's arrival to the end of its run
 };
@@ -40,10 +42,11 @@ struct ReplayPacket {
 // Per-event latencies, from arrival to the end of the packet's run, in 10 µs bins up to 10 s.
 class LatencyHistogram {
  public:
-  static constexpr double kBinSeconds = 1e-5;
+  static constexpr double kBinSeconds = 1e-5;  // a bin's width
   LatencyHistogram();
+  // One event's latency, s.
   void add(double latency_s);
-  std::uint64_t count() const { return count_; }
+  std::uint64_t count() const { return count_; }  // latencies added
   // The q-quantile, to a bin (its upper edge); 0 when empty; 10 s for what lies beyond.
   double quantile(double q) const;
   double max() const { return max_; }  // s
@@ -54,16 +57,20 @@ class LatencyHistogram {
   double max_ = 0;
 };
 
+// What a replay did.
 struct ReplaySummary {
-  std::uint64_t events = 0, shed_events = 0;
+  std::uint64_t events = 0;       // handed over
+  std::uint64_t shed_events = 0;  // of those, left out of the corner stage
   std::array<std::uint64_t, LoadShedder::kLevels> packets_at_level{};  // packets run at each shed level
-  std::uint64_t packets = 0, shed_packets = 0;
+  std::uint64_t packets = 0;       // handed over
+  std::uint64_t shed_packets = 0;  // of those, with events shed
   double wall_s = 0;              // from the start to the end of the last packet's run
   double input_rate = 0;          // events per second of wall time, as handed over
   double achieved_rate = 0;       // events per second of wall time, as run
   LatencyHistogram latency;       // per event, from its arrival
 };
 
+// Replays recordings as a driver hands them over (see the top of this file).
 class RealtimeReplay {
  public:
   // Throws std::invalid_argument for impossible options.

@@ -8,6 +8,7 @@
 #include "live/live_labeller.hpp"
 
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -176,6 +177,40 @@ TEST_F(LiveLabellerTest, HoldsEventsForTheMotionLogAtMostMaxWait) {
   // A new stream may start earlier than the last.
   live.add_events(first, g, out);
   EXPECT_EQ(live.status().events_received, 6u);
+}
+
+TEST_F(LiveLabellerTest, ShedsPacketsThatArriveLateUnderALatencyBudgetAndStillLabelsThem) {
+  LiveLabeller live(parse_live_settings({"--model", file("model"), "--max-wait", "0", "--latency-budget", "0.02"}));
+  auto reader = open_event_reader(recording() + "/events.imdev");
+  const SensorGeometry g = reader->info().geometry;
+  const EventBuffer events = test::read_all(*reader);
+  LiveOutput out;
+  std::uint64_t shed = 0, late = 0;
+  const std::int64_t t0 = events.front().t;
+  for (std::size_t i = 0; i < events.size();) {
+    std::size_t n = 0;
+    while (i + n < events.size() && events[i + n].t < events[i].t + 1000) ++n;
+    // The packets of [0.4 s, 0.6 s) arrive a second before they are handed in (a stalled queue).
+    const bool stalled = events[i].t - t0 >= 400000 && events[i].t - t0 < 600000;
+    late += stalled ? n : 0;
+    live.add_events(EventSpan(events).subspan(i, n), g, out, stalled ? LiveLabeller::Clock::now() - std::chrono::seconds(1) : LiveLabeller::Clock::now());
+    shed += out.shed_events;
+    out.clear();
+    i += n;
+  }
+  live.finish(out);
+  shed += out.shed_events;
+  const LiveStatus s = live.status();
+  EXPECT_EQ(s.events_labelled, events.size());
+  EXPECT_EQ(s.events_shed, shed);
+  EXPECT_GE(s.events_shed_whole, late);
+  EXPECT_GE(s.events_shed, s.events_shed_whole);
+  // Without a budget (the default) nothing is shed, whatever the arrival times.
+  LiveLabeller unbounded(parse_live_settings({"--model", file("model"), "--max-wait", "0"}));
+  unbounded.add_events(events, g, out, LiveLabeller::Clock::now() - std::chrono::seconds(10));
+  unbounded.finish(out);
+  EXPECT_EQ(unbounded.status().events_shed, 0u);
+  EXPECT_EQ(out.shed_events, 0u);
 }
 
 TEST_F(LiveLabellerTest, RunsEventsAheadOfALateMotionLogWithoutWaiting) {
