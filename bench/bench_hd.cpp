@@ -145,10 +145,10 @@ double peak_rss_mib(const std::string& dir, unsigned threads) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   int status = 0;
-  if (posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) != pid ||
-      !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("bench_hd: the peak-RSS child failed for " + dir);
+  const bool spawned = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ) == 0;
   posix_spawn_file_actions_destroy(&actions);
+  if (!spawned || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("bench_hd: the peak-RSS child failed for " + dir);
   long kib = 0;
   std::ifstream(out) >> kib;
   return static_cast<double>(kib) / 1024;
