@@ -66,20 +66,24 @@ float ObjectSegmenter::evidence(const Event& e, const LabelledEvent* label, bool
   return w;
 }
 
+void ObjectSegmenter::label(const Event& e, int cell, std::vector<SegmentedEvent>& out) {
+  SegmentedEvent s;
+  s.event = e;
+  const std::uint32_t track = tracker_.track_at(cell, e.x, e.y);
+  if (track != 0) {
+    s.object = static_cast<ObjectId>(track);
+    s.independent = 1;
+    tracker_.count_event(track, e.x, e.y);
+    ++statistics_.independent_events;
+  }
+  out.push_back(s);
+}
+
 void ObjectSegmenter::decide_until(std::int64_t r, std::vector<SegmentedEvent>& out) {
   const std::int64_t due = saturating_sub(r, delay_us_);
   while (pending_first_ < pending_.size() && pending_[pending_first_].event.t <= due) {
     const Pending& p = pending_[pending_first_++];
-    SegmentedEvent s;
-    s.event = p.event;
-    const std::uint32_t track = tracker_.track_at(p.cell, p.event.x, p.event.y);
-    if (track != 0) {
-      s.object = static_cast<ObjectId>(track);
-      s.independent = 1;
-      tracker_.count_event(track, p.event.x, p.event.y);
-      ++statistics_.independent_events;
-    }
-    out.push_back(s);
+    label(p.event, p.cell, out);
   }
   if (pending_first_ == pending_.size()) {
     pending_.clear();
@@ -143,13 +147,16 @@ void ObjectSegmenter::process(std::span<const CornerEvent> events, std::span<con
 }
 
 void ObjectSegmenter::pass(std::span<const CornerEvent> events, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects) {
+  // The label delay waits for evidence to come, and none comes now: the waiting events and
+  // these are labelled from the blobs as they stand.
+  decide_until(std::numeric_limits<std::int64_t>::max(), out);
   for (const CornerEvent& c : events) {
     const Event& e = c.event;
     // Between refreshes step_to only moves the grid's window, which adding nothing needs not:
     // the next refresh or evidence moves it there.
     if (!started_ || e.t >= next_refresh_) step_to(e.t, out, objects);
     last_t_ = e.t;
-    pending_.push_back({e, grid_.cell_of(e.x, e.y)});
+    label(e, grid_.cell_of(e.x, e.y), out);
   }
   statistics_.events += events.size();
 }

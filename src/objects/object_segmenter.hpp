@@ -50,9 +50,10 @@ class ObjectSegmenter {
   // the grid and writes the normal flow's surfaces.
   void process(std::span<const CornerEvent> events, std::span<const LabelledEvent> labels, std::vector<SegmentedEvent>& out,
                std::vector<ObjectTrack>& objects, std::uint32_t fit_every = 1);
-  // As process() for events shed whole: each is labelled as ever when its delay has passed, but
-  // adds no evidence and touches no surface, so it costs a grid lookup. Without evidence the
-  // blobs fade within the support window, so a long shed span is labelled ego-motion.
+  // As process() for events shed whole: they add no evidence and touch no surface, so nothing
+  // is left to wait for, and they and the events still waiting are labelled at once from the
+  // blobs as they stand (a grid lookup each). Without evidence the blobs fade within the support
+  // window, so a long shed span is labelled ego-motion.
   void pass(std::span<const CornerEvent> events, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
   // Labels the events still waiting and reports their periods, as if time went on without
   // events (nothing if no event came).
@@ -67,6 +68,8 @@ class ObjectSegmenter {
   void step_to(std::int64_t t, std::vector<SegmentedEvent>& out, std::vector<ObjectTrack>& objects);
   // Labels the waiting events of time <= r − label_delay_s.
   void decide_until(std::int64_t r, std::vector<SegmentedEvent>& out);
+  // One event's label from the blobs as they stand.
+  void label(const Event& e, int cell, std::vector<SegmentedEvent>& out);
   struct Pending {
     Event event;
     int cell;

@@ -10,8 +10,9 @@
 //   2 quarter:  on one event in 4;
 //   3 eighth:   on one event in 8, and the object stage fits the normal flow of one event in 8,
 //               whose evidence then counts 8 times;
-//   4 whole:    no stage at all: each event still gets its label, from the objects' blobs of
-//               the evidence before it, which fade within the support window.
+//   4 whole:    no stage at all: each event still gets its label, at once (the events still
+//               waiting for their label delay too), from the objects' blobs of the evidence
+//               before it, which fade within the support window.
 // The events left out of the corner stage are shed: the surface does not see them, so the
 // corners found are not the full run's (and not after it, until the surface has refilled).
 // Every event still goes through the object stage (but at level 4) and gets its label.
