@@ -25,10 +25,7 @@ py::dict simulate(const std::string& preset, std::uint64_t seed, std::optional<d
     if (!(*duration > 0)) throw std::invalid_argument("duration " + std::to_string(*duration) + " s: must be positive");
     c.duration_s = *duration;
   }
-  if (geometry) {
-    c.width = geometry->first;
-    c.height = geometry->second;
-  }
+  if (geometry) c = sim::resized(c, geometry->first, geometry->second);  // as imd simulate --geometry
   const sim::SimulationSummary s = with_files([&] {
     py::gil_scoped_release release;
     return sim::simulate(c, out);

@@ -251,6 +251,8 @@ std::vector<std::string> preset_names() {
 }
 
 SimulationConfig resized(SimulationConfig c, int width, int height) {
+  if (c.width <= 0 || c.height <= 0 || width <= 0 || height <= 0)  // before the scales divide by them
+    throw std::invalid_argument("impossible simulation parameter: sensor size must be within 1..4096");
   const double width_scale = static_cast<double>(width) / c.width, height_scale = static_cast<double>(height) / c.height;
   // fx = (width / 2) / tan(fov / 2): the focal length scales as the width.
   c.ball.speed_min_px_s = c.ball.speed_min_px_s * width / c.width;

@@ -76,7 +76,7 @@ std::vector<std::string> preset_names();  // as preset_config takes them
 // the event rate (about the pixel count) grow with the width. Parameters given in pixels follow:
 // the ball's image speeds scale with the focal length, the flickering rectangle keeps its place
 // on the sensor (its corner scaled with the width and the height) and its size in the focal
-// length's scale, cut to the sensor.
+// length's scale, cut to the sensor. Throws std::invalid_argument for a size below 1.
 SimulationConfig resized(SimulationConfig config, int width, int height);
 
 // Every parameter, as meta.json and --config hold them.
