@@ -123,7 +123,8 @@ def open(path, format=None, geometry=None, **options):  # noqa: A001 (the name t
 
 
 def write(path, events, format=None, geometry=None):
-    """Writes events to a file: native (.imdev, the default), text (.txt, .csv) or EVT 2.0 (.raw).
+    """Writes events to a file: native (.imdev, the default), text (.txt, .csv), EVT 2.0 (.raw)
+    or EVT 3.0 (format="evt3", under .raw too: the header names the encoding).
 
     format: a name instead of the extension's choice. geometry: the sensor's (width, height),
     by default the smallest that holds the events. Nothing appears under `path` unless the
