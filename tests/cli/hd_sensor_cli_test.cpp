@@ -78,6 +78,11 @@ TEST(HdSensorCli, SimulatedGen4RecordingThroughEvt3TrainAndRunLabelsTheMovingBox
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto ran = nlohmann::json::parse(r.output);
   EXPECT_TRUE(ran["objects"].get<bool>());
+  // The simulator's own folder (native events, its truth beside them) gives the same labels.
+  const auto native = test::run_command(imd + " run --quiet " + test_sim + " --model " + model + " --out " + dir.file("run-native"));
+  ASSERT_EQ(native.exit_code, 0) << native.output;
+  for (const char* file : {"/event_labels.imdarr", "/event_objects.imdarr", "/labelled.imdlab", "/objects.csv"})
+    EXPECT_EQ(test::read_bytes(run + file), test::read_bytes(dir.file("run-native") + file)) << file;
 
   // Every event's label against the simulator's, index by index (the EVT 3.0 file keeps the order).
   const std::vector<EventLabel> labels = labels_of(run + "/event_labels.imdarr");
