@@ -87,7 +87,7 @@ std::unique_ptr<IndependentMotionPipeline> run_pipeline(const Sensor& s, unsigne
                                                        load_flow_predictor(s.dir + "/model"), ClassifierOptions{});
   p->set_overlap(true);
   p->set_deferred(true);
-  p->set_objects(ObjectParameters{});
+  p->set_objects(ObjectParameters{}.scaled_to(s.geometry));  // as imd run on this sensor
   for (const VelocitySample& v : s.velocities) p->push_velocity(v);
   return p;
 }

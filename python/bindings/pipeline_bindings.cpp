@@ -35,7 +35,7 @@ class PyPipeline {
                                                             std::make_unique<SharedPredictor>(std::shared_ptr<const Model>(std::move(model))), classifier);
     pipeline_->set_overlap(overlap.value_or(true));  // as `imd run`
     pipeline_->set_deferred(deferred);
-    if (objects) pipeline_->set_objects({});
+    if (objects) pipeline_->set_objects(ObjectParameters{}.scaled_to(geometry_));  // as `imd run` on this sensor
     objects_ = objects;
   }
 

@@ -1,5 +1,6 @@
 #include "cli/object_options.hpp"
 
+#include "cli/given_option.hpp"
 #include "cli/option_values.hpp"
 
 namespace imd::cli {
@@ -9,7 +10,12 @@ bool ObjectArgs::enabled(bool paper) const {
   return mode == "on" || (mode == "auto" && !paper);
 }
 
+ObjectPixelSizesGiven ObjectArgs::pixel_sizes_given() const {
+  return {given(sub, "--cell"), given(sub, "--gate"), given(sub, "--max-growth")};
+}
+
 void add_object_options(CLI::App& sub, ObjectArgs& a) {
+  a.sub = &sub;
   ObjectParameters& p = a.parameters;
   sub.add_option("--objects", a.mode,
                  "every event labelled and the moving objects tracked (event_labels.imdarr, event_objects.imdarr, objects.csv): "
@@ -36,7 +42,7 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
   sub.add_option("--flow-label-weight", p.flow_label_weight, "evidence an independent flow event adds, in events")
       ->check(number_within(0, 1e6));
   sub.add_option("--fill-boxes", p.fill_boxes, "a confirmed track's events: all in its blobs' boxes (true, default) or in its cells");
-  sub.add_option("--cell", p.cell_px, "the support grid's cell, px")
+  sub.add_option("--cell", p.cell_px, "the support grid's cell, px (default 8 on a sensor up to 455 px wide, k times that on one about k times 304 px wide: 16 at 640, 32 at 1280)")
       ->check(integer_within(1, 256));
   sub.add_option("--support-radius", p.support_radius_cells, "cells around a cell counted in its support")
       ->check(integer_within(0, 64));
@@ -62,9 +68,9 @@ void add_object_options(CLI::App& sub, ObjectArgs& a) {
       ->check(number_within(0, 3600, "s"));
   sub.add_option("--coast", p.coast_s, "a confirmed track without support ends after this long, s")
       ->check(number_within(0, 3600, "s"));
-  sub.add_option("--max-growth", p.max_growth_px_s, "a track's box grows by at most this beyond the gate, px/s")
+  sub.add_option("--max-growth", p.max_growth_px_s, "a track's box grows by at most this beyond the gate, px/s (default 200 per 304 px of sensor width, as --cell)")
       ->check(number_within(0, 1e6, "px/s"));
-  sub.add_option("--gate", p.gate_px, "a blob joins a track whose predicted box grown by this much it overlaps, px")
+  sub.add_option("--gate", p.gate_px, "a blob joins a track whose predicted box grown by this much it overlaps, px (default 8 per 304 px of sensor width, as --cell)")
       ->check(integer_within(0, 10000));
   sub.add_option("--label-delay", p.label_delay_s, "each event is labelled this long after it, by the tracks then, s")
       ->check(number_within(0, 10, "s"));

@@ -12,9 +12,14 @@ namespace imd::cli {
 
 struct ObjectArgs {
   std::string mode = "auto";  // auto, on, off
-  ObjectParameters parameters;
+  ObjectParameters parameters;  // as given, for the 304-pixel-wide ATIS where not
+  const CLI::App* sub = nullptr;  // where they were given, once added
   // Whether the stage runs; the parameters validated.
   bool enabled(bool paper) const;
+  // Which of the pixel sizes were given (ObjectParameters::scaled_to keeps those).
+  ObjectPixelSizesGiven pixel_sizes_given() const;
+  // The parameters for a sensor of this size (ObjectParameters::scaled_to).
+  ObjectParameters for_sensor(SensorGeometry geometry) const { return parameters.scaled_to(geometry, pixel_sizes_given()); }
 };
 
 void add_object_options(CLI::App& sub, ObjectArgs& args);

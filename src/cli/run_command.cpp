@@ -168,7 +168,7 @@ void run_pipeline(const RunArgs& a) {
                  backend.name.c_str());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, a.tracker.resolved(a.harris.paper()), std::move(model), classifier);
   const bool objects = a.objects.enabled(a.harris.paper());
-  if (objects) pipeline.set_objects(a.objects.parameters);
+  if (objects) pipeline.set_objects(a.objects.for_sensor(g));
   // Overlapping pays everywhere: on a GPU or on fewer threads than cores tracking takes a free
   // core, and with strips on all cores the other threads score the strips while this one tracks
   // (measured: docs/benchmarks.md). Reading ahead comes with it: reading is a stage too.

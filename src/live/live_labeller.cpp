@@ -35,7 +35,7 @@ void LiveLabeller::start_stream(SensorGeometry geometry) {
   if (!next_model_) next_model_ = load_flow_predictor(settings_.model);
   pipeline_ = std::make_unique<IndependentMotionPipeline>(std::move(b.detector), geometry, settings_.tracker, std::move(next_model_),
                                                           settings_.classifier);
-  if (settings_.objects) pipeline_->set_objects(*settings_.objects);
+  if (settings_.objects) pipeline_->set_objects(settings_.objects->scaled_to(geometry, settings_.object_pixel_sizes_given));
   // As imd run: overlapped stages, labels handed out with their own packet (never deferred, which
   // would hold a chunk back until the next packet).
   pipeline_->set_overlap(settings_.overlap);

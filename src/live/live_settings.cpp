@@ -47,6 +47,7 @@ LiveSettings parse_live_settings(const std::vector<std::string>& args) {
     s.tracker = tracker.resolved(harris.paper());
     s.classifier = classifier.resolved(harris.paper());
     if (objects.enabled(harris.paper())) s.objects = objects.parameters;
+    s.object_pixel_sizes_given = objects.pixel_sizes_given();
   } catch (const CLI::Error& e) {
     throw std::invalid_argument(std::string("live labeller options: ") + e.what());
   } catch (const std::invalid_argument& e) {

@@ -29,6 +29,8 @@ struct LiveSettings {
   TrackerParameters tracker;                                    // the tracking stage, resolved
   ClassifierOptions classifier;                                 // the classification, resolved
   std::optional<ObjectParameters> objects;                      // the object stage; nullopt: off
+  // Which of its pixel sizes were given: the others follow the sensor (ObjectParameters::scaled_to).
+  ObjectPixelSizesGiven object_pixel_sizes_given;
   // Encoders (sensor joint angles) or gyro; automatic: the kind of the first motion sample that
   // arrives (a stream has no folder to look into, as imd run does).
   VelocitySourceKind velocity = VelocitySourceKind::automatic;

@@ -1,9 +1,17 @@
 #pragma once
 // The object stage's parameters, with imd's defaults (chosen on the tuning seeds: docs/method.md).
 
+#include "events/sensor_geometry.hpp"
 #include "objects/normal_flow.hpp"
 
 namespace imd {
+
+// Which of the object stage's sizes in pixels a user set (ObjectParameters::scaled_to keeps those).
+struct ObjectPixelSizesGiven {
+  bool cell = false;    // --cell
+  bool gate = false;    // --gate
+  bool growth = false;  // --max-growth
+};
 
 struct ObjectParameters {
   NormalFlowParameters normal_flow;
@@ -61,6 +69,11 @@ struct ObjectParameters {
 
   // Throws std::invalid_argument naming the first impossible parameter.
   void validate() const;
+  // The sizes in pixels above (cell_px, gate_px, max_growth_px_s) are set for the 304-pixel-wide
+  // ATIS. A sensor k times as wide with the same field of view sees objects k times as many
+  // pixels across, so these become k times as large, k = round(width / 304) and at least 1 (a
+  // DAVIS 346 or a 240-wide DVS keeps them). Each of the three that `given` marks stays as set.
+  ObjectParameters scaled_to(SensorGeometry geometry, ObjectPixelSizesGiven given = {}) const;
 };
 
 }  // namespace imd

@@ -43,6 +43,15 @@ void ObjectParameters::validate() const {
   if (!(max_growth_px_s >= 0)) fail("the box growth must be >= 0 px/s");
 }
 
+ObjectParameters ObjectParameters::scaled_to(SensorGeometry geometry, ObjectPixelSizesGiven given) const {
+  const int k = std::max(1, static_cast<int>(std::lround(static_cast<double>(geometry.width) / 304.0)));
+  ObjectParameters p = *this;
+  if (!given.cell) p.cell_px = std::min(256, cell_px * k);
+  if (!given.gate) p.gate_px = gate_px * k;
+  if (!given.growth) p.max_growth_px_s = max_growth_px_s * k;
+  return p;
+}
+
 ObjectSegmenter::ObjectSegmenter(SensorGeometry geometry, const ObjectParameters& parameters)
     : parameters_((parameters.validate(), parameters)), normal_flow_(geometry, parameters.normal_flow), grid_(geometry, parameters),
       tracker_(parameters), refresh_us_(std::max<std::int64_t>(1, microseconds(parameters.refresh_s))),

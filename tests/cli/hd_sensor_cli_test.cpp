@@ -14,6 +14,7 @@
 
 #include "events/object_track.hpp"
 #include "io/event_array_format.hpp"
+#include "io/event_files.hpp"
 #include "io/object_tracks_file.hpp"
 #include "io/recording.hpp"
 #include "test_support.hpp"
@@ -84,11 +85,15 @@ TEST(HdSensorCli, SimulatedGen4RecordingThroughEvt3TrainAndRunLabelsTheMovingBox
   for (const char* file : {"/event_labels.imdarr", "/event_objects.imdarr", "/labelled.imdlab", "/objects.csv"})
     EXPECT_EQ(test::read_bytes(run + file), test::read_bytes(dir.file("run-native") + file)) << file;
 
-  // Every event's label against the simulator's, index by index (the EVT 3.0 file keeps the order).
+  // Every event's label against the simulator's, index by index (the EVT 3.0 file keeps the
+  // order), from 50 ms on: a model trained on 0.5 s labels the first frames of motion poorly.
   const std::vector<EventLabel> labels = labels_of(run + "/event_labels.imdarr");
   ASSERT_EQ(labels.size(), truth.size());
+  const EventBuffer events = test::read_all(*open_event_reader(test_sim + "/events.imdev"));
+  ASSERT_EQ(events.size(), truth.size());
   std::size_t both = 0, labelled = 0, moving = 0;
   for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (events[i].t - events.front().t < 50000) continue;
     const bool l = labels[i] == EventLabel::object, m = truth[i] == EventLabel::object;
     both += l && m;
     labelled += l;
@@ -96,18 +101,14 @@ TEST(HdSensorCli, SimulatedGen4RecordingThroughEvt3TrainAndRunLabelsTheMovingBox
   }
   ASSERT_GT(moving, truth.size() / 20) << "the box moves in the recording";
   const double precision = double(both) / double(std::max<std::size_t>(labelled, 1)), recall = double(both) / double(moving);
-  // 0.81 and 0.56 here (precision 0.90 from 50 ms on).
-  EXPECT_GT(precision, 0.7) << both << " of " << labelled << " labelled, " << moving << " moving";
-  EXPECT_GT(recall, 0.4) << both << " of " << labelled << " labelled, " << moving << " moving";
+  // 0.66 and 0.77 here (the box's cells are 32 px: its labelled blobs reach past its edges).
+  EXPECT_GT(precision, 0.55) << both << " of " << labelled << " labelled, " << moving << " moving";
+  EXPECT_GT(recall, 0.6) << both << " of " << labelled << " labelled, " << moving << " moving";
 
-  // The object stage's grid is in pixels, its defaults chosen at 304x240: at 1280x720 the box,
-  // 4.2 times as large, falls apart into tracks of its edges. With the cell, gate and growth in
-  // the focal length's scale, confirmed tracks hold the box: their boxes overlap the truth's in
-  // the same 10 ms.
-  const std::string scaled = dir.file("run-scaled-grid");
-  const auto s = test::run_command(imd + " run --quiet --cell 32 --gate 32 --max-growth 800 " + test_rec + " --model " + model + " --out " + scaled);
-  ASSERT_EQ(s.exit_code, 0) << s.output;
-  const std::vector<ObjectTrack> tracks = read_object_tracks(scaled + "/objects.csv");
+  // The object stage's grid is in pixels, its sizes set for the 304-pixel ATIS and scaled with
+  // the sensor's width (4 times at 1280): confirmed tracks hold the box, their boxes overlapping
+  // the truth's in the same 10 ms.
+  const std::vector<ObjectTrack> tracks = read_object_tracks(run + "/objects.csv");
   const std::vector<ObjectBox> boxes = read_object_boxes(test_sim + "/objects.txt");
   std::size_t confirmed = 0, on_the_box = 0;
   for (const ObjectTrack& track : tracks) {

@@ -158,6 +158,21 @@ TEST(ObjectSegmenter, LabelsDoNotDependOnHowTheEventsAreCut) {
   EXPECT_EQ(rows_a, rows_b);
 }
 
+TEST(ObjectParameters, PixelSizesFollowTheSensorsWidthUnlessGiven) {
+  const ObjectParameters p;
+  for (const auto& [width, k] : std::vector<std::pair<std::uint32_t, int>>{{240, 1}, {304, 1}, {346, 1}, {455, 1}, {640, 2}, {1280, 4}}) {
+    const ObjectParameters s = p.scaled_to({width, 240});
+    EXPECT_EQ(s.cell_px, 8 * k) << width;
+    EXPECT_EQ(s.gate_px, 8 * k) << width;
+    EXPECT_EQ(s.max_growth_px_s, 200.0 * k) << width;
+    EXPECT_EQ(s.window_s, p.window_s);  // nothing else moves
+  }
+  const ObjectParameters given = p.scaled_to({1280, 720}, {.cell = true, .gate = false, .growth = true});
+  EXPECT_EQ(given.cell_px, 8);
+  EXPECT_EQ(given.gate_px, 32);
+  EXPECT_EQ(given.max_growth_px_s, 200.0);
+}
+
 TEST(ObjectSegmenter, ImpossibleParametersAreRefused) {
   ObjectParameters p;
   p.cell_px = 0;

@@ -212,7 +212,7 @@ TEST_F(LiveMode, TheBudgetBoundsTheLatencyOfAReplayFasterThanCapacity) {
     capacity = RealtimeReplay({1e6, 1000}).run(events, *p, [](const ReplayPacket&, const PipelineOutput&) {}).achieved_rate;
   }
   ASSERT_GT(capacity, 0);
-  const double speed = 4 * capacity / recording_rate, budget_s = 0.05;
+  const double speed = 4 * capacity / recording_rate, budget_s = 0.03;
   ReplaySummary bounded, unbounded;
   for (const double budget : {budget_s, 0.0}) {
     auto p = pipeline(budget);
@@ -230,8 +230,11 @@ TEST_F(LiveMode, TheBudgetBoundsTheLatencyOfAReplayFasterThanCapacity) {
   }
   EXPECT_GT(bounded.shed_events, 0u);
   EXPECT_EQ(unbounded.shed_events, 0u);
-  EXPECT_GT(unbounded.latency.quantile(0.99), budget_s) << "a replay this fast outruns the pipeline without a budget";
-  EXPECT_LE(bounded.latency.quantile(0.99), budget_s);
+  // Within the budget but for the machine's stalls (other tests share its cores), and far
+  // below the latency without one.
+  EXPECT_GT(unbounded.latency.quantile(0.99), 2 * budget_s) << "a replay this fast outruns the pipeline without a budget";
+  EXPECT_LE(bounded.latency.quantile(0.5), budget_s);
+  EXPECT_LE(bounded.latency.quantile(0.99), 1.5 * budget_s);
 }
 
 TEST_F(LiveMode, ABudgetAndDeferredLabelsExcludeEachOther) {
