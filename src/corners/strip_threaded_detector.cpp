@@ -25,9 +25,11 @@ constexpr std::size_t kSubRunChunkEvents = 32768;
 constexpr std::size_t kTaskEvents = 4096;
 // Longer chunks run in turn on the calling thread (their tasks' bounds are reckoned in 64 bits).
 constexpr std::size_t kMostChunkEvents = std::size_t{1} << 31;
-// The strips are weighed once they have counted this many own events, and re-cut when the
-// busiest has more than a tenth above the mean.
-constexpr std::size_t kWeighedEvents = 32768;
+// The strips count every 8th event of a run per column (enough to weigh them, at an eighth of
+// the counting); they are weighed once they have counted this many own events, and re-cut when
+// the busiest has more than a tenth above the mean.
+constexpr std::size_t kCountedEvery = 8;
+constexpr std::size_t kWeighedCounts = 32768 / kCountedEvery;
 constexpr std::size_t kImbalanceTenths = 11;
 // A strip renumbers its surface into the stream's numbers when it has kept this many events'
 // numbers, so that the list stays short.
@@ -139,7 +141,7 @@ void StripThreadedDetector::balance() {
     total += own;
     most = std::max(most, own);
   }
-  if (total < kWeighedEvents) return;
+  if (total < kWeighedCounts) return;
   std::vector<std::size_t> column_events(geometry_.width, 0);
   for (Strip& s : strips_) {
     for (int x = s.x0; x < s.x1; ++x) column_events[static_cast<std::size_t>(x)] = s.column_events[static_cast<std::size_t>(x - s.first)];
@@ -189,8 +191,8 @@ void StripThreadedDetector::score_run(Strip& s, Run& r, EventSpan events, std::u
     source += mine;
     *number = applied + i + 1;
     number += kept;
-    ++column_events[std::min(x, width)];
   }
+  for (std::size_t i = 0; i < events.size(); i += kCountedEvery) ++column_events[std::min(events[i].x - first, width)];
   s.kept = static_cast<std::size_t>(number - s.kept_numbers.data());
   s.detector->score_subset(EventSpan(r.events.data(), static_cast<std::size_t>(shifted - r.events.data())), r.own.data(), r.scores.data());
   r.scored = static_cast<std::size_t>(source - r.source.data());

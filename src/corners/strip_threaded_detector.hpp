@@ -6,21 +6,20 @@
 // in their order, so each score is the one-thread path's; the results are written back in input
 // order.
 //
-// The strips follow the events: each strip counts its events column by column, and once its own
-// fall unevenly on the strips the sensor is cut anew by those counts. A new strip starts from the
-// columns the old ones held, renumbered into the stream's order: a strip numbers the events it
-// applies 1, 2, 3 ... and keeps which event of the stream each number was, so every pixel's last
-// event is known in the stream's numbering, and a strip's surface is then exactly what it would
-// be had it held its columns from the start.
+// The strips follow the events: each strip counts a sample of its events column by column, and
+// once its own fall unevenly on the strips the sensor is cut anew by those counts. A new strip
+// starts from the columns the old ones held, renumbered into the stream's order: a strip numbers
+// the events it applies 1, 2, 3 ... and keeps which event of the stream each number was, so every
+// pixel's last event is known in the stream's numbering, and a strip's surface is then exactly
+// what it would be had it held its columns from the start.
 //
 // In chunks (process_in_chunks), a strip's events are tasks of a few thousand events that any
 // thread may run, one at a time and in order: a thread runs the next task of the strip that is
-// furthest behind, and the
-// calling thread runs the work beside as soon as a chunk is complete. So no thread waits for the
-// others chunk by chunk, the work beside waits as little as it can, and is shared out whatever
-// the strips' widths. The strips are re-cut between calls. A long process() call runs the same
-// way in sub-runs, re-cut between them, the calling thread growing the output for the next
-// sub-run meanwhile.
+// furthest behind, and the calling thread runs the work beside as soon as a chunk is complete. So
+// no thread waits for the others chunk by chunk, the work beside waits as little as it can, and
+// is shared out whatever the strips' widths. The strips are re-cut between calls. A long
+// process() call runs the same way in sub-runs, re-cut between them, the calling thread growing
+// the output for the next sub-run meanwhile.
 
 #include <atomic>
 #include <memory>
@@ -71,8 +70,8 @@ class StripThreadedDetector : public CornerDetector {
     std::uint64_t numbered_to = 0;
     std::vector<std::uint64_t> kept_numbers;
     std::size_t kept = 0;
-    // Events per column of [first, end) since the strips were last weighed (the last: those
-    // outside, not counted).
+    // Events per column of [first, end) since the strips were last weighed, every 8th of a run
+    // counted (the last: those outside, not counted).
     std::vector<std::uint32_t> column_events;
     Run run;
   };
