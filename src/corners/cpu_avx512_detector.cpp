@@ -161,17 +161,21 @@ void CpuAvx512Detector::import_surface(const std::uint64_t* numbers, std::uint64
   std::copy(numbers, numbers + sequence_numbers_.size(), sequence_numbers_.begin());
   const auto w = static_cast<std::size_t>(geometry_.width), h = static_cast<std::size_t>(geometry_.height);
   const auto l = static_cast<std::size_t>(parameters_.radius);
+  const std::size_t planes = parameters_.split_polarity ? 2 : 1;
   clamped_any_ = false;
-  for (std::size_t i = 0; i < sequence_numbers_.size(); ++i) {
-    const std::uint64_t number = sequence_numbers_[i];
-    if (number == 0) continue;
-    if (applied - number >= limit) {
-      clamped_any_ = true;  // its order among the old ones is on the 64-bit surface only
-      continue;
+  const std::uint64_t* number = sequence_numbers_.data();
+  for (std::size_t plane = 0; plane < planes; ++plane)
+    for (std::size_t y = 0; y < h; ++y) {
+      std::uint32_t* stamps = stamps_.data() + plane * plane_ + (y + l) * stride_ + l;
+      for (std::size_t x = 0; x < w; ++x, ++number) {
+        if (*number == 0) continue;
+        if (applied - *number >= limit) {
+          clamped_any_ = true;  // its order among the old ones is on the 64-bit surface only
+          continue;
+        }
+        stamps[x] = static_cast<std::uint32_t>(*number);
+      }
     }
-    const std::size_t plane = i / (w * h), y = i % (w * h) / w, x = i % w;
-    stamps_[plane * plane_ + (y + l) * stride_ + x + l] = static_cast<std::uint32_t>(number);
-  }
   sequence_ = applied;
 }
 

@@ -87,22 +87,22 @@ void StripThreadedDetector::cut(const std::vector<int>& cuts) {
   const int planes = parameters_.split_polarity ? 2 : 1;
   const auto rows = static_cast<std::size_t>(h) * static_cast<std::size_t>(planes);
   const bool handing_over = !strips_.empty();
-  std::vector<std::uint64_t> columns;
   if (handing_over) {
-    // Every column from the strip that owns it, in the stream's numbering.
+    // Every column from the strip that owns it, in the stream's numbering; the strips at once.
     handover_.resize(static_cast<std::size_t>(w) * rows);
-    for (const Strip& s : strips_) {
+    pool_.run([&](unsigned k) {
+      const Strip& s = strips_[k];
       const auto width = static_cast<std::size_t>(s.x1 - s.x0);
-      columns.resize(width * rows);
+      std::vector<std::uint64_t> columns(width * rows);
       export_in_stream_numbers(s, s.x0 - s.first, s.x1 - s.first, columns.data());
       for (std::size_t r = 0; r < rows; ++r)
         std::copy_n(columns.begin() + static_cast<std::ptrdiff_t>(r * width), width, handover_.begin() + static_cast<std::ptrdiff_t>(r * w + s.x0));
-    }
+    });
     ++recuts_;
   } else {
     strips_.resize(static_cast<std::size_t>(pool_.size()));
   }
-  for (std::size_t k = 0; k < strips_.size(); ++k) {
+  pool_.run([&](unsigned k) {
     Strip& s = strips_[k];
     s.x0 = cuts[k];
     s.x1 = cuts[k + 1];
@@ -113,7 +113,7 @@ void StripThreadedDetector::cut(const std::vector<int>& cuts) {
     // A fresh detector numbers from 1, as the stream does from its first event.
     s.numbered_to = 0;
     if (handing_over) {
-      columns.resize(width * rows);
+      std::vector<std::uint64_t> columns(width * rows);
       for (std::size_t r = 0; r < rows; ++r)
         std::copy_n(handover_.begin() + static_cast<std::ptrdiff_t>(r * w + s.first), width, columns.begin() + static_cast<std::ptrdiff_t>(r * width));
       s.detector->import_surface(columns.data(), applied_);
@@ -121,7 +121,7 @@ void StripThreadedDetector::cut(const std::vector<int>& cuts) {
     }
     s.kept = 0;
     s.column_events.assign(width + 1, 0);
-  }
+  });
 }
 
 void StripThreadedDetector::cut_first(EventSpan events) {
