@@ -102,14 +102,19 @@ void StripThreadedDetector::cut(const std::vector<int>& cuts) {
   } else {
     strips_.resize(static_cast<std::size_t>(pool_.size()));
   }
-  pool_.run([&](unsigned k) {
+  // The detectors made here (choosing a path reads the CPU's features, which is not for
+  // several threads at once), their surfaces filled on the strips' threads.
+  for (std::size_t k = 0; k < strips_.size(); ++k) {
     Strip& s = strips_[k];
     s.x0 = cuts[k];
     s.x1 = cuts[k + 1];
     s.first = std::max(0, s.x0 - l);
     s.end = std::min(w, s.x1 + l);
+    s.detector = make_one_thread_cpu_detector({static_cast<std::uint32_t>(s.end - s.first), geometry_.height}, parameters_);
+  }
+  pool_.run([&](unsigned k) {
+    Strip& s = strips_[k];
     const auto width = static_cast<std::size_t>(s.end - s.first);
-    s.detector = make_one_thread_cpu_detector({static_cast<std::uint32_t>(width), geometry_.height}, parameters_);
     // A fresh detector numbers from 1, as the stream does from its first event.
     s.numbered_to = 0;
     if (handing_over) {
