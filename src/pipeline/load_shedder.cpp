@@ -48,10 +48,13 @@ void LoadShedder::caller_time(std::size_t events, double seconds) {
 }
 
 ShedLevel LoadShedder::level_for(std::size_t events, double waited_s) const {
-  const double rate = input_rate();
+  const double rate = input_rate(), planned_s = kPlannedShare * budget_s_;
+  // A level whose time is a share u of the input's drains the waited_s × rate events queued in
+  // waited_s · u / (1 - u): the oldest of them is out within the plan when u <= 1 - waited / plan.
+  const double drains = std::min(kKeepUp, 1 - waited_s / planned_s);
   for (std::size_t level = 0; level + 1 < kLevels; ++level) {
     const double per_event = seconds_per_event_[level];
-    if ((per_event + caller_seconds_per_event_) * rate <= kKeepUp && waited_s + static_cast<double>(events) * per_event <= kPlannedShare * budget_s_)
+    if ((per_event + caller_seconds_per_event_) * rate <= drains && waited_s + static_cast<double>(events) * per_event <= planned_s)
       return static_cast<ShedLevel>(level);
   }
   return ShedLevel::whole;
@@ -59,9 +62,11 @@ ShedLevel LoadShedder::level_for(std::size_t events, double waited_s) const {
 
 void LoadShedder::measured(ShedLevel level, std::size_t events, double seconds) {
   if (events == 0) return;
-  for (std::size_t below = 0; below < static_cast<std::size_t>(level); ++below) seconds_per_event_[below] *= kForget;
-  if (!std::exchange(warmed_[static_cast<std::size_t>(level)], true)) return;
-  follow(seconds_per_event_[static_cast<std::size_t>(level)], std::max(0.0, seconds) / static_cast<double>(events));
+  const auto run = static_cast<std::size_t>(level);
+  if (std::exchange(warmed_[run], true)) follow(seconds_per_event_[run], std::max(0.0, seconds) / static_cast<double>(events));
+  // A fuller level costs at least what this one does: its prediction fades no lower.
+  for (std::size_t below = 0; below < run; ++below)
+    seconds_per_event_[below] = std::max(seconds_per_event_[run], seconds_per_event_[below] * kForget);
 }
 
 }  // namespace imd

@@ -16,20 +16,22 @@
 // The events left out of the corner stage are shed: the surface does not see them, so the
 // corners found are not the full run's (and not after it, until the surface has refilled).
 // Every event still goes through the object stage (but at level 4) and gets its label.
-// A packet runs at the lowest level that both keeps up with the input (its predicted seconds
-// per event, plus the caller's own between runs, times the input rate, measured over the last
-// packets' arrivals, at most kKeepUp)
-// and fits: the time the packet has already waited plus that level's predicted run within
-// kPlannedShare of the budget. If none does, it runs at level 4. Keeping up first is what
-// makes the levels steady under a steady overload: a level that cannot keep up would fill the
-// queue until whole packets had to be shed, cutting the tracks. The rule looks at the packet
+// A packet runs at the lowest level that both drains the queue in time and fits. Draining: the
+// level's share u of the input's time (its predicted seconds per event, plus the caller's own
+// between runs, times the input rate measured over the last packets' hand-overs) at most
+// kKeepUp, and at most 1 - waited / plan, so that the events queued behind the time this packet
+// has waited are out within the plan (kPlannedShare of the budget). Fitting: the time waited
+// plus the level's predicted run within the plan. If none does, it runs at level 4. Draining
+// first is what makes the levels steady under a steady overload: a level that merely keeps up
+// would leave the queue at the edge of the budget, and every stall would then shed whole
+// packets, cutting the tracks. The rule looks at the packet
 // at hand and the recent arrivals alone, so it holds behind any queue (a driver's, a ROS
 // subscriber's). A level's prediction is its recent runs' seconds per event, its first run
 // aside (it warms the caches and starts threads); a level not yet measured is predicted free,
 // so it is tried when it is the first that might do, and the
-// predictions of the levels below the one run fade by kForget a packet, so that a level priced
-// out by a slow spell (a cold cache, another program on the core) is tried again a few tens of
-// packets later.
+// predictions of the levels below the one run fade by kForget a packet, never below the one
+// run's, so that a level priced out by a slow spell (a cold cache, another program on the core)
+// is tried again a few tens of packets later.
 
 #include <array>
 #include <cstddef>
