@@ -47,22 +47,14 @@ DeviceResults score_through_record(const VulkanContext& context, SensorGeometry 
   VulkanCornerDetector detector(context, g, p, CallerBuffers{input.handle(), scores.handle(), flags.handle()}, options);
   EXPECT_EQ(detector.prepare_pass(), options.prepare);
   test::CallerSide caller(context);
+  const test::CallerBatchBuffers buffers{staging.handle(), input.handle(), scores.handle(), flags.handle(), all_scores.handle(), all_flags.handle()};
   std::size_t done = 0, batches = 0;
   while (done < events.size()) {
     VkCommandBuffer commands = caller.begin();
     for (int k = 0; k < 4 && done < events.size(); ++k, ++batches) {
       const std::size_t size = batches % 2 == 0 ? batch_size : std::max<std::size_t>(1, batch_size - batch_size / 3);
       const std::size_t n = std::min(size, events.size() - done);
-      const VkBufferCopy in{done * sizeof(Event), 0, n * sizeof(Event)};
-      vkCmdCopyBuffer(commands, staging.handle(), input.handle(), 1, &in);
-      detector.record(commands, static_cast<std::uint32_t>(n));
-      const VkBufferCopy score_out{0, done * 8, n * 8}, flag_out{0, done * 4, n * 4};
-      vkCmdCopyBuffer(commands, scores.handle(), all_scores.handle(), 1, &score_out);
-      vkCmdCopyBuffer(commands, flags.handle(), all_flags.handle(), 1, &flag_out);
-      const VkMemoryBarrier reuse{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
-                                  VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT};
-      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                           &reuse, 0, nullptr, 0, nullptr);
+      test::record_batch(commands, detector, buffers, done, n);
       done += n;
     }
     caller.submit_and_wait();

@@ -49,6 +49,7 @@ TEST(VulkanDeviceSide, ScoresEventsInTheCallersBuffersOnTheCallersDeviceAsTheCpu
     EXPECT_THROW(detector.process(events, want), std::logic_error);
     EXPECT_THROW(detector.record(VK_NULL_HANDLE, kBatch + 1), std::invalid_argument);
     CallerSide caller(callers);
+    const test::CallerBatchBuffers buffers{staging.handle(), batch.handle(), scores.handle(), flags.handle(), all_scores.handle(), all_flags.handle()};
     // Several batches in one command buffer, of uneven sizes, each between the caller's copy in
     // and copies out: the recorded barriers order them.
     std::size_t done = 0;
@@ -56,17 +57,7 @@ TEST(VulkanDeviceSide, ScoresEventsInTheCallersBuffersOnTheCallersDeviceAsTheCpu
       VkCommandBuffer commands = caller.begin();
       for (int k = 0; k < 3 && done < events.size(); ++k) {
         const std::size_t n = std::min<std::size_t>(done % 7 == 0 ? kBatch : 2777, events.size() - done);
-        const VkBufferCopy in{done * sizeof(Event), 0, n * sizeof(Event)};
-        vkCmdCopyBuffer(commands, staging.handle(), batch.handle(), 1, &in);
-        detector.record(commands, static_cast<std::uint32_t>(n));
-        const VkBufferCopy score_out{0, done * 8, n * 8}, flag_out{0, done * 4, n * 4};
-        vkCmdCopyBuffer(commands, scores.handle(), all_scores.handle(), 1, &score_out);
-        vkCmdCopyBuffer(commands, flags.handle(), all_flags.handle(), 1, &flag_out);
-        // The next batch's copy in overwrites what this one read: the caller's own barrier.
-        const VkMemoryBarrier reuse{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
-                                    VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT};
-        vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                             &reuse, 0, nullptr, 0, nullptr);
+        test::record_batch(commands, detector, buffers, done, n);
         done += n;
       }
       caller.submit_and_wait();
