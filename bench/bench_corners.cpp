@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{16384}, std::size_t{65536}, std::size_t{262144}})
       add(in, "vulkan batch " + std::to_string(batch), std::make_unique<vk::VulkanCornerDetector>(*context, in.geometry, p, vk::VulkanCornerOptions{.batch_size = batch}), false);
     // The step (events per surface update on the device) at one batch size.
-    for (const std::size_t step : {std::size_t{512}, std::size_t{1024}, std::size_t{4096}, std::size_t{65536}})
+    for (const std::size_t step : {std::size_t{512}, std::size_t{1024}, std::size_t{4096}, vk::kLongestCpuDeviceStep})
       add(in, "vulkan batch 65536 step " + std::to_string(step),
           std::make_unique<vk::VulkanCornerDetector>(*context, in.geometry, p, vk::VulkanCornerOptions{.step_size = step}), false);
     // Floors at batch 65536 with the default step (their outputs are not scores): the host's

@@ -181,6 +181,10 @@ VulkanCornerDetector::VulkanCornerDetector(const VulkanContext& context, SensorG
   if (batch_size_ == 0 || batch_size_ > std::size_t{65535} * kWorkgroup)
     throw std::invalid_argument("batch size must be within 1.." + std::to_string(std::size_t{65535} * kWorkgroup));
   if (options.age_limit < 1 || options.age_limit > kLargestAgeLimit) throw std::invalid_argument("age limit must be within 1..2^32 - 2");
+  if (context.description().type == "cpu" && step_size_ > kLongestCpuDeviceStep)
+    throw std::invalid_argument("step of " + std::to_string(step_size_) + " events on a CPU Vulkan device (" + context.description().name +
+                                "): at most " + std::to_string(kLongestCpuDeviceStep) +
+                                ", since it ends a shader invocation's loops after 65,535 iterations");
   if (steps_ > kMaxSteps)
     throw std::invalid_argument("step of " + std::to_string(step_size_) + " events: a batch of " + std::to_string(batch_size_) +
                                 " would take more than " + std::to_string(kMaxSteps) + " steps");

@@ -39,10 +39,15 @@ inline constexpr std::uint32_t kLargestAgeLimit = 0xFFFFFFFEu;
 // parallel elsewhere.
 enum class PreparePass : std::uint32_t { automatic = 0, serial = 1, parallel = 2 };
 
+// The longest step on a CPU device: lavapipe ends a shader invocation's loops after 65,535
+// iterations in all, and an event's walk back through a dense window can take as many as its
+// step has events, so a longer step would leave scores silently wrong.
+inline constexpr std::size_t kLongestCpuDeviceStep = 32768;
+
 // How the Vulkan corner stage batches its work (none of it changes a score).
 struct VulkanCornerOptions {
   std::size_t batch_size = 65536;  // events per upload: a transport unit, results do not depend on it
-  std::size_t step_size = 0;       // events per surface update; 0: default_step_size
+  std::size_t step_size = 0;       // events per surface update; 0: default_step_size; at most kLongestCpuDeviceStep on a CPU device
   std::uint32_t age_limit = kLargestAgeLimit;  // ages saturate here (tests lower it)
   ShaderWork work = ShaderWork::score;         // the floors are for bench_corners only
   PreparePass prepare = PreparePass::automatic;  // record()'s pass over a batch (tests and benches force one)

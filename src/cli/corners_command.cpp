@@ -129,7 +129,7 @@ void add_corners_command(CLI::App& app) {
       ->check(integer_within(1, 65535 * 64));
   sub->add_option("--step", args->step,
                   "events per surface update on the Vulkan device (results do not depend on it); default: 2048 on a CPU "
-                  "device such as lavapipe, the whole batch on a GPU")
+                  "device such as lavapipe (at most 32768 there), the whole batch on a GPU")
       ->check(integer_within(1, 65535 * 64));
   add_harris_options(*sub, args->harris_args);
   add_read_options(*sub, args->read);

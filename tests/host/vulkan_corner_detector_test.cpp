@@ -72,7 +72,7 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
   const auto want = reference(g, p, events);
   VulkanContext context;
   // (batch, step): single-event steps, steps that do not divide the batch, one step per batch.
-  for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {65536, 65536},
+  for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {32768, 32768},
                                    {events.size(), 2048}}) {
     const EventBuffer& input = step == 1 ? EventBuffer(events.begin(), events.begin() + 3000) : events;
     const auto expected = step == 1 ? reference(g, p, input) : want;
@@ -83,6 +83,10 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
     expect_identical(got, expected, "batch " + std::to_string(batch) + " step " + std::to_string(step));
   }
   EXPECT_EQ(VulkanCornerDetector(context, g, p, {.batch_size = 100, .step_size = 5000}).step_size(), 100u) << "a step never exceeds its batch";
+  // A CPU device's loops end after 65,535 iterations: a longer step than kLongestCpuDeviceStep is refused there.
+  if (context.description().type == "cpu") {
+    EXPECT_THROW(VulkanCornerDetector(context, g, p, {.batch_size = 65536, .step_size = kLongestCpuDeviceStep + 1}), std::invalid_argument);
+  }
 }
 
 TEST(VulkanCornerDetector, DecidesWindowsOfSaturatedAgesExactly) {

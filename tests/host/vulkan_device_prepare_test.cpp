@@ -122,10 +122,9 @@ TEST(VulkanDevicePrepare, BothPassesMatchTheCpuReferenceForEveryStepSize) {
   const auto want_head = cpu_reference(g, p, head);
   VulkanContext context;
   // (batch, step): single-event steps, steps that do not divide the batch, one step per batch
-  // (the last: the whole input, one batch and one step).
-  ASSERT_LT(events.size(), 65536u);
+  // (the longest a CPU device takes).
   for (const PreparePass pass : kPasses)
-    for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {65536, 65536}}) {
+    for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {32768, 32768}}) {
       const bool short_input = step == 1;
       expect_as_reference(score_through_record(context, g, p, short_input ? head : events, {.batch_size = batch, .step_size = step, .prepare = pass}),
                           short_input ? want_head : want,
