@@ -30,9 +30,12 @@ class CpuCornerDetector : public CornerDetector {
  protected:
   // The exact surface: `planes` planes of width x height sequence numbers, row by row.
   struct Surface {
-    const std::uint64_t* numbers;
-    int width, height, planes;
+    const std::uint64_t* numbers;  // planes x height x width, 0 where a pixel never fired
+    int width;                     // pixels per row
+    int height;                    // rows
+    int planes;                    // 1, or 2 with split polarity
   };
+  // The surface as it stands, for export_columns.
   virtual Surface surface() const = 0;
 };
 
