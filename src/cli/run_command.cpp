@@ -311,7 +311,7 @@ void run_pipeline(const RunArgs& a) {
                  {"packet_us", parse_duration_us(a.packet)},
                  {"latency_budget_s", budget_s},
                  {"packets", r.packets},
-                 {"shed_packets", r.shed_packets},
+                 {"shed_packets", r.shed_packets()},
                  {"packets_at_shed_level", r.packets_at_level},
                  {"shed_events", r.shed_events},
                  {"thinned_events", s.thinned_events},
@@ -353,7 +353,7 @@ void run_pipeline(const RunArgs& a) {
     if (replayed)
       std::fprintf(stderr, "  live at %g× real time: latency p50 %.1f ms, p99 %.1f ms (budget %s); %llu of %llu packets shed (%.1f %% of the events)\n",
                    a.speed, 1e3 * replayed->latency.quantile(0.5), 1e3 * replayed->latency.quantile(0.99),
-                   budget_s > 0 ? a.latency_budget.c_str() : "none", static_cast<unsigned long long>(replayed->shed_packets),
+                   budget_s > 0 ? a.latency_budget.c_str() : "none", static_cast<unsigned long long>(replayed->shed_packets()),
                    static_cast<unsigned long long>(replayed->packets), 100 * j["live"]["shed_share"].get<double>());
     std::fprintf(stderr, "  wrote %s/labelled.imdlab and %s/run.json\n", a.out.c_str(), a.out.c_str());
   }

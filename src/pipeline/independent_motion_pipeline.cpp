@@ -103,25 +103,22 @@ void IndependentMotionPipeline::shed(EventSpan events, ShedLevel level, Pipeline
   std::swap(corner_events_, previous_corner_events_);
   corner_events_.clear();
   corner_events_.reserve(events.size());
+  for (const Event& e : events) corner_events_.push_back({e, 0, false});
+  corner_events_ready_ = corner_events_.size();
   std::uint64_t scored = 0;
   if (work.corner_every > 0) {
+    // The subsample is every k-th event of the stream: here from the first whose number is a multiple of k.
+    const std::size_t every = work.corner_every, offset = (every - shed_counter_ % every) % every;
     sampled_.clear();
-    for (std::size_t i = 0; i < events.size(); ++i)
-      if ((shed_counter_ + i) % work.corner_every == 0) sampled_.push_back(events[i]);
+    for (std::size_t i = offset; i < events.size(); i += every) sampled_.push_back(events[i]);
     const auto corners_start = std::chrono::steady_clock::now();
     sampled_corners_.clear();
     corners_->process(sampled_, sampled_corners_);
     statistics_.corner_seconds += seconds_since(corners_start);
-    for (std::size_t i = 0, j = 0; i < events.size(); ++i) {
-      if ((shed_counter_ + i) % work.corner_every == 0) corner_events_.push_back(sampled_corners_[j++]);
-      else corner_events_.push_back({events[i], 0, false});
-    }
+    for (std::size_t j = 0; j < sampled_corners_.size(); ++j) corner_events_[offset + j * every] = sampled_corners_[j];
     scored = sampled_.size();
-    corner_events_ready_ = corner_events_.size();
     run_downstream(corner_events_, out, work.fit_every);
   } else {
-    for (const Event& e : events) corner_events_.push_back({e, 0, false});
-    corner_events_ready_ = corner_events_.size();
     schedule_.run(
         corner_events_,
         [&](std::span<const CornerEvent> run) {

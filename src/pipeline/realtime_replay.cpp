@@ -64,10 +64,9 @@ ReplaySummary RealtimeReplay::run(EventStream& events, IndependentMotionPipeline
   double last_handover_s = 0;
   // Event time per packet, at least 1 µs.
   const auto window_us = std::max<std::int64_t>(1, std::llround(static_cast<double>(options_.packet_us) * options_.speed));
-  // Wall time at which event time t has arrived.
-  const auto arrival = [&](std::int64_t t) {
-    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(static_cast<double>(t - t0) * 1e-6 / options_.speed));
-  };
+  // Seconds after the start, and the wall time, at which event time t has arrived.
+  const auto arrival_s = [&](std::int64_t t) { return static_cast<double>(t - t0) * 1e-6 / options_.speed; };
+  const auto arrival = [&](std::int64_t t) { return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(arrival_s(t))); };
   while (true) {
     // The next packet: the events of [window, window + packet_us) of event time.
     packet.clear();
@@ -109,11 +108,10 @@ ReplaySummary RealtimeReplay::run(EventStream& events, IndependentMotionPipeline
     p.waited_s = std::chrono::duration<double>(taken - handover).count();
     p.latency_s = std::chrono::duration<double>(done - arrival(p.first_t)).count();
     const double done_s = std::chrono::duration<double>(done - start).count();
-    for (const Event& e : packet) summary.latency.add(done_s - static_cast<double>(e.t - t0) * 1e-6 / options_.speed);
+    for (const Event& e : packet) summary.latency.add(done_s - arrival_s(e.t));
     summary.events += p.events;
     summary.shed_events += p.shed_events;
     ++summary.packets;
-    summary.shed_packets += p.shed_events > 0;
     summary.wall_s = done_s;
     sink(p, out);
   }

@@ -63,7 +63,8 @@ struct ReplaySummary {
   std::uint64_t shed_events = 0;  // of those, left out of the corner stage
   std::array<std::uint64_t, LoadShedder::kLevels> packets_at_level{};  // packets run at each shed level
   std::uint64_t packets = 0;       // handed over
-  std::uint64_t shed_packets = 0;  // of those, with events shed
+  // Of those, run at any shed level but full.
+  std::uint64_t shed_packets() const { return packets - packets_at_level[0]; }
   double wall_s = 0;              // from the start to the end of the last packet's run
   double input_rate = 0;          // events per second of wall time, as handed over
   double achieved_rate = 0;       // events per second of wall time, as run
