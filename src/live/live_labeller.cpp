@@ -147,13 +147,10 @@ void LiveLabeller::release(LiveOutput& out, bool everything) {
 
 void LiveLabeller::run(EventSpan events, LiveOutput& out) {
   pipeline_output_.clear();
-  if (settings_.latency_budget_s > 0) {
-    // The latency runs from the arrival of the oldest packet among these events.
-    const auto oldest = std::find_if(arrivals_.begin(), arrivals_.end(), [&](const Arrival& a) { return a.end > status_.events_processed; });
-    pipeline_->process(events, pipeline_output_, oldest != arrivals_.end() ? oldest->at : Clock::now());
-  } else {
-    pipeline_->process(events, pipeline_output_);
-  }
+  // Under a latency budget, the latency runs from the arrival of the oldest packet among these
+  // events (without one, the pipeline takes no notice of it).
+  const auto oldest = std::find_if(arrivals_.begin(), arrivals_.end(), [&](const Arrival& a) { return a.end > status_.events_processed; });
+  pipeline_->process(events, pipeline_output_, oldest != arrivals_.end() ? oldest->at : Clock::now());
   out.shed_events += pipeline_output_.shed_events;
   status_.events_shed += pipeline_output_.shed_events;
   if (pipeline_output_.shed_level == ShedLevel::whole) status_.events_shed_whole += pipeline_output_.shed_events;
