@@ -97,6 +97,17 @@ void in_packets(std::size_t n, Feed&& feed) {
   for (std::size_t i = 0; i < n; i += kPacket) feed(i, std::min(kPacket, n - i));
 }
 
+// The sensor's recording through `pipeline` in packets, to its end.
+void stream_through(IndependentMotionPipeline& pipeline, const Sensor& s) {
+  PipelineOutput out;
+  in_packets(s.events.size(), [&](std::size_t i, std::size_t n) {
+    out.clear();
+    pipeline.process(EventSpan(s.events).subspan(i, n), out);
+  });
+  out.clear();
+  pipeline.finish(out);
+}
+
 // Bytes of heap in use (small blocks and mmapped ones).
 std::size_t heap_in_use() {
   const struct mallinfo2 m = mallinfo2();
@@ -187,13 +198,7 @@ int main(int argc, char** argv) {
     const Sensor& s = sensors[k];
     candidates.push_back({"pipeline (imd run), " + s.name, [&s, threads] {
                             auto pipeline = run_pipeline(s, threads);
-                            PipelineOutput out;
-                            in_packets(s.events.size(), [&](std::size_t i, std::size_t n) {
-                              out.clear();
-                              pipeline->process(EventSpan(s.events).subspan(i, n), out);
-                            });
-                            out.clear();
-                            pipeline->finish(out);
+                            stream_through(*pipeline, s);
                             return pipeline->statistics().events;
                           }, "pipeline", k == 0});
     for (const unsigned t : {threads, 1u})
@@ -234,13 +239,7 @@ int main(int argc, char** argv) {
     {
       auto pipeline = run_pipeline(s, threads);
       built = heap_in_use() - before;
-      PipelineOutput out;
-      in_packets(s.events.size(), [&](std::size_t i, std::size_t n) {
-        out.clear();
-        pipeline->process(EventSpan(s.events).subspan(i, n), out);
-      });
-      out.clear();
-      pipeline->finish(out);
+      stream_through(*pipeline, s);
       after = heap_in_use() - before;
     }
     const double rss = peak_rss_mib(s.dir, threads);

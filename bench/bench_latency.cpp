@@ -72,20 +72,33 @@ struct RunResult {
   std::vector<double> ns_per_event_by_level;  // the shed rule's predictions at the end, the caller's last (live only)
 };
 
+// The test recording, read once: its events' count and first time, its velocities, and the
+// period at which its passes follow each other (1 ms after its last event or velocity sample).
+struct TestRecording {
+  std::string dir, events_path;
+  std::uint64_t events_per_pass = 0;
+  std::int64_t t0 = 0, period_us = 0;
+  std::vector<VelocitySample> velocities;
+  explicit TestRecording(const std::string& bench_dir)
+      : dir(bench_dir), events_path(bench_dir + "/test/events.imdev"), velocities(bench::encoder_velocities_of(bench_dir + "/test")) {
+    NativeReader reader(events_path);
+    events_per_pass = reader.event_count();
+    EventBuffer all(events_per_pass);
+    all.resize(reader.read(all));
+    t0 = all.front().t;
+    period_us = std::max(all.back().t, velocities.back().t) - t0 + 1000;
+  }
+};
+
 // One replay of the test recording, `passes` times over, at `speed` times real time (a huge
 // speed: back to back), with `budget_s` (0: none); the last pass's labels kept in memory (so
 // that only the pipeline is timed), shifted back onto the recording's times.
-RunResult replay_once(const std::string& dir, vk::CornerBackendKind kind, int passes, double speed, double budget_s) {
-  const std::string events_path = dir + "/test/events.imdev";
-  NativeReader probe(events_path);
-  const std::uint64_t events_per_pass = probe.event_count();
-  EventBuffer all(events_per_pass);
-  all.resize(probe.read(all));
-  // Each pass starts 1 ms after the last one's last event or velocity sample.
-  const std::vector<VelocitySample> velocities = bench::encoder_velocities_of(dir + "/test");
-  const std::int64_t t0 = all.front().t;
-  const std::int64_t period_us = std::max(all.back().t, velocities.back().t) - t0 + 1000;
-  LoopedRecording events(events_path, passes, period_us);
+RunResult replay_once(const TestRecording& test, vk::CornerBackendKind kind, int passes, double speed, double budget_s) {
+  const std::string& dir = test.dir;
+  const std::uint64_t events_per_pass = test.events_per_pass;
+  const std::int64_t t0 = test.t0, period_us = test.period_us;
+  const std::vector<VelocitySample>& velocities = test.velocities;
+  LoopedRecording events(test.events_path, passes, period_us);
   const SensorGeometry g = events.info().geometry;
   vk::CornerBackend backend = vk::open_corner_backend(kind, g, {}, 65536, all_cores());
   IndependentMotionPipeline pipeline(std::move(backend.detector), g, {}, load_flow_predictor(dir + "/model"), {});
@@ -112,10 +125,11 @@ RunResult replay_once(const std::string& dir, vk::CornerBackendKind kind, int pa
   };
   RealtimeReplay replay({speed, 1000});
   r.replay = replay.run(events, pipeline, [&](const ReplayPacket&, const PipelineOutput& o) { keep(o); });
-  if (const LoadShedder* shedder = pipeline.load_shedder())
+  if (const LoadShedder* shedder = pipeline.load_shedder()) {
     for (std::size_t level = 0; level < LoadShedder::kLevels; ++level)
       r.ns_per_event_by_level.push_back(1e9 * shedder->seconds_per_event(static_cast<ShedLevel>(level)));
-  if (const LoadShedder* shedder = pipeline.load_shedder()) r.ns_per_event_by_level.push_back(1e9 * shedder->caller_seconds_per_event());
+    r.ns_per_event_by_level.push_back(1e9 * shedder->caller_seconds_per_event());
+  }
   PipelineOutput rest;
   pipeline.finish(rest);
   keep(rest);
@@ -148,7 +162,7 @@ nlohmann::json describe(const RunResult& r) {
           {"achieved_mev_per_s", s.achieved_rate / 1e6},
           {"latency_ms", {{"p50", 1e3 * s.latency.quantile(0.5)}, {"p99", 1e3 * s.latency.quantile(0.99)}, {"max", 1e3 * s.latency.max()}}},
           {"shed_share", s.events ? static_cast<double>(s.shed_events) / static_cast<double>(s.events) : 0.0},
-          {"shed_packets", s.shed_packets},
+          {"shed_packets", s.shed_packets()},
           {"packets_at_shed_level", s.packets_at_level},
           {"packets", s.packets},
           {"predicted_ns_per_event_by_level", r.ns_per_event_by_level}};
@@ -191,12 +205,13 @@ int main(int argc, char** argv) {
 
   bench::simulate_scene(dir, seconds);
   bench::train_default_model(dir);
-  const std::uint64_t events = NativeReader(dir + "/test/events.imdev").event_count();
+  const TestRecording test(dir);
+  const std::uint64_t events = test.events_per_pass;
   const double recording_rate = static_cast<double>(events) / seconds;
 
   // Capacity: the packets back to back (a speed no pipeline keeps up with), the median of three.
   std::vector<double> capacities;
-  for (int i = 0; i < 3; ++i) capacities.push_back(replay_once(dir, kind, 1, 1e6, 0).replay.achieved_rate);
+  for (int i = 0; i < 3; ++i) capacities.push_back(replay_once(test, kind, 1, 1e6, 0).replay.achieved_rate);
   std::sort(capacities.begin(), capacities.end());
   const double capacity = capacities[1];
   std::printf("capacity %.2f M ev/s (runs %.2f, %.2f, %.2f); the recording's own rate %.2f M ev/s; budget %g ms\n", capacity / 1e6,
@@ -209,7 +224,7 @@ int main(int argc, char** argv) {
     const int passes = std::max(2, static_cast<int>(std::ceil(m * capacity / static_cast<double>(events))));
     nlohmann::json row = {{"multiple", m}, {"speed", speed}, {"passes", passes}};
     for (const bool live : {true, false}) {
-      const RunResult r = replay_once(dir, kind, passes, speed, live ? budget_ms * 1e-3 : 0);
+      const RunResult r = replay_once(test, kind, passes, speed, live ? budget_ms * 1e-3 : 0);
       nlohmann::json d = describe(r);
       d["accuracy"] = accuracy(dir, r);
       std::printf("%5.1fx %-9s input %6.2f M ev/s, achieved %6.2f; latency p50 %8.2f ms, p99 %8.2f ms; shed %5.1f %%; "
