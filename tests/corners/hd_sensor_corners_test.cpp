@@ -7,7 +7,7 @@
 
 #include "corners/cpu_avx512_detector.hpp"
 #include "corners/cpu_fast_detector.hpp"
-#include "corners/cpu_reference_detector.hpp"
+#include "corners/reference_comparison.hpp"
 #include "corners/strip_threaded_detector.hpp"
 #include "io/event_files.hpp"
 #include "test_support.hpp"
@@ -20,13 +20,6 @@ struct SizedEvents {
   SensorGeometry geometry;
   EventBuffer events;
 };
-
-std::vector<CornerEvent> reference_corners(const SizedEvents& input, const HarrisParameters& p) {
-  CpuReferenceDetector reference(input.geometry, p);
-  std::vector<CornerEvent> out;
-  reference.process(input.events, out);
-  return out;
-}
 
 // Fed in packets of `packet` events, then compared event for event.
 void expect_corners_as_reference(CornerDetector& candidate, const SizedEvents& input, std::size_t packet,
@@ -44,7 +37,7 @@ void expect_corners_as_reference(CornerDetector& candidate, const SizedEvents& i
 void expect_every_cpu_path_as_reference(const SizedEvents& input) {
   const HarrisParameters p;
   ASSERT_GT(input.events.size(), 50000u) << input.what;
-  const std::vector<CornerEvent> want = reference_corners(input, p);
+  const std::vector<CornerEvent> want = test::reference_corners(input.geometry, p, input.events);
   std::size_t corners = 0;
   for (const CornerEvent& c : want) corners += c.corner;
   EXPECT_GT(corners, 100u) << input.what << ": the comparison covers corner decisions too";

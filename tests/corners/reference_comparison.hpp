@@ -1,6 +1,6 @@
 #pragma once
 // A faster corner backend against the reference: the same score for every event, fed in uneven
-// spans to show its state carries over from one span to the next.
+// spans to show its state carries over from one span to the next; and the reference's output.
 
 #include <string>
 
@@ -10,11 +10,17 @@
 
 namespace imd::test {
 
+// The reference's corner events for `events` on a sensor of size g.
+inline std::vector<CornerEvent> reference_corners(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events) {
+  std::vector<CornerEvent> out;
+  CpuReferenceDetector(g, p).process(events, out);
+  return out;
+}
+
 inline void expect_same_as_reference(CornerDetector& candidate, SensorGeometry g, const HarrisParameters& p, const EventBuffer& events,
                                      const std::string& what) {
-  CpuReferenceDetector reference(g, p);
-  std::vector<CornerEvent> want, got;
-  reference.process(events, want);
+  const std::vector<CornerEvent> want = reference_corners(g, p, events);
+  std::vector<CornerEvent> got;
   candidate.process(EventSpan(events).first(events.size() / 3), got);
   candidate.process(EventSpan(events).subspan(events.size() / 3), got);
   EXPECT_EQ(got.size(), want.size()) << what;

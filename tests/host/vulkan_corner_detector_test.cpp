@@ -5,19 +5,12 @@
 
 #include <gtest/gtest.h>
 
-#include "corners/cpu_reference_detector.hpp"
+#include "corners/reference_comparison.hpp"
 #include "io/event_files.hpp"
 #include "test_support.hpp"
 
 namespace imd::vk {
 namespace {
-
-std::vector<CornerEvent> reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events) {
-  CpuReferenceDetector d(g, p);
-  std::vector<CornerEvent> out;
-  d.process(events, out);
-  return out;
-}
 
 void expect_identical(const std::vector<CornerEvent>& got, const std::vector<CornerEvent>& want, const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
@@ -41,13 +34,13 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnSimulatedEventsForEveryBatchS
   ASSERT_GT(events.size(), 30000u);
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
-  const auto want = reference(g, p, events);
+  const auto want = test::reference_corners(g, p, events);
   std::size_t corners = 0;
   for (const auto& c : want) corners += c.corner;
   EXPECT_GT(corners, 100u) << "the comparison covers corner decisions too";
   VulkanContext context;
   const EventBuffer head(events.begin(), events.begin() + 3000);
-  const auto want_head = reference(g, p, head);
+  const auto want_head = test::reference_corners(g, p, head);
   for (const std::size_t batch : {std::size_t{1}, std::size_t{7}}) {
     VulkanCornerDetector d(context, g, p, {.batch_size = batch});
     std::vector<CornerEvent> got;
@@ -69,13 +62,13 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceForEveryStepSize) {
   const EventBuffer events = simulated_events();
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
-  const auto want = reference(g, p, events);
+  const auto want = test::reference_corners(g, p, events);
   VulkanContext context;
   // (batch, step): single-event steps, steps that do not divide the batch, one step per batch.
   for (const auto& [batch, step] : {std::pair<std::size_t, std::size_t>{700, 1}, {4096, 7}, {65536, 1000}, {32768, 32768},
                                    {events.size(), 2048}}) {
     const EventBuffer& input = step == 1 ? EventBuffer(events.begin(), events.begin() + 3000) : events;
-    const auto expected = step == 1 ? reference(g, p, input) : want;
+    const auto expected = step == 1 ? test::reference_corners(g, p, input) : want;
     VulkanCornerDetector d(context, g, p, {.batch_size = batch, .step_size = step});
     EXPECT_EQ(d.step_size(), step);
     std::vector<CornerEvent> got;
@@ -97,7 +90,7 @@ TEST(VulkanCornerDetector, DecidesWindowsOfSaturatedAgesExactly) {
   const SensorGeometry g{304, 240};
   VulkanContext context;
   for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
-    const auto want = reference(g, p, events);
+    const auto want = test::reference_corners(g, p, events);
     for (const std::uint32_t limit : {300u, 5000u}) {
       VulkanCornerDetector d(context, g, p, {.batch_size = 4096, .age_limit = limit});
       std::vector<CornerEvent> got;
@@ -117,7 +110,7 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceOnRealUzhSlices) {
     const SensorGeometry g = reader->info().geometry;
     for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters::paper(), HarrisParameters{.split_polarity = true},
                                       HarrisParameters{.radius = 3, .window_events = 25, .sobel_size = 3}}) {
-      const auto want = reference(g, p, events);
+      const auto want = test::reference_corners(g, p, events);
       for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}}) {
         VulkanCornerDetector d(context, g, p, {.batch_size = batch});
         std::vector<CornerEvent> got;
@@ -168,7 +161,7 @@ TEST(VulkanCornerDetector, MatchesTheCpuReferenceAt1280x720) {
   }
   VulkanContext context;
   for (const auto& [what, events] : inputs) {
-    const auto want = reference(g, p, events);
+    const auto want = test::reference_corners(g, p, events);
     for (const std::size_t batch : {std::size_t{4096}, std::size_t{65536}}) {
       VulkanCornerDetector d(context, g, p, {.batch_size = batch});
       std::vector<CornerEvent> got;

@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "caller_side.hpp"
-#include "corners/cpu_reference_detector.hpp"
+#include "corners/reference_comparison.hpp"
 #include "io/event_files.hpp"
 #include "test_support.hpp"
 #include "vulkan_buffer.hpp"
@@ -68,12 +68,6 @@ DeviceResults score_through_record(const VulkanContext& context, SensorGeometry 
   return results;
 }
 
-std::vector<CornerEvent> cpu_reference(SensorGeometry g, const HarrisParameters& p, const EventBuffer& events) {
-  std::vector<CornerEvent> out;
-  CpuReferenceDetector(g, p).process(events, out);
-  return out;
-}
-
 void expect_as_reference(const DeviceResults& got, const std::vector<CornerEvent>& want, const std::string& what) {
   ASSERT_EQ(got.scores.size(), want.size()) << what;
   std::size_t differ = 0, first = want.size();
@@ -95,12 +89,12 @@ TEST(VulkanDevicePrepare, BothPassesMatchTheCpuReferenceOnSimulatedEventsForEver
   ASSERT_GT(events.size(), 30000u);
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
-  const auto want = cpu_reference(g, p, events);
+  const auto want = test::reference_corners(g, p, events);
   std::size_t corners = 0;
   for (const CornerEvent& c : want) corners += c.corner;
   ASSERT_GT(corners, 100u) << "the comparison covers corner decisions too";
   const EventBuffer head(events.begin(), events.begin() + 3000);
-  const auto want_head = cpu_reference(g, p, head);
+  const auto want_head = test::reference_corners(g, p, head);
   VulkanContext context;
   for (const PreparePass pass : kPasses) {
     for (const std::size_t batch : {std::size_t{1}, std::size_t{7}, std::size_t{513}})
@@ -117,9 +111,9 @@ TEST(VulkanDevicePrepare, BothPassesMatchTheCpuReferenceForEveryStepSize) {
   const EventBuffer& events = simulated();
   const SensorGeometry g{304, 240};
   const HarrisParameters p;
-  const auto want = cpu_reference(g, p, events);
+  const auto want = test::reference_corners(g, p, events);
   const EventBuffer head(events.begin(), events.begin() + 3000);
-  const auto want_head = cpu_reference(g, p, head);
+  const auto want_head = test::reference_corners(g, p, head);
   VulkanContext context;
   // (batch, step): single-event steps, steps that do not divide the batch, one step per batch
   // (the longest a CPU device takes).
@@ -141,7 +135,7 @@ TEST(VulkanDevicePrepare, BothPassesMatchTheCpuReferenceOnRealUzhSlices) {
     const EventBuffer events = test::read_all(*reader);
     const SensorGeometry g = reader->info().geometry;
     for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.split_polarity = true}}) {
-      const auto want = cpu_reference(g, p, events);
+      const auto want = test::reference_corners(g, p, events);
       for (const PreparePass pass : kPasses)
         for (const std::size_t batch : {std::size_t{1000}, std::size_t{65536}})
           expect_as_reference(score_through_record(context, g, p, events, {.batch_size = batch, .prepare = pass}), want,
@@ -169,7 +163,7 @@ TEST(VulkanDevicePrepare, BothPassesCountEventsOutsideTheSensorAndScoreThemAtThe
   }
   VulkanContext context;
   for (const HarrisParameters& p : {HarrisParameters{}, HarrisParameters{.split_polarity = true}}) {
-    const auto want = cpu_reference(g, p, clamped);
+    const auto want = test::reference_corners(g, p, clamped);
     for (const PreparePass pass : kPasses) {
       const DeviceResults got = score_through_record(context, g, p, events, {.batch_size = 2000, .prepare = pass});
       EXPECT_EQ(got.outside, std::size(outside)) << pass_name(pass);
@@ -185,7 +179,7 @@ TEST(VulkanDevicePrepare, BothPassesRunCleanUnderTheValidationLayer) {
   VulkanContext context(options);
   const EventBuffer events(simulated().begin(), simulated().begin() + 20000);
   const SensorGeometry g{304, 240};
-  const auto want = cpu_reference(g, {}, events);
+  const auto want = test::reference_corners(g, {}, events);
   for (const PreparePass pass : kPasses)
     expect_as_reference(score_through_record(context, g, {}, events, {.batch_size = 4096, .prepare = pass}), want, pass_name(pass));
   for (const auto& m : context.validation_messages()) ADD_FAILURE() << "validation: " << m;
